@@ -1,0 +1,11 @@
+//! texrast: a pure-CPU reference texture sampler and rasterizer.
+#![warn(missing_docs)]
+#![cfg_attr(not(test), deny(clippy::unwrap_used))]
+
+pub mod error;
+pub mod sampler;
+pub mod texture;
+
+pub use error::{Error, Result};
+pub use sampler::{FilterMode, LodModel, Sampler, SamplerDesc, UvDerivatives, Wrap, WrapMode};
+pub use texture::{ColorEncoding, Texture, TextureSize};

@@ -1,0 +1,123 @@
+//! Anisotropic filtering: N trilinear probes along the major axis.
+//!
+//! Vulkan's real-valued `eta` and `lambda` (Vulkan 1.3 section 16.6.5,
+//! "Texel Anisotropic Filtering") with a continuous probe placement of our
+//! own (SCENES.md):
+//! `eta = clamp(min(rho_max / rho_min, max_aniso), 1, max(1, rho_max))`,
+//! `N = ceil(eta - 1e-3)`, `lambda = log2(rho_max / eta) + bias`, probe `i`
+//! at `(i / (N - 1) - 0.5) * (1 - 1 / eta)` times the major-axis vector,
+//! equal weights. At an integer `eta` the probes are the midpoints of `N`
+//! equal parts of the major axis; between integers they slide continuously,
+//! so nothing jumps as `eta` crosses an integer. An isotropic footprint is
+//! plain trilinear. Up to 16 probes = 32 bilinear lookups = 128 texels.
+
+use super::LodParams;
+use super::SampleKernel;
+use super::lod::UvDerivatives;
+use super::texels::Texels;
+use super::wrap::WrapAxis;
+use crate::texture::TexelDecode;
+use glam::{Vec2, Vec4};
+
+/// How far `eta` may sit above an integer and still count as it (SCENES.md).
+pub const PROBE_COUNT_SLACK: f32 = 1e-3;
+
+/// The anisotropic plan of one sample: probe count, level and probe spacing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AnisoPlan {
+    /// The anisotropy `eta` in `[1, max_aniso]`.
+    pub eta: f32,
+    /// The number of probes, `ceil(eta - 1e-3)`.
+    pub probes: u32,
+    /// `log2(rho_max / eta) + bias`, before min/max LOD clamps.
+    pub lambda: f32,
+    /// Offset between the first and the last probe in uv units:
+    /// `(1 - 1 / eta)` times the major axis.
+    pub span: Vec2,
+}
+
+/// The plan for footprint radii `rho_max >= rho_min` (texels), the major
+/// axis in level-0 texels, and a texture of `size` texels.
+#[inline(always)]
+pub fn plan(rho_max: f32, rho_min: f32, major: Vec2, max_aniso: f32, bias: f32, size: Vec2) -> AnisoPlan {
+    let ratio = if rho_min > 0.0 { rho_max / rho_min } else { f32::INFINITY };
+    // f32::min/max drop a NaN operand, so 0/0 falls back to max_aniso and
+    // then to 1 through the upper bound max(1, rho_max).
+    let eta = ratio.min(max_aniso).max(1.0).min(rho_max.max(1.0));
+    let probes = ((eta - PROBE_COUNT_SLACK).ceil() as u32).clamp(1, 16);
+    let lambda = (rho_max / eta).log2() + bias;
+    let span = if probes > 1 { major * (1.0 - 1.0 / eta) / size } else { Vec2::ZERO };
+    AnisoPlan { eta, probes, lambda, span }
+}
+
+/// N trilinear probes at one LOD along the major axis.
+pub struct AnisoKernel<'a, WU, WV, D> {
+    pub(crate) texels: Texels<'a, WU, WV, D>,
+    pub(crate) lod: LodParams,
+    pub(crate) max_aniso: f32,
+    pub(crate) size: Vec2,
+}
+
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for AnisoKernel<'_, WU, WV, D> {
+    #[inline(always)]
+    fn sample(&self, uv: Vec2, d: &UvDerivatives) -> Vec4 {
+        let f = d.to_texels(self.size).footprint(self.lod.model);
+        let p = plan(f.rho_max, f.rho_min, f.major, self.max_aniso, self.lod.bias, self.size);
+        let lambda = self.lod.clamp(p.lambda);
+        let t = &self.texels;
+        let probe = |at: Vec2| {
+            if lambda <= 0.0 {
+                t.bilinear(0, at)
+            } else {
+                t.trilinear_clamped(lambda.min(t.last_level() as f32), at)
+            }
+        };
+        if p.probes == 1 {
+            return probe(uv);
+        }
+        let n = p.probes;
+        let step = 1.0 / (n - 1) as f32;
+        let mut sum = Vec4::ZERO;
+        for i in 0..n {
+            sum += probe(uv + p.span * (i as f32 * step - 0.5));
+        }
+        sum * (1.0 / n as f32)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn isotropic_footprint_plans_one_probe() {
+        let p = plan(4.0, 4.0, Vec2::new(4.0, 0.0), 16.0, 0.0, Vec2::splat(256.0));
+        assert_eq!((p.eta, p.probes, p.lambda), (1.0, 1, 2.0));
+    }
+
+    #[test]
+    fn ratio_is_capped_by_max_aniso_and_by_rho_max() {
+        let p = plan(64.0, 1.0, Vec2::new(64.0, 0.0), 8.0, 0.0, Vec2::splat(256.0));
+        assert_eq!((p.eta, p.probes), (8.0, 8));
+        assert!((p.lambda - 3.0).abs() < 1e-6);
+        // Magnified along the minor axis: eta stops at rho_max.
+        let p = plan(2.5, 0.1, Vec2::new(2.5, 0.0), 16.0, 0.0, Vec2::splat(256.0));
+        assert_eq!((p.eta, p.probes), (2.5, 3));
+        assert!(p.lambda.abs() < 1e-6);
+    }
+
+    #[test]
+    fn probe_count_tolerates_eta_just_above_an_integer() {
+        let p = plan(4.0005, 1.0, Vec2::X, 16.0, 0.0, Vec2::ONE);
+        assert_eq!(p.probes, 4);
+        let p = plan(4.01, 1.0, Vec2::X, 16.0, 0.0, Vec2::ONE);
+        assert_eq!(p.probes, 5);
+    }
+
+    #[test]
+    fn zero_footprint_is_one_probe_at_minus_infinity() {
+        let p = plan(0.0, 0.0, Vec2::ZERO, 16.0, 0.0, Vec2::ONE);
+        assert_eq!(p.probes, 1);
+        assert_eq!(p.lambda, f32::NEG_INFINITY);
+    }
+}

@@ -1,0 +1,226 @@
+//! Elliptical weighted average (Heckbert 1989; pbrt-v4 `MIPMap::EWA`).
+//!
+//! The pixel's footprint is the ellipse `J p, |p| <= 1` in texel space (one
+//! pixel radius), found here from J's singular values and vectors rather
+//! than pbrt's raw derivative pair, so the minor axis is the true one. Steps:
+//! 1. `sigma2` is widened to at least `sigma1 / max_anisotropy` (16), so the
+//!    eccentricity is bounded and so is the texel count.
+//! 2. The level comes from the minor axis, `log2(sigma2) + bias`, and the
+//!    result blends the two nearest levels by its fraction (as pbrt).
+//! 3. In a level, the ellipse's covariance `S Sigma0 S` (S scales level-0
+//!    texels to the level's) gets `+ I`: pbrt's `A + 1, C + 1`, a one-texel
+//!    reconstruction term that keeps at least a texel under the filter.
+//! 4. Each texel centre inside (`r^2 < 1`) weighs
+//!    `exp(-alpha r^2) - exp(-alpha)`, alpha = 2, which is zero at the edge;
+//!    the sum is normalised by the weights.
+//!
+//! Rows are walked over the ellipse's exact span per row, so the texels read
+//! are the ellipse's area plus one per row. Texel budget: at the finer level
+//! the minor radius is below `sqrt(1 + 2^2)` and the major below
+//! `sqrt(1 + 32^2)` level texels (area <= 226, rows <= 66), at the coarser
+//! one half that: at most [`EWA_TEXEL_BUDGET`] texels per sample. A
+//! footprint larger than the last level is shrunk to a minor radius of two
+//! texels of that level (it covers the whole texture anyway).
+//! Magnification (`lambda <= 0` under the LOD model) is bilinear, as the
+//! mode table of SCENES.md says.
+
+use super::LodParams;
+use super::SampleKernel;
+use super::lod::UvDerivatives;
+use super::texels::Texels;
+use super::wrap::WrapAxis;
+use crate::texture::TexelDecode;
+use glam::{DVec2, Vec2, Vec4};
+use std::sync::LazyLock;
+
+/// The Gaussian's falloff, alpha in `exp(-alpha r^2)` (pbrt-v4 uses 2).
+pub const EWA_ALPHA: f64 = 2.0;
+/// The most texels one EWA sample reads (see module docs).
+pub const EWA_TEXEL_BUDGET: usize = 400;
+const TABLE_SIZE: usize = 256;
+
+/// `exp(-alpha r^2) - exp(-alpha)` at `r^2 = k / (TABLE_SIZE - 1)`.
+static WEIGHTS: LazyLock<[f32; TABLE_SIZE + 1]> = LazyLock::new(|| {
+    std::array::from_fn(|k| {
+        let r2 = (k as f64 / (TABLE_SIZE - 1) as f64).min(1.0);
+        ((-EWA_ALPHA * r2).exp() - (-EWA_ALPHA).exp()) as f32
+    })
+});
+
+/// The EWA weight at squared radius `r2` in `[0, 1)`, exact formula.
+pub fn ewa_weight(r2: f64) -> f64 {
+    if r2 < 1.0 { (-EWA_ALPHA * r2).exp() - (-EWA_ALPHA).exp() } else { 0.0 }
+}
+
+/// The level-0 ellipse of one sample after the eccentricity clamp.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ellipse {
+    /// Unit major-axis direction in texel space.
+    pub major_dir: DVec2,
+    /// Major radius in level-0 texels.
+    pub major: f64,
+    /// Minor radius in level-0 texels, at least `major / max_aniso`.
+    pub minor: f64,
+}
+
+impl Ellipse {
+    /// The ellipse of `d` on a texture of `size` texels (None when it is degenerate).
+    pub fn new(d: &UvDerivatives, size: Vec2, max_aniso: f64) -> Option<Self> {
+        let j = d.to_texels(size);
+        let f = j.footprint(super::LodModel::Exact);
+        let (major, minor) = (f.rho_max as f64, f.rho_min as f64);
+        if !(major > 0.0) || !major.is_finite() {
+            return None;
+        }
+        let dir = f.major.as_dvec2() / major;
+        let dir = if dir.is_finite() && dir.length_squared() > 0.0 { dir.normalize() } else { DVec2::X };
+        Some(Self { major_dir: dir, major, minor: minor.max(major / max_aniso) })
+    }
+
+    /// The covariance in the texels of a level whose sides are `scale`
+    /// times level 0's, with the one-texel reconstruction term added.
+    pub fn level_covariance(&self, scale: DVec2) -> [f64; 3] {
+        let (u, v) = (self.major_dir, self.major_dir.perp());
+        let (a2, b2) = (self.major * self.major, self.minor * self.minor);
+        let xx = a2 * u.x * u.x + b2 * v.x * v.x;
+        let xy = a2 * u.x * u.y + b2 * v.x * v.y;
+        let yy = a2 * u.y * u.y + b2 * v.y * v.y;
+        [xx * scale.x * scale.x + 1.0, xy * scale.x * scale.y, yy * scale.y * scale.y + 1.0]
+    }
+}
+
+/// EWA filtering (see module docs).
+pub struct EwaKernel<'a, WU, WV, D> {
+    pub(crate) texels: Texels<'a, WU, WV, D>,
+    pub(crate) lod: LodParams,
+    pub(crate) size: Vec2,
+    pub(crate) max_aniso: f32,
+}
+
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> EwaKernel<'_, WU, WV, D> {
+    /// The weighted sum, weight total and texel count of one level.
+    fn level_sum(&self, l: usize, uv: Vec2, e: &Ellipse) -> (Vec4, f32, usize) {
+        let t = &self.texels;
+        let level = t.level(l);
+        let (w, h) = (level.width() as f64, level.height() as f64);
+        let mut e = *e;
+        let scale = DVec2::new(w / self.size.x as f64, h / self.size.y as f64);
+        // A footprint wider than the coarsest level covers the texture
+        // anyway: shrink it to a two-texel minor radius there.
+        let minor_here = e.minor * scale.x.min(scale.y);
+        if l == t.last_level() && minor_here > 2.0 {
+            let k = 2.0 / minor_here;
+            e.major *= k;
+            e.minor *= k;
+        }
+        let [sxx, sxy, syy] = e.level_covariance(scale);
+        let det = sxx * syy - sxy * sxy;
+        if !(det > 0.0) || !det.is_finite() {
+            return (Vec4::ZERO, 0.0, 0);
+        }
+        // Q = Sigma^-1; r^2 = A dx^2 + 2 B dx dy + C dy^2.
+        let (qa, qb, qc) = (syy / det, -sxy / det, sxx / det);
+        let cx = uv.x as f64 * w - 0.5;
+        let cy = uv.y as f64 * h - 0.5;
+        if !cx.is_finite() || !cy.is_finite() {
+            return (Vec4::ZERO, 0.0, 0);
+        }
+        let ey = syy.sqrt();
+        let table = &*WEIGHTS;
+        let (mut sum, mut wsum, mut count) = (Vec4::ZERO, 0.0f32, 0usize);
+        let t0 = (cy - ey).ceil() as i64;
+        let t1 = (cy + ey).floor() as i64;
+        for tj in t0..=t1 {
+            let dy = tj as f64 - cy;
+            let disc = qb * qb * dy * dy - qa * (qc * dy * dy - 1.0);
+            if disc <= 0.0 {
+                continue;
+            }
+            let half = disc.sqrt() / qa;
+            let mid = cx - qb * dy / qa;
+            let s0 = (mid - half).ceil() as i64;
+            let s1 = (mid + half).floor() as i64;
+            for si in s0..=s1 {
+                let dx = si as f64 - cx;
+                let r2 = (qa * dx * dx + 2.0 * qb * dx * dy + qc * dy * dy) as f32;
+                if r2 >= 1.0 {
+                    continue;
+                }
+                let x = r2.max(0.0) * (TABLE_SIZE - 1) as f32;
+                let k = x as usize;
+                let wgt = table[k] + (table[k + 1] - table[k]) * (x - k as f32);
+                sum += t.fetch(level, clamp_i32(si), clamp_i32(tj)) * wgt;
+                wsum += wgt;
+                count += 1;
+            }
+        }
+        (sum, wsum, count)
+    }
+
+    /// One level's normalised average (bilinear if no texel centre fell inside).
+    fn level_average(&self, l: usize, uv: Vec2, e: &Ellipse) -> Vec4 {
+        let (sum, wsum, _) = self.level_sum(l, uv, e);
+        if wsum > 0.0 { sum / wsum } else { self.texels.bilinear(l, uv) }
+    }
+
+    /// The texels one sample reads (for the budget test).
+    pub fn texels_read(&self, uv: Vec2, d: &UvDerivatives) -> usize {
+        match self.plan(d) {
+            Some((e, d0, _)) => {
+                let next = (d0 + 1).min(self.texels.last_level());
+                self.level_sum(d0, uv, &e).2 + if next != d0 { self.level_sum(next, uv, &e).2 } else { 0 }
+            }
+            None => 4,
+        }
+    }
+
+    /// The ellipse, finer level and blend fraction; None when magnified.
+    fn plan(&self, d: &UvDerivatives) -> Option<(Ellipse, usize, f32)> {
+        if self.lod.lambda_texels(d.to_texels(self.size)) <= 0.0 {
+            return None;
+        }
+        let e = Ellipse::new(d, self.size, self.max_aniso as f64)?;
+        let lod = self.lod.clamp(e.minor.log2() as f32 + self.lod.bias);
+        let lod = lod.max(0.0).min(self.texels.last_level() as f32);
+        let d0 = lod as usize;
+        Some((e, d0, lod - d0 as f32))
+    }
+}
+
+#[inline(always)]
+fn clamp_i32(i: i64) -> i32 {
+    i.clamp(i32::MIN as i64 / 2, i32::MAX as i64 / 2) as i32
+}
+
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for EwaKernel<'_, WU, WV, D> {
+    fn sample(&self, uv: Vec2, d: &UvDerivatives) -> Vec4 {
+        let Some((e, d0, f)) = self.plan(d) else {
+            return self.texels.bilinear(0, uv);
+        };
+        let fine = self.level_average(d0, uv, &e);
+        if d0 >= self.texels.last_level() || f <= 0.0 {
+            return fine;
+        }
+        fine.lerp(self.level_average(d0 + 1, uv, &e), f)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn weight_is_one_minus_e_to_minus_two_at_the_centre_and_zero_at_the_edge() {
+        assert!((ewa_weight(0.0) - (1.0 - (-2.0f64).exp())).abs() < 1e-15);
+        assert_eq!(ewa_weight(1.0), 0.0);
+        let table = &*WEIGHTS;
+        assert!(table[TABLE_SIZE - 1].abs() < 1e-7);
+    }
+
+    #[test]
+    fn eccentricity_is_clamped_to_max_aniso() {
+        let d = UvDerivatives::new(1.0, 0.0, 0.0, 1e-6);
+        let e = Ellipse::new(&d, Vec2::splat(256.0), 16.0).unwrap();
+        assert!((e.major - 256.0).abs() < 1e-3 && (e.minor - 16.0).abs() < 1e-3);
+    }
+}

@@ -1,0 +1,246 @@
+//! The sampler family: settings, LOD, wrap, and one kernel per filter.
+//!
+//! A [`Sampler`] is validated once; [`Sampler::dispatch`] binds it to a
+//! texture and picks the monomorphic kernel for (filter, wrap pair,
+//! encoding) once, so no texel loop matches on an enum or calls through a
+//! `dyn` (the way softpipe binds function pointers when a sampler is bound).
+//! [`Sampler::sample`] and [`Sampler::sample_batch`] are the direct entry
+//! points; the rasterizer uses `dispatch`.
+
+mod anisotropic;
+mod ewa;
+mod lod;
+mod mode;
+mod point;
+mod texels;
+mod trilinear;
+mod wrap;
+
+pub use anisotropic::{AnisoKernel, AnisoPlan, PROBE_COUNT_SLACK, plan as aniso_plan};
+pub use ewa::{EWA_ALPHA, EWA_TEXEL_BUDGET, Ellipse, EwaKernel, ewa_weight};
+pub use lod::{Footprint, Jacobian, UvDerivatives};
+pub use mode::{FilterMode, LodModel, MAX_ANISOTROPY_LIMIT, MaxAnisotropy, Wrap, WrapMode};
+pub use point::{BilinearKernel, PointKernel};
+pub use texels::Texels;
+pub use trilinear::{MipKernel, nearest_level};
+pub use wrap::{
+    ClampWrap, INDEX_LIMIT, MirrorWrap, MixedWrap, RepeatWrap, WrapAxis, floor_index, wrap_index_i64,
+};
+
+use crate::error::{Error, Result};
+use crate::texture::{ColorEncoding, SrgbDecode, TexelDecode, Texture, UnormDecode};
+use glam::{Vec2, Vec4};
+
+/// The largest |LOD bias| accepted (GL's MAX_TEXTURE_LOD_BIAS is >= 2; 16
+/// covers every level of a 16384 texture).
+pub const MAX_LOD_BIAS: f32 = 16.0;
+
+/// Everything that configures a sampler, as GL's sampler object does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SamplerDesc {
+    /// The filter.
+    pub mode: FilterMode,
+    /// Wrap modes for u and v.
+    pub wrap: Wrap,
+    /// How derivatives become a LOD.
+    pub lod_model: LodModel,
+    /// Added to `log2(rho)` (GL TEXTURE_LOD_BIAS).
+    pub lod_bias: f32,
+    /// Lower LOD clamp (GL TEXTURE_MIN_LOD, default -1000).
+    pub min_lod: f32,
+    /// Upper LOD clamp (GL TEXTURE_MAX_LOD, default 1000).
+    pub max_lod: f32,
+}
+
+impl Default for SamplerDesc {
+    fn default() -> Self {
+        Self {
+            mode: FilterMode::Trilinear,
+            wrap: Wrap::both(WrapMode::Repeat),
+            lod_model: LodModel::Blur,
+            lod_bias: 0.0,
+            min_lod: -1000.0,
+            max_lod: 1000.0,
+        }
+    }
+}
+
+impl SamplerDesc {
+    /// The default settings with `mode` and `wrap`.
+    pub fn new(mode: FilterMode, wrap: Wrap) -> Self {
+        Self { mode, wrap, ..Self::default() }
+    }
+}
+
+/// LOD settings as the kernels use them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LodParams {
+    /// The LOD model.
+    pub model: LodModel,
+    /// The LOD bias.
+    pub bias: f32,
+    /// Lower clamp.
+    pub min_lod: f32,
+    /// Upper clamp.
+    pub max_lod: f32,
+}
+
+impl LodParams {
+    /// GL's clamp of a biased LOD to `[min_lod, max_lod]` (never NaN).
+    #[inline(always)]
+    pub fn clamp(&self, lambda: f32) -> f32 {
+        lambda.max(self.min_lod).min(self.max_lod)
+    }
+
+    /// `clamp(log2(rho) + bias)` for derivatives `d` on a texture whose
+    /// level-0 size the derivatives are already scaled to.
+    #[inline(always)]
+    pub fn lambda_texels(&self, j: Jacobian) -> f32 {
+        self.clamp(j.lod(self.model) + self.bias)
+    }
+}
+
+/// A kernel bound to a texture: one filter, wrap pair and encoding.
+pub trait SampleKernel: Sync {
+    /// The filtered linear RGBA value at `uv` for a pixel with derivatives `d`.
+    fn sample(&self, uv: Vec2, d: &UvDerivatives) -> Vec4;
+}
+
+/// Code that runs with a monomorphic kernel (see [`Sampler::dispatch`]).
+pub trait KernelVisitor {
+    /// What the visit returns.
+    type Output;
+    /// Runs with the kernel chosen for the draw.
+    fn visit<K: SampleKernel>(self, kernel: &K) -> Self::Output;
+}
+
+/// A validated sampler.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sampler {
+    desc: SamplerDesc,
+}
+
+impl Sampler {
+    /// Validates the settings: finite bias within +-16, min_lod <= max_lod,
+    /// neither NaN.
+    pub fn new(desc: SamplerDesc) -> Result<Self> {
+        if !desc.lod_bias.is_finite() || desc.lod_bias.abs() > MAX_LOD_BIAS {
+            return Err(Error::InvalidSampler(format!(
+                "lod bias {} is outside -{MAX_LOD_BIAS}..={MAX_LOD_BIAS}",
+                desc.lod_bias
+            )));
+        }
+        if desc.min_lod.is_nan() || desc.max_lod.is_nan() || desc.min_lod > desc.max_lod {
+            return Err(Error::InvalidSampler(format!(
+                "lod clamp [{}, {}] is empty or NaN",
+                desc.min_lod, desc.max_lod
+            )));
+        }
+        Ok(Self { desc })
+    }
+
+    /// The settings.
+    pub fn desc(&self) -> &SamplerDesc {
+        &self.desc
+    }
+
+    /// The LOD settings.
+    pub fn lod_params(&self) -> LodParams {
+        LodParams {
+            model: self.desc.lod_model,
+            bias: self.desc.lod_bias,
+            min_lod: self.desc.min_lod,
+            max_lod: self.desc.max_lod,
+        }
+    }
+
+    /// Binds the sampler to `texture` and runs `visitor` with the kernel for
+    /// this draw. A mip mode on a texture without its chain is an error.
+    pub fn dispatch<V: KernelVisitor>(&self, texture: &Texture, visitor: V) -> Result<V::Output> {
+        if self.desc.mode.uses_mips() && !texture.has_mips() {
+            return Err(Error::InvalidTexture(format!(
+                "mode {} needs the mip chain; call Texture::build_mips first",
+                self.desc.mode
+            )));
+        }
+        Ok(match texture.encoding() {
+            ColorEncoding::Linear => self.with_decode(texture, UnormDecode, visitor),
+            ColorEncoding::Srgb => self.with_decode(texture, SrgbDecode::default(), visitor),
+        })
+    }
+
+    fn with_decode<D: TexelDecode, V: KernelVisitor>(&self, tex: &Texture, d: D, v: V) -> V::Output {
+        use WrapMode::*;
+        let w = self.desc.wrap;
+        match (w.u, w.v) {
+            (Repeat, Repeat) => self.with_wrap(tex, RepeatWrap, RepeatWrap, d, v),
+            (Clamp, Clamp) => self.with_wrap(tex, ClampWrap, ClampWrap, d, v),
+            (Mirror, Mirror) => self.with_wrap(tex, MirrorWrap, MirrorWrap, d, v),
+            (u, vv) => self.with_wrap(tex, MixedWrap(u), MixedWrap(vv), d, v),
+        }
+    }
+
+    fn with_wrap<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, V: KernelVisitor>(
+        &self,
+        tex: &Texture,
+        wrap_u: WU,
+        wrap_v: WV,
+        decode: D,
+        v: V,
+    ) -> V::Output {
+        let texels = Texels { levels: tex.levels(), wrap_u, wrap_v, decode };
+        let lod = self.lod_params();
+        let size = Vec2::new(tex.size().width() as f32, tex.size().height() as f32);
+        match self.desc.mode {
+            FilterMode::Point => v.visit(&PointKernel(texels)),
+            FilterMode::Bilinear => v.visit(&BilinearKernel(texels)),
+            FilterMode::MipPoint => v.visit(&MipKernel::<_, _, _, false, false> { texels, lod, size }),
+            FilterMode::MipBilinear => v.visit(&MipKernel::<_, _, _, true, false> { texels, lod, size }),
+            FilterMode::MipLinear => v.visit(&MipKernel::<_, _, _, false, true> { texels, lod, size }),
+            FilterMode::Trilinear => v.visit(&MipKernel::<_, _, _, true, true> { texels, lod, size }),
+            FilterMode::Aniso(n) => {
+                v.visit(&AnisoKernel { texels, lod, max_aniso: n.get() as f32, size })
+            }
+            FilterMode::Ewa => {
+                v.visit(&EwaKernel { texels, lod, size, max_aniso: MAX_ANISOTROPY_LIMIT as f32 })
+            }
+        }
+    }
+
+    /// One sample (dispatches per call: use [`Sampler::sample_batch`] or
+    /// [`Sampler::dispatch`] in loops).
+    pub fn sample(&self, texture: &Texture, uv: Vec2, d: UvDerivatives) -> Result<Vec4> {
+        let mut out = [Vec4::ZERO];
+        self.sample_batch(texture, &[uv], &[d], &mut out)?;
+        Ok(out[0])
+    }
+
+    /// Samples `uvs[i]` with derivatives `derivs[i]` into `out[i]`; the kernel
+    /// is chosen once for the whole batch.
+    pub fn sample_batch(
+        &self,
+        texture: &Texture,
+        uvs: &[Vec2],
+        derivs: &[UvDerivatives],
+        out: &mut [Vec4],
+    ) -> Result<()> {
+        if uvs.len() != derivs.len() || uvs.len() != out.len() {
+            return Err(Error::InvalidSampler(format!(
+                "batch lengths differ: {} uvs, {} derivatives, {} outputs",
+                uvs.len(),
+                derivs.len(),
+                out.len()
+            )));
+        }
+        struct Batch<'a>(&'a [Vec2], &'a [UvDerivatives], &'a mut [Vec4]);
+        impl KernelVisitor for Batch<'_> {
+            type Output = ();
+            fn visit<K: SampleKernel>(self, k: &K) {
+                for ((uv, d), o) in self.0.iter().zip(self.1).zip(self.2.iter_mut()) {
+                    *o = k.sample(*uv, d);
+                }
+            }
+        }
+        self.dispatch(texture, Batch(uvs, derivs, out))
+    }
+}
