@@ -4,6 +4,7 @@
 
 pub mod error;
 pub mod sampler;
+pub mod scene;
 pub mod texture;
 
 pub use error::{Error, Result};
