@@ -44,12 +44,3 @@ pub enum Error {
 
 /// The crate's result type.
 pub type Result<T> = std::result::Result<T, Error>;
-
-/// Rejects NaN and infinity with an error naming `what`.
-pub(crate) fn check_finite(what: &str, x: f64) -> Result<f64> {
-    if x.is_finite() {
-        Ok(x)
-    } else {
-        Err(Error::InvalidScene(format!("{what} is {x}, must be finite")))
-    }
-}

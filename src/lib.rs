@@ -2,11 +2,22 @@
 #![warn(missing_docs)]
 #![cfg_attr(not(test), deny(clippy::unwrap_used))]
 
+pub mod aa;
 pub mod error;
+pub mod framebuffer;
+pub mod plan;
+pub mod raster;
+pub mod render;
 pub mod sampler;
 pub mod scene;
+pub mod shade;
 pub mod texture;
 
+pub use aa::AaMode;
 pub use error::{Error, Result};
+pub use framebuffer::Image;
+pub use raster::{Interpolation, LodGranularity};
+pub use render::{RenderOptions, Renderer, render};
 pub use sampler::{FilterMode, LodModel, Sampler, SamplerDesc, UvDerivatives, Wrap, WrapMode};
+pub use scene::{Scene, Triangle, Vertex};
 pub use texture::{ColorEncoding, Texture, TextureSize};

@@ -1,0 +1,106 @@
+//! The tiled framebuffer: 64x64 tiles, each with its own colour (and, when
+//! the plan asks, depth) store, rendered independently and in any order.
+
+use crate::raster::Piece;
+
+/// Tile side in pixels (llvmpipe's TILE_SIZE is 64 too): a tile's colour
+/// and depth (32 KiB) stay in L2 while it is shaded.
+pub const TILE_SIZE: u32 = 64;
+
+/// A tile's pixel rectangle `[x0, x1) x [y0, y1)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TileRect {
+    /// Left column.
+    pub x0: u32,
+    /// Top row.
+    pub y0: u32,
+    /// One past the right column.
+    pub x1: u32,
+    /// One past the bottom row.
+    pub y1: u32,
+}
+
+impl TileRect {
+    /// Width in pixels.
+    pub fn width(&self) -> u32 {
+        self.x1 - self.x0
+    }
+    /// Height in pixels.
+    pub fn height(&self) -> u32 {
+        self.y1 - self.y0
+    }
+}
+
+/// The grid of tiles over a target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TileGrid {
+    width: u32,
+    height: u32,
+    cols: u32,
+    rows: u32,
+}
+
+impl TileGrid {
+    /// The grid over a `width x height` target.
+    pub fn new(width: u32, height: u32) -> Self {
+        Self { width, height, cols: width.div_ceil(TILE_SIZE), rows: height.div_ceil(TILE_SIZE) }
+    }
+
+    /// Number of tiles.
+    pub fn count(&self) -> usize {
+        self.cols as usize * self.rows as usize
+    }
+
+    /// The rectangle of tile `t` (row-major order).
+    pub fn rect(&self, t: usize) -> TileRect {
+        let (c, r) = ((t % self.cols as usize) as u32, (t / self.cols as usize) as u32);
+        let (x0, y0) = (c * TILE_SIZE, r * TILE_SIZE);
+        TileRect { x0, y0, x1: (x0 + TILE_SIZE).min(self.width), y1: (y0 + TILE_SIZE).min(self.height) }
+    }
+
+    /// For each tile, the pieces whose bounding box overlaps it, in drawing
+    /// order (so every tile applies the depth test in the same order).
+    pub fn bin(&self, pieces: &[Piece]) -> Vec<Vec<u32>> {
+        let mut bins = vec![Vec::new(); self.count()];
+        for (k, p) in pieces.iter().enumerate() {
+            let [x0, y0, x1, y1] = p.setup.bbox;
+            for r in y0 / TILE_SIZE..=(y1 - 1) / TILE_SIZE {
+                for c in x0 / TILE_SIZE..=(x1 - 1) / TILE_SIZE {
+                    bins[(r * self.cols + c) as usize].push(k as u32);
+                }
+            }
+        }
+        bins
+    }
+}
+
+/// The colour and optional depth store of one tile, row-major within it.
+#[derive(Debug, Clone)]
+pub struct TileBuffers {
+    /// The rectangle.
+    pub rect: TileRect,
+    /// Packed RGBA8 colours.
+    pub color: Vec<u32>,
+    /// Window depths, present only when the plan needs a depth test here.
+    pub depth: Option<Vec<f32>>,
+}
+
+impl TileBuffers {
+    /// Buffers cleared to `clear` (and depth 1.0 when `with_depth`).
+    pub fn cleared(rect: TileRect, clear: u32, with_depth: bool) -> Self {
+        let n = (rect.width() * rect.height()) as usize;
+        Self { rect, color: vec![clear; n], depth: with_depth.then(|| vec![1.0; n]) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_covers_the_target_with_clipped_edge_tiles() {
+        let g = TileGrid::new(130, 64);
+        assert_eq!(g.count(), 3);
+        assert_eq!(g.rect(2), TileRect { x0: 128, y0: 0, x1: 130, y1: 64 });
+    }
+}

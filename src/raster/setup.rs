@@ -1,0 +1,311 @@
+//! Triangle setup: viewport mapping, fixed-point edge functions with the
+//! top-left rule, and the attribute planes (1/w, u/w, v/w, depth, and
+//! affine u, v).
+
+use super::clip::ClipVertex;
+use glam::DVec2;
+
+/// Sub-pixel precision of vertex positions: 8 bits, as llvmpipe's
+/// `FIXED_ORDER` (and GL's minimum `SUBPIXEL_BITS` of 4, exceeded).
+pub const SUBPIXEL_BITS: u32 = 8;
+/// One pixel in fixed-point units.
+pub const SUBPIXEL: i64 = 1 << SUBPIXEL_BITS;
+
+/// Maps normalised device coordinates to pixels: `px = (ndc_x + 1) / 2 * W`,
+/// `py = (1 - ndc_y) / 2 * H` (row 0 at the top; SCENES.md).
+#[inline]
+pub fn ndc_to_pixel(ndc: DVec2, width: u32, height: u32) -> DVec2 {
+    DVec2::new((ndc.x + 1.0) * 0.5 * width as f64, (1.0 - ndc.y) * 0.5 * height as f64)
+}
+
+/// A vertex in window space.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScreenVertex {
+    /// Snapped position in fixed point (1/256 pixel), for coverage.
+    pub fixed: [i64; 2],
+    /// Exact position in pixels, for the attribute planes: snapping moves a
+    /// vertex by up to 1/512 pixel, which near a horizon (hundreds of texels
+    /// per pixel) would shift uv by texels; llvmpipe's planes use the
+    /// unsnapped positions too.
+    pub exact: DVec2,
+    /// Window depth `(ndc_z + 1) / 2`.
+    pub depth: f64,
+    /// `1 / w`.
+    pub inv_w: f64,
+    /// Texture coordinates (rebased).
+    pub uv: DVec2,
+}
+
+impl ScreenVertex {
+    /// Projects a clipped vertex (`w > 0`) onto a `width x height` target.
+    pub fn project(v: &ClipVertex, width: u32, height: u32) -> Self {
+        let inv_w = 1.0 / v.pos.w;
+        let ndc = DVec2::new(v.pos.x * inv_w, v.pos.y * inv_w);
+        let px = ndc_to_pixel(ndc, width, height);
+        let fixed = [(px.x * SUBPIXEL as f64).round() as i64, (px.y * SUBPIXEL as f64).round() as i64];
+        Self { fixed, exact: px, depth: (v.pos.z * inv_w + 1.0) * 0.5, inv_w, uv: v.uv }
+    }
+
+    /// The snapped position in pixels.
+    pub fn position(&self) -> DVec2 {
+        DVec2::new(self.fixed[0] as f64, self.fixed[1] as f64) / SUBPIXEL as f64
+    }
+}
+
+/// An edge function `E(X, Y) = a X + b Y + c` over fixed-point positions;
+/// a sample is inside when `E >= 0` for all three edges. The top-left rule
+/// is folded into `c` (non-top-left edges need `E > 0`, i.e. `E - 1 >= 0`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Edge {
+    /// Coefficient of X.
+    pub a: i64,
+    /// Coefficient of Y.
+    pub b: i64,
+    /// Constant, including the fill-rule bias.
+    pub c: i64,
+}
+
+impl Edge {
+    /// The edge from `p` to `q` of a triangle with positive area (as
+    /// [`signed_area2`] computes it), interior on the `E >= 0` side.
+    fn new(p: [i64; 2], q: [i64; 2]) -> Self {
+        let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+        // E(P) = dx (P.y - p.y) - dy (P.x - p.x).
+        let a = -dy;
+        let b = dx;
+        let c = dy * p[0] - dx * p[1];
+        // Top-left rule in y-down coordinates (D3D10 / GL convention): with
+        // this orientation a top edge runs towards +x horizontally and a
+        // left edge runs towards -y. Samples on other edges are outside.
+        let top_left = (dy == 0 && dx > 0) || dy < 0;
+        Self { a, b, c: if top_left { c } else { c - 1 } }
+    }
+
+    /// The value at fixed-point `(x, y)`.
+    #[inline(always)]
+    pub fn eval(&self, x: i64, y: i64) -> i64 {
+        self.a * x + self.b * y + self.c
+    }
+}
+
+/// Twice the signed area in fixed-point units squared.
+pub fn signed_area2(p: [[i64; 2]; 3]) -> i64 {
+    (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0])
+}
+
+/// A linear function of pixel coordinates, `f(x, y) = f0 + dx (x - x0) +
+/// dy (y - y0)`, anchored at a vertex so large coordinates do not cancel.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Plane {
+    /// Anchor position in pixels.
+    pub origin: DVec2,
+    /// Value at the anchor.
+    pub f0: f64,
+    /// d f / dx.
+    pub dx: f64,
+    /// d f / dy.
+    pub dy: f64,
+}
+
+impl Plane {
+    /// The plane through values `f` at positions `p` (non-collinear).
+    fn fit(p: [DVec2; 3], f: [f64; 3]) -> Self {
+        let (e1, e2) = (p[1] - p[0], p[2] - p[0]);
+        let area2 = e1.x * e2.y - e2.x * e1.y;
+        let (d1, d2) = (f[1] - f[0], f[2] - f[0]);
+        Self {
+            origin: p[0],
+            f0: f[0],
+            dx: (d1 * e2.y - d2 * e1.y) / area2,
+            dy: (d2 * e1.x - d1 * e2.x) / area2,
+        }
+    }
+
+    /// The value at pixel position `(x, y)`.
+    #[inline(always)]
+    pub fn at(&self, x: f64, y: f64) -> f64 {
+        self.f0 + self.dx * (x - self.origin.x) + self.dy * (y - self.origin.y)
+    }
+}
+
+/// Everything the rasterizer needs of one (clipped) triangle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TriangleSetup {
+    /// The three edge functions.
+    pub edges: [Edge; 3],
+    /// Pixel bounding box `[x0, x1) x [y0, y1)` of the pixel centres that
+    /// can be inside, clamped to the target.
+    pub bbox: [u32; 4],
+    /// `1 / w`.
+    pub inv_w: Plane,
+    /// `u / w`.
+    pub u_w: Plane,
+    /// `v / w`.
+    pub v_w: Plane,
+    /// Window depth (affine in screen space).
+    pub depth: Plane,
+    /// u interpolated affinely (the artifact mode).
+    pub u: Plane,
+    /// v interpolated affinely.
+    pub v: Plane,
+    /// Index of the input triangle this piece came from.
+    pub source: u32,
+}
+
+impl TriangleSetup {
+    /// Sets up a triangle; `None` if it has zero area after snapping or
+    /// covers no pixel centre of the target.
+    pub fn new(v: [ScreenVertex; 3], width: u32, height: u32, source: u32) -> Option<Self> {
+        let mut p = [v[0].fixed, v[1].fixed, v[2].fixed];
+        let mut v = v;
+        let area = signed_area2(p);
+        if area == 0 {
+            return None;
+        }
+        if area < 0 {
+            // Both windings are drawn: reorder to positive area.
+            p.swap(1, 2);
+            v.swap(1, 2);
+        }
+        let edges = [Edge::new(p[0], p[1]), Edge::new(p[1], p[2]), Edge::new(p[2], p[0])];
+        let min_x = p.iter().map(|q| q[0]).min()?;
+        let max_x = p.iter().map(|q| q[0]).max()?;
+        let min_y = p.iter().map(|q| q[1]).min()?;
+        let max_y = p.iter().map(|q| q[1]).max()?;
+        // Pixel i has its centre at i * 256 + 128.
+        let half = SUBPIXEL / 2;
+        let lo = |m: i64| (m - half + SUBPIXEL - 1).div_euclid(SUBPIXEL);
+        let hi = |m: i64| (m - half).div_euclid(SUBPIXEL) + 1;
+        let x0 = lo(min_x).clamp(0, width as i64);
+        let x1 = hi(max_x).clamp(0, width as i64);
+        let y0 = lo(min_y).clamp(0, height as i64);
+        let y1 = hi(max_y).clamp(0, height as i64);
+        if x0 >= x1 || y0 >= y1 {
+            return None;
+        }
+        let pos = [v[0].exact, v[1].exact, v[2].exact];
+        let (e1, e2) = (pos[1] - pos[0], pos[2] - pos[0]);
+        if e1.perp_dot(e2) == 0.0 {
+            return None;
+        }
+        let plane = |f: [f64; 3]| Plane::fit(pos, f);
+        Some(Self {
+            edges,
+            bbox: [x0 as u32, y0 as u32, x1 as u32, y1 as u32],
+            inv_w: plane([v[0].inv_w, v[1].inv_w, v[2].inv_w]),
+            u_w: plane([v[0].uv.x * v[0].inv_w, v[1].uv.x * v[1].inv_w, v[2].uv.x * v[2].inv_w]),
+            v_w: plane([v[0].uv.y * v[0].inv_w, v[1].uv.y * v[1].inv_w, v[2].uv.y * v[2].inv_w]),
+            depth: plane([v[0].depth, v[1].depth, v[2].depth]),
+            u: plane([v[0].uv.x, v[1].uv.x, v[2].uv.x]),
+            v: plane([v[0].uv.y, v[1].uv.y, v[2].uv.y]),
+            source,
+        })
+    }
+
+    /// The pixel columns `[i0, i1)` of row `j` whose centres are inside,
+    /// intersected with `[lo, hi)`: solved exactly per edge in i64.
+    #[inline]
+    pub fn span(&self, j: u32, lo: u32, hi: u32) -> (u32, u32) {
+        let y = j as i64 * SUBPIXEL + SUBPIXEL / 2;
+        let (mut i0, mut i1) = (lo as i64, hi as i64);
+        for e in &self.edges {
+            // E(i) = A i + B at X = i * 256 + 128.
+            let a = e.a * SUBPIXEL;
+            let b = e.a * (SUBPIXEL / 2) + e.b * y + e.c;
+            if a > 0 {
+                // i >= ceil(-B / A)
+                i0 = i0.max(-(b.div_euclid(a)));
+            } else if a < 0 {
+                // i <= floor(B / -A)
+                i1 = i1.min(b.div_euclid(-a) + 1);
+            } else if b < 0 {
+                return (0, 0);
+            }
+        }
+        if i0 >= i1 { (0, 0) } else { (i0 as u32, i1 as u32) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sv(x: f64, y: f64) -> ScreenVertex {
+        let f = |c: f64| (c * SUBPIXEL as f64).round() as i64;
+        ScreenVertex { fixed: [f(x), f(y)], exact: DVec2::new(x, y), depth: 0.5, inv_w: 1.0, uv: DVec2::new(x, y) }
+    }
+
+    fn covered(t: &TriangleSetup, w: u32, h: u32) -> Vec<(u32, u32)> {
+        let mut out = vec![];
+        for j in 0..h {
+            let (a, b) = t.span(j, 0, w);
+            for i in a..b {
+                out.push((i, j));
+            }
+        }
+        out
+    }
+
+    fn brute(t: &TriangleSetup, w: u32, h: u32) -> Vec<(u32, u32)> {
+        let mut out = vec![];
+        for j in 0..h {
+            for i in 0..w {
+                let (x, y) = (i as i64 * SUBPIXEL + SUBPIXEL / 2, j as i64 * SUBPIXEL + SUBPIXEL / 2);
+                if t.edges.iter().all(|e| e.eval(x, y) >= 0) {
+                    out.push((i, j));
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn exact_spans_equal_per_pixel_edge_tests() {
+        let tris = [
+            [sv(0.3, 0.2), sv(13.7, 3.1), sv(5.5, 11.9)],
+            [sv(8.0, 0.5), sv(8.0, 12.5), sv(0.5, 6.5)],
+            [sv(0.5, 0.5), sv(12.5, 0.5), sv(0.5, 12.5)],
+            [sv(2.0, 2.0), sv(2.5, 14.0), sv(3.0, 2.0)],
+        ];
+        for t in tris {
+            let s = TriangleSetup::new(t, 16, 16, 0).unwrap();
+            assert_eq!(covered(&s, 16, 16), brute(&s, 16, 16));
+        }
+    }
+
+    #[test]
+    fn shared_edge_covers_each_pixel_once_in_both_windings() {
+        // A square split along its diagonal through pixel centres.
+        let (a, b, c, d) = (sv(0.5, 0.5), sv(8.5, 0.5), sv(8.5, 8.5), sv(0.5, 8.5));
+        for (t1, t2) in [([a, b, c], [a, c, d]), ([c, b, a], [d, c, a])] {
+            let s1 = TriangleSetup::new(t1, 10, 10, 0).unwrap();
+            let s2 = TriangleSetup::new(t2, 10, 10, 1).unwrap();
+            let mut count = [[0u8; 10]; 10];
+            for (i, j) in covered(&s1, 10, 10).into_iter().chain(covered(&s2, 10, 10)) {
+                count[j as usize][i as usize] += 1;
+            }
+            // Interior of [0.5, 8.5]^2 with the top and left edges included.
+            for j in 0..10 {
+                for i in 0..10 {
+                    let inside = (0..8).contains(&i) && (0..8).contains(&j);
+                    assert_eq!(count[j][i], inside as u8, "pixel ({i},{j})");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn zero_area_triangles_are_dropped() {
+        assert!(TriangleSetup::new([sv(1.0, 1.0), sv(2.0, 2.0), sv(3.0, 3.0)], 8, 8, 0).is_none());
+    }
+
+    #[test]
+    fn planes_reproduce_vertex_values() {
+        let s = TriangleSetup::new([sv(0.3, 0.2), sv(13.7, 3.1), sv(5.5, 11.9)], 16, 16, 0).unwrap();
+        for v in [sv(0.3, 0.2), sv(13.7, 3.1), sv(5.5, 11.9)] {
+            let p = v.position();
+            assert!((s.u.at(p.x, p.y) - v.uv.x).abs() < 1e-12);
+            assert!((s.v.at(p.x, p.y) - v.uv.y).abs() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,195 @@
+//! The renderer: scene + texture + options -> RGBA8 image, tiles in
+//! parallel, bit-identical for any thread count.
+
+use crate::aa::AaMode;
+use crate::error::{Error, Result};
+use crate::framebuffer::{Image, TileBuffers, TileGrid, pack_unorm8};
+use crate::plan::RenderPlan;
+use crate::raster::{Interpolation, LodGranularity, Piece, prepare};
+use crate::sampler::{FilterMode, KernelVisitor, LodModel, SampleKernel, Sampler, SamplerDesc};
+use crate::scene::Scene;
+use crate::shade::{ShadeParams, shade_tile};
+use crate::texture::Texture;
+use glam::Vec4;
+
+/// How to render: filter, LOD, anti-aliasing and interpolation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RenderOptions {
+    /// The texture filter.
+    pub mode: FilterMode,
+    /// The LOD model.
+    pub lod_model: LodModel,
+    /// LOD bias.
+    pub lod_bias: f32,
+    /// Anti-aliasing.
+    pub aa: AaMode,
+    /// Where derivatives come from.
+    pub granularity: LodGranularity,
+    /// Perspective-correct or affine uv.
+    pub interp: Interpolation,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        Self {
+            mode: FilterMode::Trilinear,
+            lod_model: LodModel::Blur,
+            lod_bias: 0.0,
+            aa: AaMode::None,
+            granularity: LodGranularity::Pixel,
+            interp: Interpolation::Perspective,
+        }
+    }
+}
+
+impl RenderOptions {
+    /// Default options with filter `mode`.
+    pub fn with_mode(mode: FilterMode) -> Self {
+        Self { mode, ..Self::default() }
+    }
+}
+
+/// A renderer with its worker pool (built once, reused for every frame).
+pub struct Renderer {
+    threads: usize,
+    #[cfg(feature = "parallel")]
+    pool: Option<rayon::ThreadPool>,
+}
+
+impl std::fmt::Debug for Renderer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Renderer").field("threads", &self.threads).finish()
+    }
+}
+
+/// The most worker threads accepted.
+pub const MAX_THREADS: usize = 256;
+
+impl Renderer {
+    /// A renderer with `threads` workers; 0 means one per available core.
+    /// Without the `parallel` feature every render is serial.
+    pub fn new(threads: usize) -> Result<Self> {
+        if threads > MAX_THREADS {
+            return Err(Error::InvalidTarget(format!("{threads} threads is more than {MAX_THREADS}")));
+        }
+        let threads = if threads == 0 {
+            std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
+        } else {
+            threads
+        };
+        #[cfg(feature = "parallel")]
+        {
+            let pool = if threads > 1 {
+                Some(
+                    rayon::ThreadPoolBuilder::new()
+                        .num_threads(threads)
+                        .build()
+                        .map_err(|e| Error::InvalidTarget(format!("cannot start {threads} threads: {e}")))?,
+                )
+            } else {
+                None
+            };
+            Ok(Self { threads, pool })
+        }
+        #[cfg(not(feature = "parallel"))]
+        Ok(Self { threads: 1 })
+    }
+
+    /// The number of threads renders use.
+    pub fn threads(&self) -> usize {
+        #[cfg(feature = "parallel")]
+        if self.pool.is_some() {
+            return self.threads;
+        }
+        1
+    }
+
+    /// Renders `scene` with `texture` (whose mip chain must exist if the
+    /// mode uses mips) into a new image.
+    pub fn render(&self, scene: &Scene, texture: &Texture, opts: &RenderOptions) -> Result<Image> {
+        if !opts.aa.is_supported() {
+            return Err(Error::Unsupported(format!("--aa {}", opts.aa)));
+        }
+        let sampler = Sampler::new(SamplerDesc {
+            mode: opts.mode,
+            wrap: scene.wrap(),
+            lod_model: opts.lod_model,
+            lod_bias: opts.lod_bias,
+            ..SamplerDesc::default()
+        })?;
+        let pieces = prepare(scene, opts.interp, opts.granularity);
+        let grid = TileGrid::new(scene.width(), scene.height());
+        let bins = grid.bin(&pieces);
+        let plan = RenderPlan::new(opts, &pieces, &bins, &grid);
+        let clear = pack_unorm8(Vec4::from_array(scene.clear()));
+        let params = ShadeParams { interp: opts.interp, granularity: opts.granularity };
+        let tiles = sampler.dispatch(
+            texture,
+            DrawTiles { renderer: self, pieces: &pieces, bins: &bins, grid, plan: &plan, clear, params },
+        )?;
+        Ok(resolve(scene.width(), scene.height(), &tiles))
+    }
+
+    /// Runs `f` over `items` on the pool (or serially); the work per item
+    /// is independent, so the result does not depend on the thread count.
+    fn for_each<T: Send>(&self, items: &mut [T], f: impl Fn(&mut T) + Sync + Send) {
+        #[cfg(feature = "parallel")]
+        if let Some(pool) = &self.pool {
+            use rayon::prelude::*;
+            pool.install(|| items.par_iter_mut().for_each(|t| f(t)));
+            return;
+        }
+        items.iter_mut().for_each(f);
+    }
+}
+
+struct DrawTiles<'a> {
+    renderer: &'a Renderer,
+    pieces: &'a [Piece],
+    bins: &'a [Vec<u32>],
+    grid: TileGrid,
+    plan: &'a RenderPlan,
+    clear: u32,
+    params: ShadeParams,
+}
+
+impl KernelVisitor for DrawTiles<'_> {
+    type Output = Vec<TileBuffers>;
+    fn visit<K: SampleKernel>(self, kernel: &K) -> Vec<TileBuffers> {
+        let mut tiles: Vec<(usize, Option<TileBuffers>)> = (0..self.grid.count()).map(|t| (t, None)).collect();
+        let derivs = self.plan.needs_derivatives;
+        self.renderer.for_each(&mut tiles, |(t, out)| {
+            let mut buf = TileBuffers::cleared(self.grid.rect(*t), self.clear, self.plan.depth_tiles[*t]);
+            let bin = &self.bins[*t];
+            if derivs {
+                shade_tile::<K, true>(kernel, self.pieces, bin, self.params, &mut buf);
+            } else {
+                shade_tile::<K, false>(kernel, self.pieces, bin, self.params, &mut buf);
+            }
+            *out = Some(buf);
+        });
+        tiles.into_iter().filter_map(|(_, b)| b).collect()
+    }
+}
+
+/// Copies tiles into one image (the resolve of a single-sample target).
+fn resolve(width: u32, height: u32, tiles: &[TileBuffers]) -> Image {
+    let mut image = Image::filled(width, height, [0; 4]);
+    let bytes = image.as_bytes_mut();
+    for t in tiles {
+        let w = t.rect.width() as usize;
+        for (r, y) in (t.rect.y0..t.rect.y1).enumerate() {
+            let start = (y as usize * width as usize + t.rect.x0 as usize) * 4;
+            let dst = &mut bytes[start..start + w * 4];
+            for (d, &c) in dst.chunks_exact_mut(4).zip(&t.color[r * w..(r + 1) * w]) {
+                d.copy_from_slice(&c.to_le_bytes());
+            }
+        }
+    }
+    image
+}
+
+/// Renders with a one-off renderer of `threads` workers (0 = all cores).
+pub fn render(scene: &Scene, texture: &Texture, opts: &RenderOptions, threads: usize) -> Result<Image> {
+    Renderer::new(threads)?.render(scene, texture, opts)
+}
