@@ -303,7 +303,7 @@ mod tests {
     fn planes_reproduce_vertex_values() {
         let s = TriangleSetup::new([sv(0.3, 0.2), sv(13.7, 3.1), sv(5.5, 11.9)], 16, 16, 0).unwrap();
         for v in [sv(0.3, 0.2), sv(13.7, 3.1), sv(5.5, 11.9)] {
-            let p = v.position();
+            let p = v.exact;
             assert!((s.u.at(p.x, p.y) - v.uv.x).abs() < 1e-12);
             assert!((s.v.at(p.x, p.y) - v.uv.y).abs() < 1e-12);
         }
