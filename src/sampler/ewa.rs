@@ -28,7 +28,7 @@ use super::LodParams;
 use super::SampleKernel;
 use super::lod::UvDerivatives;
 use super::texels::Texels;
-use super::wrap::WrapAxis;
+use super::wrap::{WrapAxis, floor_i64};
 use crate::texture::TexelDecode;
 use glam::{DVec2, Vec2, Vec4};
 use std::sync::LazyLock;
@@ -128,8 +128,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> EwaKernel<'_, WU, WV, D> {
         let ey = syy.sqrt();
         let table = &*WEIGHTS;
         let (mut sum, mut wsum, mut count) = (Vec4::ZERO, 0.0f32, 0usize);
-        let t0 = (cy - ey).ceil() as i64;
-        let t1 = (cy + ey).floor() as i64;
+        let t0 = -floor_i64(-(cy - ey));
+        let t1 = floor_i64(cy + ey);
         for tj in t0..=t1 {
             let dy = tj as f64 - cy;
             let disc = qb * qb * dy * dy - qa * (qc * dy * dy - 1.0);
@@ -138,8 +138,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> EwaKernel<'_, WU, WV, D> {
             }
             let half = disc.sqrt() / qa;
             let mid = cx - qb * dy / qa;
-            let s0 = (mid - half).ceil() as i64;
-            let s1 = (mid + half).floor() as i64;
+            let s0 = -floor_i64(-(mid - half));
+            let s1 = floor_i64(mid + half);
             for si in s0..=s1 {
                 let dx = si as f64 - cx;
                 let r2 = (qa * dx * dx + 2.0 * qb * dx * dy + qc * dy * dy) as f32;

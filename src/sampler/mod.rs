@@ -24,7 +24,8 @@ pub use point::{BilinearKernel, PointKernel};
 pub use texels::Texels;
 pub use trilinear::{MipKernel, nearest_level};
 pub use wrap::{
-    ClampWrap, INDEX_LIMIT, MirrorWrap, MixedWrap, RepeatWrap, WrapAxis, floor_index, wrap_index_i64,
+    ClampWrap, INDEX_LIMIT, MirrorWrap, MixedWrap, RepeatWrap, WrapAxis, ceil_positive, floor_i64, floor_index,
+    wrap_index_i64,
 };
 
 use crate::error::{Error, Result};

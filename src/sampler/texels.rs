@@ -52,12 +52,11 @@ impl<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Texels<'a, WU, WV, D> {
         let level = self.level(l);
         let tx = uv.x * level.width() as f32 - 0.5;
         let ty = uv.y * level.height() as f32 - 0.5;
-        let (fx, fy) = (tx.floor(), ty.floor());
+        let (i0, j0) = (floor_index(tx), floor_index(ty));
         // max/min (not clamp) so a NaN or infinite coordinate yields weight 0
         // instead of a NaN colour.
-        let wx = (tx - fx).max(0.0).min(1.0);
-        let wy = (ty - fy).max(0.0).min(1.0);
-        let (i0, j0) = (floor_index(fx), floor_index(fy));
+        let wx = (tx - i0 as f32).max(0.0).min(1.0);
+        let wy = (ty - j0 as f32).max(0.0).min(1.0);
         let t00 = self.fetch(level, i0, j0);
         let t10 = self.fetch(level, i0 + 1, j0);
         let t01 = self.fetch(level, i0, j0 + 1);

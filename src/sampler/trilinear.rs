@@ -45,7 +45,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
 /// (level 0 up to lambda = 0.5).
 #[inline(always)]
 pub fn nearest_level(lambda: f32) -> usize {
-    ((lambda + 0.5).ceil() - 1.0).max(0.0) as usize
+    (super::wrap::ceil_positive(lambda + 0.5) as usize).saturating_sub(1)
 }
 
 #[cfg(test)]

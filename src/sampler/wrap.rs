@@ -16,9 +16,30 @@ pub const INDEX_LIMIT: f32 = (1u32 << 30) as f32;
 
 /// Converts a continuous texel coordinate to the integer index `floor(x)`,
 /// clamped to +-[`INDEX_LIMIT`] first; NaN maps to 0.
+///
+/// Truncate-and-adjust instead of `f32::floor`: without SSE4.1 (not in the
+/// x86_64 baseline) `floor` is a libm call, which cost a third of a
+/// point-sampled frame.
 #[inline(always)]
 pub fn floor_index(x: f32) -> i32 {
-    x.floor().clamp(-INDEX_LIMIT, INDEX_LIMIT) as i32
+    // clamp keeps NaN, and `NaN as i32` is 0; the comparison is then false.
+    let c = x.clamp(-INDEX_LIMIT, INDEX_LIMIT);
+    let t = c as i32;
+    t - ((t as f32) > c) as i32
+}
+
+/// `ceil(x)` for `x` in `[0, 2^31)` without a libm call; NaN maps to 0.
+#[inline(always)]
+pub fn ceil_positive(x: f32) -> u32 {
+    let t = x as u32;
+    t + ((t as f32) < x) as u32
+}
+
+/// `floor(x)` in i64 for finite `x` within +-2^62, without a libm call.
+#[inline(always)]
+pub fn floor_i64(x: f64) -> i64 {
+    let t = x as i64;
+    t - ((t as f64) > x) as i64
 }
 
 /// One wrap mode along one axis of `n` texels.

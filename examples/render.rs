@@ -1,0 +1,123 @@
+//! Renders a scene file (SCENES.md) to a PNG and prints timings as JSON.
+//!
+//! ```text
+//! cargo run --release --example render -- SCENE.json --mode MODE --out OUT.png \
+//!     [--aa AA] [--lod MODEL] [--lod-granularity G] [--interp I] [--srgb] \
+//!     [--frames N] [--threads N]
+//! ```
+//! The last line on stdout is one JSON object (SCENES.md). Bad input exits
+//! non-zero with one message on stderr and writes no file.
+
+use clap::Parser;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+use texrast::{AaMode, ColorEncoding, FilterMode, Interpolation, LodGranularity, LodModel, RenderOptions, Renderer};
+
+#[derive(Parser, Debug)]
+#[command(about = "Render a texrast scene file to a PNG")]
+struct Args {
+    /// The scene file (JSON, see SCENES.md).
+    scene: PathBuf,
+    /// Filter mode: point, bilinear, mip_point, mip_bilinear, mip_linear,
+    /// trilinear, aniso2, aniso4, aniso8, aniso16, ewa.
+    #[arg(long)]
+    mode: FilterMode,
+    /// Output PNG (written only when the render succeeds).
+    #[arg(long)]
+    out: PathBuf,
+    /// Anti-aliasing.
+    #[arg(long, default_value = "none")]
+    aa: AaMode,
+    /// LOD model: blur, sharp, lockheed, exact.
+    #[arg(long, default_value = "blur")]
+    lod: LodModel,
+    /// LOD granularity: pixel, quad, triangle.
+    #[arg(long = "lod-granularity", default_value = "pixel")]
+    lod_granularity: LodGranularity,
+    /// Interpolation: perspective or affine.
+    #[arg(long, default_value = "perspective")]
+    interp: Interpolation,
+    /// Decode texels from sRGB.
+    #[arg(long)]
+    srgb: bool,
+    /// Timed frames after one warm-up frame (1..=100000).
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    frames: u32,
+    /// Worker threads (default: all cores; 1..=256).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=256))]
+    threads: Option<u32>,
+}
+
+fn main() -> ExitCode {
+    let args = match Args::try_parse() {
+        Ok(a) => a,
+        Err(e) if e.use_stderr() => {
+            eprintln!("render: {}", e.to_string().lines().next().unwrap_or("bad arguments"));
+            return ExitCode::from(2);
+        }
+        Err(e) => {
+            // --help and --version.
+            print!("{e}");
+            return ExitCode::SUCCESS;
+        }
+    };
+    match run(&args) {
+        Ok(json) => {
+            println!("{json}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("render: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(args: &Args) -> texrast::Result<String> {
+    if !args.aa.is_supported() {
+        return Err(texrast::Error::Unsupported(format!("--aa {}", args.aa)));
+    }
+    let file = texrast::scene_file::load_scene(&args.scene)?;
+    let encoding = if args.srgb { ColorEncoding::Srgb } else { ColorEncoding::Linear };
+    let mut texture = texrast::texture::load_png(&file.texture_path, encoding)?;
+    let opts = RenderOptions {
+        mode: args.mode,
+        lod_model: args.lod,
+        aa: args.aa,
+        granularity: args.lod_granularity,
+        interp: args.interp,
+        ..RenderOptions::default()
+    };
+    let plan = texrast::plan::RenderPlan::for_options(&opts);
+    let mip_ms = if plan.needs_mips { texture.build_mips().as_secs_f64() * 1e3 } else { 0.0 };
+    let renderer = Renderer::new(args.threads.unwrap_or(0) as usize)?;
+    let scene = &file.scene;
+    // Warm-up frame, then the timed ones; the last image is written.
+    let mut image = renderer.render(scene, &texture, &opts)?;
+    let mut times = Vec::with_capacity(args.frames as usize);
+    for _ in 0..args.frames {
+        let start = Instant::now();
+        image = renderer.render(scene, &texture, &opts)?;
+        times.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    image.save_png(&args.out)?;
+    times.sort_by(f64::total_cmp);
+    let n = times.len();
+    let median = if n % 2 == 0 { 0.5 * (times[n / 2 - 1] + times[n / 2]) } else { times[n / 2] };
+    Ok(serde_json::json!({
+        "scene": scene.name(),
+        "mode": args.mode.to_string(),
+        "aa": args.aa.to_string(),
+        "lod": args.lod.to_string(),
+        "width": scene.width(),
+        "height": scene.height(),
+        "triangles": scene.triangles().len(),
+        "frames": args.frames,
+        "threads": renderer.threads(),
+        "median_ms": median,
+        "min_ms": times[0],
+        "mip_ms": mip_ms,
+    })
+    .to_string())
+}
