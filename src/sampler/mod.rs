@@ -12,6 +12,7 @@ mod ewa;
 mod lod;
 mod mode;
 mod point;
+mod reference;
 mod texels;
 mod trilinear;
 mod wrap;
@@ -21,6 +22,7 @@ pub use ewa::{EWA_ALPHA, EWA_TEXEL_BUDGET, Ellipse, EwaKernel, ewa_weight};
 pub use lod::{Footprint, Jacobian, UvDerivatives};
 pub use mode::{FilterMode, LodModel, MAX_ANISOTROPY_LIMIT, MaxAnisotropy, Wrap, WrapMode};
 pub use point::{BilinearKernel, PointKernel};
+pub use reference::ReferenceSampler;
 pub use texels::Texels;
 pub use trilinear::{MipKernel, nearest_level};
 pub use wrap::{
