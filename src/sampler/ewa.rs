@@ -203,6 +203,10 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for EwaKernel<'_, 
         }
         fine.lerp(self.level_average(d0 + 1, uv, &e), f)
     }
+
+    fn texels_read(&self, uv: Vec2, d: &UvDerivatives) -> Option<usize> {
+        Some(EwaKernel::texels_read(self, uv, d))
+    }
 }
 
 #[cfg(test)]

@@ -106,6 +106,12 @@ impl LodParams {
 pub trait SampleKernel: Sync {
     /// The filtered linear RGBA value at `uv` for a pixel with derivatives `d`.
     fn sample(&self, uv: Vec2, d: &UvDerivatives) -> Vec4;
+
+    /// The texels one sample reads, for kernels that count them (EWA, so
+    /// tests can check [`EWA_TEXEL_BUDGET`]); `None` for the others.
+    fn texels_read(&self, _uv: Vec2, _d: &UvDerivatives) -> Option<usize> {
+        None
+    }
 }
 
 /// Code that runs with a monomorphic kernel (see [`Sampler::dispatch`]).
