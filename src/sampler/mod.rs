@@ -12,6 +12,7 @@ mod ewa;
 mod lod;
 mod mode;
 mod point;
+mod reference;
 mod texels;
 mod trilinear;
 mod wrap;
@@ -21,6 +22,7 @@ pub use ewa::{EWA_ALPHA, EWA_TEXEL_BUDGET, Ellipse, EwaKernel, ewa_weight};
 pub use lod::{Footprint, Jacobian, UvDerivatives};
 pub use mode::{FilterMode, LodModel, MAX_ANISOTROPY_LIMIT, MaxAnisotropy, Wrap, WrapMode};
 pub use point::{BilinearKernel, PointKernel};
+pub use reference::ReferenceSampler;
 pub use texels::Texels;
 pub use trilinear::{MipKernel, nearest_level};
 pub use wrap::{
@@ -105,6 +107,12 @@ impl LodParams {
 pub trait SampleKernel: Sync {
     /// The filtered linear RGBA value at `uv` for a pixel with derivatives `d`.
     fn sample(&self, uv: Vec2, d: &UvDerivatives) -> Vec4;
+
+    /// The texels one sample reads, for kernels that count them (EWA, so
+    /// tests can check [`EWA_TEXEL_BUDGET`]); `None` for the others.
+    fn texels_read(&self, _uv: Vec2, _d: &UvDerivatives) -> Option<usize> {
+        None
+    }
 }
 
 /// Code that runs with a monomorphic kernel (see [`Sampler::dispatch`]).
