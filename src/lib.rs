@@ -1,6 +1,9 @@
 //! texrast: a pure-CPU reference texture sampler and rasterizer.
 #![warn(missing_docs)]
 #![cfg_attr(not(test), deny(clippy::unwrap_used))]
+// `!(x > 0.0)` is how this crate says "not positive, or NaN": the NaN case
+// is the point, and `partial_cmp` would hide it.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod aa;
 pub mod error;

@@ -136,7 +136,7 @@ impl Renderer {
         #[cfg(feature = "parallel")]
         if let Some(pool) = &self.pool {
             use rayon::prelude::*;
-            pool.install(|| items.par_iter_mut().for_each(|t| f(t)));
+            pool.install(|| items.par_iter_mut().for_each(&f));
             return;
         }
         items.iter_mut().for_each(f);

@@ -288,7 +288,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(128))]
 
     /// One EWA sample never reads more than EWA_TEXEL_BUDGET texels (square
-    /// power-of-two textures, no bias; see the ignored tests below).
+    /// power-of-two textures, no bias; non-square and biased cases below).
     #[test]
     fn ewa_reads_at_most_its_texel_budget(
         model in model(), uv in (coord(), coord()), d in derivs(),
@@ -315,7 +315,6 @@ fn ewa_texels_read(tex: &Texture, model: LodModel, bias: f32, inputs: Vec<(Vec2,
 /// shrink uses min(scale.x, scale.y), so an ellipse along the other axis
 /// keeps a huge major radius there and reads far more than the budget.
 #[test]
-#[ignore = "known fast-path bug: EWA budget on non-square last level"]
 fn ewa_budget_holds_on_a_non_square_texture_at_its_last_level() {
     let tex = noise(300, 77, 17);
     let d = UvDerivatives::new(1.0, 3.1836122e25, 1.0, 1.0);
@@ -327,7 +326,6 @@ fn ewa_budget_holds_on_a_non_square_texture_at_its_last_level() {
 /// picks a level finer than the footprint without shrinking the ellipse,
 /// so the texel count grows as 4^-bias (unbounded with max_lod = 0).
 #[test]
-#[ignore = "known fast-path bug: EWA budget with negative bias"]
 fn ewa_budget_holds_with_a_negative_lod_bias() {
     let tex = noise(256, 256, 17);
     let d = UvDerivatives::new(64.0 / 256.0, 0.0, 0.0, 64.0 / 256.0);

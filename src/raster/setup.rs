@@ -285,10 +285,10 @@ mod tests {
                 count[j as usize][i as usize] += 1;
             }
             // Interior of [0.5, 8.5]^2 with the top and left edges included.
-            for j in 0..10 {
-                for i in 0..10 {
-                    let inside = (0..8).contains(&i) && (0..8).contains(&j);
-                    assert_eq!(count[j][i], inside as u8, "pixel ({i},{j})");
+            for (j, row) in count.iter().enumerate() {
+                for (i, &n) in row.iter().enumerate() {
+                    let inside = i < 8 && j < 8;
+                    assert_eq!(n, inside as u8, "pixel ({i},{j})");
                 }
             }
         }

@@ -15,12 +15,13 @@
 //!    the sum is normalised by the weights.
 //!
 //! Rows are walked over the ellipse's exact span per row, so the texels read
-//! are the ellipse's area plus one per row. Texel budget: at the finer level
-//! the minor radius is below `sqrt(1 + 2^2)` and the major below
-//! `sqrt(1 + 32^2)` level texels (area <= 226, rows <= 66), at the coarser
-//! one half that: at most [`EWA_TEXEL_BUDGET`] texels per sample. A
-//! footprint larger than the last level is shrunk to a minor radius of two
-//! texels of that level (it covers the whole texture anyway).
+//! are the ellipse's area plus one per row. Texel budget: in any level the
+//! radii are capped at 2 (minor) and 32 (major) level texels before the
+//! `+ I` (a footprint only exceeds that at the last level, or through a
+//! negative bias or `max_lod`), so one level reads at most
+//! `pi * sqrt(5) * sqrt(1025) + 66 < 292` texels and a sample, two levels,
+//! at most [`EWA_TEXEL_BUDGET`]. Without bias the coarser level is about a
+//! quarter of that, so typical samples read well under 400.
 //! Magnification (`lambda <= 0` under the LOD model) is bilinear, as the
 //! mode table of SCENES.md says.
 
@@ -36,7 +37,7 @@ use std::sync::LazyLock;
 /// The Gaussian's falloff, alpha in `exp(-alpha r^2)` (pbrt-v4 uses 2).
 pub const EWA_ALPHA: f64 = 2.0;
 /// The most texels one EWA sample reads (see module docs).
-pub const EWA_TEXEL_BUDGET: usize = 400;
+pub const EWA_TEXEL_BUDGET: usize = 584;
 const TABLE_SIZE: usize = 256;
 
 /// `exp(-alpha r^2) - exp(-alpha)` at `r^2 = k / (TABLE_SIZE - 1)`.
@@ -78,16 +79,42 @@ impl Ellipse {
     }
 
     /// The covariance in the texels of a level whose sides are `scale`
-    /// times level 0's, with the one-texel reconstruction term added.
+    /// times level 0's, capped to [`MAX_LEVEL_MINOR`] and
+    /// [`MAX_LEVEL_MAJOR`] radii, with the one-texel reconstruction term
+    /// added: `[xx, xy, yy]`.
     pub fn level_covariance(&self, scale: DVec2) -> [f64; 3] {
         let (u, v) = (self.major_dir, self.major_dir.perp());
         let (a2, b2) = (self.major * self.major, self.minor * self.minor);
-        let xx = a2 * u.x * u.x + b2 * v.x * v.x;
-        let xy = a2 * u.x * u.y + b2 * v.x * v.y;
-        let yy = a2 * u.y * u.y + b2 * v.y * v.y;
-        [xx * scale.x * scale.x + 1.0, xy * scale.x * scale.y, yy * scale.y * scale.y + 1.0]
+        let mut xx = (a2 * u.x * u.x + b2 * v.x * v.x) * scale.x * scale.x;
+        let mut xy = (a2 * u.x * u.y + b2 * v.x * v.y) * scale.x * scale.y;
+        let mut yy = (a2 * u.y * u.y + b2 * v.y * v.y) * scale.y * scale.y;
+        // Radii in this level's texels: eigenvalues of the covariance. A
+        // level finer than the footprint asks for (negative bias, max_lod,
+        // a non-square level) would otherwise read without bound.
+        let half_tr = 0.5 * (xx + yy);
+        let disc = (0.5 * (xx - yy)).hypot(xy);
+        let (mut l1, l2) = (half_tr + disc, (half_tr - disc).max(0.0));
+        if l2 > MAX_LEVEL_MINOR * MAX_LEVEL_MINOR {
+            let k = MAX_LEVEL_MINOR * MAX_LEVEL_MINOR / l2;
+            (xx, xy, yy, l1) = (xx * k, xy * k, yy * k, l1 * k);
+        }
+        if l1 > MAX_LEVEL_MAJOR * MAX_LEVEL_MAJOR {
+            // Shrink along the major eigenvector only.
+            let e = DVec2::new(xy, l1 - xx);
+            let e = if e.length_squared() > 0.0 { e.normalize() } else { DVec2::X };
+            let cut = l1 - MAX_LEVEL_MAJOR * MAX_LEVEL_MAJOR;
+            (xx, xy, yy) = (xx - cut * e.x * e.x, xy - cut * e.x * e.y, yy - cut * e.y * e.y);
+        }
+        [xx + 1.0, xy, yy + 1.0]
     }
 }
+
+/// The largest minor radius, in a level's texels, that one EWA level
+/// reads; larger footprints (only reached through a negative bias,
+/// `max_lod` or the last level) are shrunk to it.
+pub const MAX_LEVEL_MINOR: f64 = 2.0;
+/// The largest major radius, in a level's texels (16 x the minor cap).
+pub const MAX_LEVEL_MAJOR: f64 = 32.0;
 
 /// EWA filtering (see module docs).
 pub struct EwaKernel<'a, WU, WV, D> {
@@ -103,16 +130,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> EwaKernel<'_, WU, WV, D> {
         let t = &self.texels;
         let level = t.level(l);
         let (w, h) = (level.width() as f64, level.height() as f64);
-        let mut e = *e;
         let scale = DVec2::new(w / self.size.x as f64, h / self.size.y as f64);
-        // A footprint wider than the coarsest level covers the texture
-        // anyway: shrink it to a two-texel minor radius there.
-        let minor_here = e.minor * scale.x.min(scale.y);
-        if l == t.last_level() && minor_here > 2.0 {
-            let k = 2.0 / minor_here;
-            e.major *= k;
-            e.minor *= k;
-        }
         let [sxx, sxy, syy] = e.level_covariance(scale);
         let det = sxx * syy - sxy * sxy;
         if !(det > 0.0) || !det.is_finite() {
@@ -128,7 +146,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> EwaKernel<'_, WU, WV, D> {
         let ey = syy.sqrt();
         let table = &*WEIGHTS;
         let (mut sum, mut wsum, mut count) = (Vec4::ZERO, 0.0f32, 0usize);
-        let t0 = -floor_i64(-(cy - ey));
+        let t0 = floor_i64(-(cy - ey)).saturating_neg();
         let t1 = floor_i64(cy + ey);
         for tj in t0..=t1 {
             let dy = tj as f64 - cy;
@@ -138,7 +156,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> EwaKernel<'_, WU, WV, D> {
             }
             let half = disc.sqrt() / qa;
             let mid = cx - qb * dy / qa;
-            let s0 = -floor_i64(-(mid - half));
+            let s0 = floor_i64(-(mid - half)).saturating_neg();
             let s1 = floor_i64(mid + half);
             for si in s0..=s1 {
                 let dx = si as f64 - cx;

@@ -201,7 +201,7 @@ mod tests {
     fn extreme_anisotropy_keeps_sigma2_digits() {
         // det = 1e6 * 1e-6 * ... rotated 30 degrees: sigma1 = 1e6, sigma2 = 1.
         let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
-        let j = jac((1e6 * c) as f32, (-1.0 * s) as f32, (1e6 * s) as f32, (1.0 * c) as f32);
+        let j = jac((1e6 * c) as f32, -s as f32, (1e6 * s) as f32, c as f32);
         let (s1, s2) = j.singular_values();
         assert!((s1 / 1e6 - 1.0).abs() < 1e-6, "{s1}");
         assert!((s2 - 1.0).abs() < 1e-3, "{s2}");

@@ -304,17 +304,9 @@ impl ReferenceSampler {
     fn ewa_level(&self, l: usize, uv: DVec2, dir: DVec2, major: f64, minor: f64) -> DVec4 {
         let s = self.level_size(l);
         let scale = s / self.size0();
-        let (mut a, mut b) = (major, minor);
-        let minor_here = b * scale.x.min(scale.y);
-        if l == self.last() && minor_here > 2.0 {
-            a *= 2.0 / minor_here;
-            b *= 2.0 / minor_here;
-        }
-        // Sigma = S R diag(a^2, b^2) R^T S + I.
-        let (u, v) = (dir, dir.perp());
-        let sxx = (a * a * u.x * u.x + b * b * v.x * v.x) * scale.x * scale.x + 1.0;
-        let sxy = (a * a * u.x * u.y + b * b * v.x * v.y) * scale.x * scale.y;
-        let syy = (a * a * u.y * u.y + b * b * v.y * v.y) * scale.y * scale.y + 1.0;
+        // Sigma = S R diag(a^2, b^2) R^T S, radii capped, + I (the geometry
+        // is shared with the fast path; the filtering below is not).
+        let [sxx, sxy, syy] = super::Ellipse { major_dir: dir, major, minor }.level_covariance(scale);
         let det = sxx * syy - sxy * sxy;
         let c = DVec2::new(uv.x * s.x - 0.5, uv.y * s.y - 0.5);
         if !det.is_finite() || det <= 0.0 || !c.is_finite() {

@@ -55,7 +55,9 @@ impl<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Texels<'a, WU, WV, D> {
         let (i0, j0) = (floor_index(tx), floor_index(ty));
         // max/min (not clamp) so a NaN or infinite coordinate yields weight 0
         // instead of a NaN colour.
+        #[allow(clippy::manual_clamp)]
         let wx = (tx - i0 as f32).max(0.0).min(1.0);
+        #[allow(clippy::manual_clamp)]
         let wy = (ty - j0 as f32).max(0.0).min(1.0);
         let t00 = self.fetch(level, i0, j0);
         let t10 = self.fetch(level, i0 + 1, j0);

@@ -32,14 +32,14 @@ pub fn floor_index(x: f32) -> i32 {
 #[inline(always)]
 pub fn ceil_positive(x: f32) -> u32 {
     let t = x as u32;
-    t + ((t as f32) < x) as u32
+    t.saturating_add(((t as f32) < x) as u32)
 }
 
 /// `floor(x)` in i64 for finite `x` within +-2^62, without a libm call.
 #[inline(always)]
 pub fn floor_i64(x: f64) -> i64 {
     let t = x as i64;
-    t - ((t as f64) > x) as i64
+    t.saturating_sub(((t as f64) > x) as i64)
 }
 
 /// One wrap mode along one axis of `n` texels.
