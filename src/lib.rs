@@ -5,6 +5,8 @@
 pub mod error;
 pub mod sampler;
 pub mod scene;
+#[cfg(feature = "scene")]
+pub mod scene_file;
 pub mod texture;
 
 pub use error::{Error, Result};

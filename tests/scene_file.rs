@@ -1,0 +1,98 @@
+//! Scene files on disk: the public peer examples load, and file-level
+//! errors name the file.
+#![cfg(feature = "scene")]
+
+use std::path::{Path, PathBuf};
+use texrast::scene_file::{load_scene, parse_scene, write_scene};
+use texrast::texture::load_png;
+use texrast::{ColorEncoding, Error, Wrap, WrapMode};
+
+/// The repo's copy of the peer examples (tests must not need ../shared).
+fn peers_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/peers")
+}
+
+/// The shared original, when it is checked out beside the repo.
+fn shared_peers_dir() -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/peers/examples/"))
+}
+
+#[test]
+fn texel_grid_example_loads_with_its_texture() {
+    let f = load_scene(&peers_dir().join("texel_grid.json")).unwrap();
+    let s = &f.scene;
+    assert_eq!((s.name(), s.width(), s.height()), ("texel_grid", 256, 192));
+    assert_eq!(s.wrap(), Wrap::both(WrapMode::Clamp));
+    assert_eq!(s.clear(), [0.0, 0.0, 0.0, 1.0]);
+    assert_eq!(s.triangles().len(), 2);
+    assert_eq!(s.triangles()[0][1].clip, [1.0, 1.0, 0.5, 1.0]);
+    assert_eq!(s.triangles()[0][1].uv, [1.0, 0.0]);
+    assert_eq!(f.texture_path, peers_dir().join("textures/grid256x192.png"));
+    let t = load_png(&f.texture_path, ColorEncoding::Linear).unwrap();
+    assert_eq!((t.size().width(), t.size().height()), (256, 192));
+}
+
+#[test]
+fn floor_grid_example_loads_with_its_npot_texture() {
+    let f = load_scene(&peers_dir().join("floor_grid.json")).unwrap();
+    let s = &f.scene;
+    assert_eq!((s.name(), s.width(), s.height()), ("floor_grid", 640, 480));
+    assert_eq!(s.wrap(), Wrap::both(WrapMode::Repeat));
+    assert_eq!(s.clear(), [0.1, 0.1, 0.1, 1.0]);
+    assert_eq!(s.triangles().len(), 8);
+    assert_eq!(s.triangles()[0][0].clip[0], -291.4532089345751);
+    let t = load_png(&f.texture_path, ColorEncoding::Linear).unwrap();
+    assert_eq!((t.size().width(), t.size().height()), (300, 200));
+}
+
+#[test]
+fn repo_copies_of_peer_examples_match_shared_ones_when_present() {
+    let shared = shared_peers_dir();
+    if !shared.is_dir() {
+        eprintln!("skipped: {} is not checked out", shared.display());
+        return;
+    }
+    for name in ["texel_grid.json", "floor_grid.json"] {
+        let a = load_scene(&peers_dir().join(name)).unwrap();
+        let b = load_scene(&shared.join(name)).unwrap();
+        assert_eq!(a.scene, b.scene, "{name}");
+        assert_eq!(std::fs::read(&a.texture_path).unwrap(), std::fs::read(&b.texture_path).unwrap());
+    }
+}
+
+#[test]
+fn missing_file_is_an_io_error_naming_the_path() {
+    let p = peers_dir().join("no_such_scene.json");
+    let e = load_scene(&p).unwrap_err();
+    assert!(matches!(e, Error::Io { .. }), "{e:?}");
+    assert!(e.to_string().contains("no_such_scene.json"), "{e}");
+}
+
+#[test]
+fn malformed_file_error_names_the_file_and_place() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("scene_file_errors");
+    std::fs::create_dir_all(&dir).unwrap();
+    let cases: [(&str, &[u8], &str); 4] = [
+        ("truncated.json", b"{\n  \"name\": \"x\",\n  \"width\": 4,", "ends too early (truncated file?): input ended at line 3"),
+        ("nan.json", b"{\"name\": \"x\", \"width\": NaN}", "line 1 column 24: `NaN` is not a JSON number"),
+        ("binary.json", b"{\"name\": \"\xff\"}", "not UTF-8 text"),
+        ("extra.json", b"{\"name\": \"x\", \"bump\": 1}", "unknown field `bump`"),
+    ];
+    for (file, bytes, expected) in cases {
+        let p = dir.join(file);
+        std::fs::write(&p, bytes).unwrap();
+        let e = load_scene(&p).unwrap_err();
+        assert!(matches!(e, Error::InvalidScene(_)), "{e:?}");
+        let msg = e.to_string();
+        assert!(msg.starts_with(&format!("invalid scene: {}: ", p.display())), "{msg}");
+        assert!(msg.contains(expected), "{msg}");
+    }
+}
+
+#[test]
+fn peer_example_survives_write_and_reload() {
+    let f = load_scene(&peers_dir().join("floor_grid.json")).unwrap();
+    let json = write_scene(&f.scene, "textures/grid300x200.png");
+    let back = parse_scene(&json, &peers_dir()).unwrap();
+    assert_eq!(back, f);
+}
