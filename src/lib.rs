@@ -7,6 +7,7 @@ pub mod sampler;
 pub mod scene;
 #[cfg(feature = "scene")]
 pub mod scene_file;
+pub mod scenes;
 pub mod texture;
 
 pub use error::{Error, Result};
