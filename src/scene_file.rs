@@ -26,7 +26,15 @@ use std::path::{Path, PathBuf};
 pub const DEFAULT_CLEAR: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
 
 /// The fields a scene file may have; anything else is an error.
-pub const SCENE_FIELDS: [&str; 7] = ["name", "width", "height", "texture", "wrap", "clear", "triangles"];
+pub const SCENE_FIELDS: [&str; 7] = [
+    "name",
+    "width",
+    "height",
+    "texture",
+    "wrap",
+    "clear",
+    "triangles",
+];
 
 /// A loaded scene file: the validated scene and where its texture is.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,10 +48,14 @@ pub struct SceneFile {
 /// Reads and validates a scene file; the texture path is resolved against
 /// the file's folder (the texture itself is not read).
 pub fn load_scene(path: &Path) -> Result<SceneFile> {
-    let bytes = std::fs::read(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+    let bytes = std::fs::read(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
     let json = String::from_utf8(bytes).map_err(|e| {
         let (line, column) = {
-            let head = String::from_utf8_lossy(&e.as_bytes()[..e.utf8_error().valid_up_to()]).into_owned();
+            let head =
+                String::from_utf8_lossy(&e.as_bytes()[..e.utf8_error().valid_up_to()]).into_owned();
             line_column(&head, head.len())
         };
         Error::InvalidScene(format!(
@@ -76,12 +88,22 @@ fn parse_with_origin(json: &str, base_dir: &Path, origin: &str) -> Result<SceneF
         )));
     }
     let raw: RawScene = serde_json::from_str(json).map_err(|e| fail(describe_json_error(&e)))?;
-    let scene = Scene::new(raw.name, raw.width, raw.height, raw.wrap.0, raw.clear, raw.triangles.0)
-        .map_err(|e| match e {
-            Error::InvalidScene(m) | Error::InvalidTarget(m) => fail(m),
-            other => fail(other.to_string()),
-        })?;
-    Ok(SceneFile { scene, texture_path: base_dir.join(raw.texture) })
+    let scene = Scene::new(
+        raw.name,
+        raw.width,
+        raw.height,
+        raw.wrap.0,
+        raw.clear,
+        raw.triangles.0,
+    )
+    .map_err(|e| match e {
+        Error::InvalidScene(m) | Error::InvalidTarget(m) => fail(m),
+        other => fail(other.to_string()),
+    })?;
+    Ok(SceneFile {
+        scene,
+        texture_path: base_dir.join(raw.texture),
+    })
 }
 
 /// One sentence for a serde_json error, saying where a truncated file ended.
@@ -152,9 +174,16 @@ fn check_token(token: &str) -> std::result::Result<(), String> {
         ));
     }
     let numeric = token.starts_with(|c: char| c == '-' || c.is_ascii_digit());
-    let value = if numeric { token.parse::<f64>().ok() } else { None };
+    let value = if numeric {
+        token.parse::<f64>().ok()
+    } else {
+        None
+    };
     if value.is_some_and(|x| !x.is_finite() || x.abs() > f32::MAX as f64) {
-        return Err(format!("number {token} overflows f32 (largest magnitude {:e})", f32::MAX));
+        return Err(format!(
+            "number {token} overflows f32 (largest magnitude {:e})",
+            f32::MAX
+        ));
     }
     // Anything else malformed is reported by serde_json with its position.
     Ok(())
@@ -162,7 +191,10 @@ fn check_token(token: &str) -> std::result::Result<(), String> {
 
 /// The file's fields as serde reads them (pass 2).
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields, expecting = "a scene object with fields name, width, height, texture, wrap, triangles and optional clear")]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a scene object with fields name, width, height, texture, wrap, triangles and optional clear"
+)]
 struct RawScene {
     name: String,
     #[serde(deserialize_with = "target_side")]
@@ -201,16 +233,25 @@ fn clear_colour<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<[f32; 4]
         fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
             f.write_str("`clear` as an array of 4 numbers [r, g, b, a]")
         }
-        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<Self::Value, A::Error> {
+        fn visit_seq<A: SeqAccess<'de>>(
+            self,
+            mut seq: A,
+        ) -> std::result::Result<Self::Value, A::Error> {
             let mut c = [0.0f32; 4];
             for (i, slot) in c.iter_mut().enumerate() {
-                let x: f64 = seq.next_element_seed(NumberSeed(ClearPlace))?.ok_or_else(|| {
-                    de::Error::custom(format!("`clear` has {i} numbers, expected 4 [r, g, b, a]"))
-                })?;
+                let x: f64 = seq
+                    .next_element_seed(NumberSeed(ClearPlace))?
+                    .ok_or_else(|| {
+                        de::Error::custom(format!(
+                            "`clear` has {i} numbers, expected 4 [r, g, b, a]"
+                        ))
+                    })?;
                 *slot = x as f32;
             }
             if seq.next_element::<IgnoredAny>()?.is_some() {
-                return Err(de::Error::custom("`clear` has more than 4 numbers, expected 4 [r, g, b, a]"));
+                return Err(de::Error::custom(
+                    "`clear` has more than 4 numbers, expected 4 [r, g, b, a]",
+                ));
             }
             Ok(c)
         }
@@ -223,7 +264,9 @@ struct RawWrap(Wrap);
 
 fn wrap_mode<E: de::Error>(s: &str) -> std::result::Result<WrapMode, E> {
     s.parse::<WrapMode>().map_err(|_| {
-        E::custom(format!("unknown wrap mode \"{s}\" (expected \"repeat\", \"clamp\" or \"mirror\")"))
+        E::custom(format!(
+            "unknown wrap mode \"{s}\" (expected \"repeat\", \"clamp\" or \"mirror\")"
+        ))
     })
 }
 
@@ -238,7 +281,10 @@ impl<'de> Deserialize<'de> for RawWrap {
             fn visit_str<E: de::Error>(self, s: &str) -> std::result::Result<RawWrap, E> {
                 Ok(RawWrap(Wrap::both(wrap_mode(s)?)))
             }
-            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<RawWrap, A::Error> {
+            fn visit_seq<A: SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> std::result::Result<RawWrap, A::Error> {
                 let mut modes = [WrapMode::Repeat; 2];
                 for (i, slot) in modes.iter_mut().enumerate() {
                     let s: String = seq.next_element()?.ok_or_else(|| {
@@ -247,9 +293,14 @@ impl<'de> Deserialize<'de> for RawWrap {
                     *slot = wrap_mode(&s)?;
                 }
                 if seq.next_element::<IgnoredAny>()?.is_some() {
-                    return Err(de::Error::custom("`wrap` pair has more than 2 modes, expected 2 [u, v]"));
+                    return Err(de::Error::custom(
+                        "`wrap` pair has more than 2 modes, expected 2 [u, v]",
+                    ));
                 }
-                Ok(RawWrap(Wrap { u: modes[0], v: modes[1] }))
+                Ok(RawWrap(Wrap {
+                    u: modes[0],
+                    v: modes[1],
+                }))
             }
         }
         d.deserialize_any(WrapVisitor)
@@ -268,7 +319,10 @@ impl<'de> Deserialize<'de> for Triangles {
             fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
                 f.write_str("`triangles` as an array of triangles")
             }
-            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<Triangles, A::Error> {
+            fn visit_seq<A: SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> std::result::Result<Triangles, A::Error> {
                 let mut out = Vec::new();
                 while let Some(tri) = seq.next_element_seed(TriangleSeed(out.len()))? {
                     out.push(tri);
@@ -304,7 +358,9 @@ impl<'de> Visitor<'de> for TriangleSeed {
             })?;
         }
         if seq.next_element::<IgnoredAny>()?.is_some() {
-            return Err(de::Error::custom(format!("triangle {t} has more than 3 vertices, expected 3")));
+            return Err(de::Error::custom(format!(
+                "triangle {t} has more than 3 vertices, expected 3"
+            )));
         }
         Ok(tri)
     }
@@ -326,17 +382,23 @@ impl<'de> DeserializeSeed<'de> for VertexSeed {
 impl<'de> Visitor<'de> for VertexSeed {
     type Value = Vertex;
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "triangle {} vertex {} as an array of 6 numbers [x, y, z, w, u, v]", self.0, self.1)
+        write!(
+            f,
+            "triangle {} vertex {} as an array of 6 numbers [x, y, z, w, u, v]",
+            self.0, self.1
+        )
     }
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<Vertex, A::Error> {
         let VertexSeed(t, k) = self;
         let mut a = [0.0f64; 6];
         for (c, slot) in a.iter_mut().enumerate() {
-            *slot = seq.next_element_seed(NumberSeed(VertexPlace(t, k, c)))?.ok_or_else(|| {
-                de::Error::custom(format!(
-                    "triangle {t} vertex {k} has {c} numbers, expected 6 [x, y, z, w, u, v]"
-                ))
-            })?;
+            *slot = seq
+                .next_element_seed(NumberSeed(VertexPlace(t, k, c)))?
+                .ok_or_else(|| {
+                    de::Error::custom(format!(
+                        "triangle {t} vertex {k} has {c} numbers, expected 6 [x, y, z, w, u, v]"
+                    ))
+                })?;
         }
         if seq.next_element::<IgnoredAny>()?.is_some() {
             return Err(de::Error::custom(format!(
@@ -356,7 +418,11 @@ trait Place: Copy {
 struct VertexPlace(usize, usize, usize);
 impl Place for VertexPlace {
     fn describe(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "a number for triangle {} vertex {} {}", self.0, self.1, COMPONENTS[self.2])
+        write!(
+            f,
+            "a number for triangle {} vertex {} {}",
+            self.0, self.1, COMPONENTS[self.2]
+        )
     }
 }
 
@@ -406,7 +472,11 @@ pub fn write_scene(scene: &Scene, texture_rel_path: &str) -> String {
     let wrap = if wrap.u == wrap.v {
         string(&wrap.u.to_string())
     } else {
-        format!("[{}, {}]", string(&wrap.u.to_string()), string(&wrap.v.to_string()))
+        format!(
+            "[{}, {}]",
+            string(&wrap.u.to_string()),
+            string(&wrap.v.to_string())
+        )
     };
     let clear: Vec<String> = scene
         .clear()
@@ -459,7 +529,9 @@ mod tests {
 }"#;
 
     fn err(json: &str) -> String {
-        parse_scene(json, Path::new("base")).unwrap_err().to_string()
+        parse_scene(json, Path::new("base"))
+            .unwrap_err()
+            .to_string()
     }
 
     fn with(field: &str, value: &str) -> String {
@@ -485,7 +557,13 @@ mod tests {
         for (s, w) in [
             ("\"clamp\"", Wrap::both(WrapMode::Clamp)),
             ("\"mirror\"", Wrap::both(WrapMode::Mirror)),
-            ("[\"repeat\", \"clamp\"]", Wrap { u: WrapMode::Repeat, v: WrapMode::Clamp }),
+            (
+                "[\"repeat\", \"clamp\"]",
+                Wrap {
+                    u: WrapMode::Repeat,
+                    v: WrapMode::Clamp,
+                },
+            ),
         ] {
             let f = parse_scene(&with("wrap", s), Path::new("")).unwrap();
             assert_eq!(f.scene.wrap(), w, "{s}");
@@ -513,7 +591,10 @@ mod tests {
     #[test]
     fn unknown_field_is_rejected_naming_it() {
         let e = err(&with("bump_map", "\"b.png\""));
-        assert!(e.starts_with("invalid scene: scene JSON: unknown field `bump_map`"), "{e}");
+        assert!(
+            e.starts_with("invalid scene: scene JSON: unknown field `bump_map`"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -546,10 +627,22 @@ mod tests {
 
     #[test]
     fn vertex_with_wrong_count_names_triangle_and_vertex() {
-        let e = err(&with("triangles", "[[[0,0,0,1,0,0],[0,0,0,1,0],[0,0,0,1,0,0]]]"));
-        assert!(e.contains("triangle 0 vertex 1 has 5 numbers, expected 6 [x, y, z, w, u, v]"), "{e}");
-        let e = err(&with("triangles", "[[[0,0,0,1,0,0],[0,0,0,1,0,0,7],[0,0,0,1,0,0]]]"));
-        assert!(e.contains("triangle 0 vertex 1 has more than 6 numbers"), "{e}");
+        let e = err(&with(
+            "triangles",
+            "[[[0,0,0,1,0,0],[0,0,0,1,0],[0,0,0,1,0,0]]]",
+        ));
+        assert!(
+            e.contains("triangle 0 vertex 1 has 5 numbers, expected 6 [x, y, z, w, u, v]"),
+            "{e}"
+        );
+        let e = err(&with(
+            "triangles",
+            "[[[0,0,0,1,0,0],[0,0,0,1,0,0,7],[0,0,0,1,0,0]]]",
+        ));
+        assert!(
+            e.contains("triangle 0 vertex 1 has more than 6 numbers"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -563,8 +656,14 @@ mod tests {
 
     #[test]
     fn non_number_component_names_its_place() {
-        let e = err(&with("triangles", "[[[0,0,0,1,0,0],[0,0,0,1,0,0],[0,0,0,1,\"u\",0]]]"));
-        assert!(e.contains("expected a number for triangle 0 vertex 2 u"), "{e}");
+        let e = err(&with(
+            "triangles",
+            "[[[0,0,0,1,0,0],[0,0,0,1,0,0],[0,0,0,1,\"u\",0]]]",
+        ));
+        assert!(
+            e.contains("expected a number for triangle 0 vertex 2 u"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -579,9 +678,16 @@ mod tests {
     #[test]
     fn nan_and_infinity_tokens_are_rejected_with_line_and_column() {
         for token in ["NaN", "nan", "Infinity", "-Infinity", "inf", "+inf", "-nan"] {
-            let json = OK.replacen("[1, -1, 0, 1, 1, 1]", &format!("[1, -1, 0, 1, {token}, 1]"), 1);
+            let json = OK.replacen(
+                "[1, -1, 0, 1, 1, 1]",
+                &format!("[1, -1, 0, 1, {token}, 1]"),
+                1,
+            );
             let e = err(&json);
-            assert!(e.contains(&format!("line 7 column 61: `{token}` is not a JSON number")), "{e}");
+            assert!(
+                e.contains(&format!("line 7 column 61: `{token}` is not a JSON number")),
+                "{e}"
+            );
         }
     }
 
@@ -594,7 +700,11 @@ mod tests {
     #[test]
     fn numbers_overflowing_f32_are_rejected_naming_the_value() {
         for (token, shown) in [("1e39", "1e39"), ("-1e400", "-1e400"), ("3.5e38", "3.5e38")] {
-            let json = OK.replacen("[1, 1, 0, 1, 1, 0]", &format!("[1, 1, 0, {token}, 1, 0]"), 1);
+            let json = OK.replacen(
+                "[1, 1, 0, 1, 1, 0]",
+                &format!("[1, 1, 0, {token}, 1, 0]"),
+                1,
+            );
             let e = err(&json);
             assert!(e.contains(&format!("number {shown} overflows f32")), "{e}");
             assert!(e.contains("line 7 column"), "{e}");
@@ -608,13 +718,19 @@ mod tests {
     fn truncated_json_says_where_it_ended() {
         let cut = &OK[..OK.len() - 20];
         let e = err(cut);
-        assert!(e.contains("the JSON ends too early (truncated file?): input ended at line 7"), "{e}");
+        assert!(
+            e.contains("the JSON ends too early (truncated file?): input ended at line 7"),
+            "{e}"
+        );
         assert!(err("").contains("ends too early"));
     }
 
     #[test]
     fn syntax_errors_and_trailing_text_are_malformed_json() {
-        assert!(err(&OK.replacen("\"wrap\": \"repeat\",", "\"wrap\": \"repeat\"", 1)).contains("malformed JSON"));
+        assert!(
+            err(&OK.replacen("\"wrap\": \"repeat\",", "\"wrap\": \"repeat\"", 1))
+                .contains("malformed JSON")
+        );
         let e = err(&format!("{OK} {{}}"));
         assert!(e.contains("trailing characters"), "{e}");
         let e = err("[1, 2]");
@@ -623,7 +739,11 @@ mod tests {
 
     #[test]
     fn uv_keeps_full_f64_precision() {
-        let json = OK.replacen("[1, 1, 0, 1, 1, 0]", "[1, 1, 0, 1, 10000000.12345679, 0]", 1);
+        let json = OK.replacen(
+            "[1, 1, 0, 1, 1, 0]",
+            "[1, 1, 0, 1, 10000000.12345679, 0]",
+            1,
+        );
         let f = parse_scene(&json, Path::new("")).unwrap();
         assert_eq!(f.scene.triangles()[0][1].uv[0], 10_000_000.123_456_79);
     }
@@ -636,14 +756,38 @@ mod tests {
             v([1.0 / 3.0, 1.0, 0.5, 2.0, 0.7, 1e-9]),
             v([1.0, -1.0, -0.5, 1.5, 1.0, 1.0]),
         ];
-        let wrap = Wrap { u: WrapMode::Mirror, v: WrapMode::Clamp };
-        let scene = Scene::new("round \"trip\"", 33, 17, wrap, [0.1, 0.2, 0.3, 1.0], vec![tri, tri]).unwrap();
+        let wrap = Wrap {
+            u: WrapMode::Mirror,
+            v: WrapMode::Clamp,
+        };
+        let scene = Scene::new(
+            "round \"trip\"",
+            33,
+            17,
+            wrap,
+            [0.1, 0.2, 0.3, 1.0],
+            vec![tri, tri],
+        )
+        .unwrap();
         let json = write_scene(&scene, "textures/t.png");
         let back = parse_scene(&json, Path::new("d")).unwrap();
         assert_eq!(back.scene, scene);
         assert_eq!(back.texture_path, Path::new("d").join("textures/t.png"));
-        let empty = Scene::new("e", 1, 1, Wrap::both(WrapMode::Clamp), DEFAULT_CLEAR, vec![]).unwrap();
-        assert_eq!(parse_scene(&write_scene(&empty, "t.png"), Path::new("")).unwrap().scene, empty);
+        let empty = Scene::new(
+            "e",
+            1,
+            1,
+            Wrap::both(WrapMode::Clamp),
+            DEFAULT_CLEAR,
+            vec![],
+        )
+        .unwrap();
+        assert_eq!(
+            parse_scene(&write_scene(&empty, "t.png"), Path::new(""))
+                .unwrap()
+                .scene,
+            empty
+        );
     }
 
     #[test]

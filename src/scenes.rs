@@ -47,14 +47,19 @@ fn grid_texel(x: u32, y: u32, w: u32, h: u32) -> [u8; 4] {
 /// wide (30 or 230), white lines on every 10th column and row. Easy to read
 /// when a convention is wrong (flipped v, half-texel shifts, wrap).
 pub fn grid_texture(width: u32, height: u32) -> Result<Texture> {
-    Texture::from_fn(width, height, ColorEncoding::Linear, |x, y| grid_texel(x, y, width, height))
+    Texture::from_fn(width, height, ColorEncoding::Linear, |x, y| {
+        grid_texel(x, y, width, height)
+    })
 }
 
 /// RGBA16 data (`width * height * 4` values, row 0 first) of a smooth
 /// ramp: red left to right, green top to bottom, blue along the diagonal,
 /// alpha opaque. Its steps are far below 1/255, so 8-bit storage bands.
 pub fn ramp16_data(width: u32, height: u32) -> Vec<u16> {
-    let (w, h) = (f64::from(width.saturating_sub(1).max(1)), f64::from(height.saturating_sub(1).max(1)));
+    let (w, h) = (
+        f64::from(width.saturating_sub(1).max(1)),
+        f64::from(height.saturating_sub(1).max(1)),
+    );
     let q = |t: f64| (t.clamp(0.0, 1.0) * 65535.0).round() as u16;
     let mut out = Vec::with_capacity(width as usize * height as usize * 4);
     for y in 0..height {
@@ -68,7 +73,12 @@ pub fn ramp16_data(width: u32, height: u32) -> Vec<u16> {
 
 /// The texture of [`ramp16_data`] (16-bit level 0 kept for the mip chain).
 pub fn ramp16_texture(width: u32, height: u32) -> Result<Texture> {
-    Texture::from_rgba16(width, height, &ramp16_data(width, height), ColorEncoding::Linear)
+    Texture::from_rgba16(
+        width,
+        height,
+        &ramp16_data(width, height),
+        ColorEncoding::Linear,
+    )
 }
 
 /// Level 0 of `texture` as RGBA8 bytes, row 0 first (for writing PNGs).
@@ -96,7 +106,10 @@ pub fn perspective(fovy_deg: f64, aspect: f64, near: f64, far: f64) -> DMat4 {
 /// texture coordinates `uv`.
 pub fn project(mvp: &DMat4, p: DVec3, uv: [f64; 2]) -> Vertex {
     let c = *mvp * p.extend(1.0);
-    Vertex { clip: c.to_array(), uv }
+    Vertex {
+        clip: c.to_array(),
+        uv,
+    }
 }
 
 /// A vertex at pixel position `(px, py)` (y down, SCENES.md screen mapping)
@@ -104,7 +117,10 @@ pub fn project(mvp: &DMat4, p: DVec3, uv: [f64; 2]) -> Vertex {
 pub fn pixel_vertex(px: f64, py: f64, width: u32, height: u32, ndc_z: f64, uv: [f64; 2]) -> Vertex {
     let x = px / f64::from(width) * 2.0 - 1.0;
     let y = 1.0 - py / f64::from(height) * 2.0;
-    Vertex { clip: [x, y, ndc_z, 1.0], uv }
+    Vertex {
+        clip: [x, y, ndc_z, 1.0],
+        uv,
+    }
 }
 
 /// Two triangles `[a, b, c]`, `[a, c, d]` of the quad `a b c d`.
@@ -114,7 +130,14 @@ fn quad(a: Vertex, b: Vertex, c: Vertex, d: Vertex) -> [Triangle; 2] {
 
 /// `scene` under another name.
 pub fn renamed(scene: &Scene, name: &str) -> Result<Scene> {
-    Scene::new(name, scene.width(), scene.height(), scene.wrap(), scene.clear(), scene.triangles().to_vec())
+    Scene::new(
+        name,
+        scene.width(),
+        scene.height(),
+        scene.wrap(),
+        scene.clear(),
+        scene.triangles().to_vec(),
+    )
 }
 
 /// `scene` with every texture coordinate shifted by `offset` (e.g. whole
@@ -123,9 +146,21 @@ pub fn shift_uv(scene: &Scene, offset: [f64; 2]) -> Result<Scene> {
     let tris = scene
         .triangles()
         .iter()
-        .map(|t| t.map(|v| Vertex { clip: v.clip, uv: [v.uv[0] + offset[0], v.uv[1] + offset[1]] }))
+        .map(|t| {
+            t.map(|v| Vertex {
+                clip: v.clip,
+                uv: [v.uv[0] + offset[0], v.uv[1] + offset[1]],
+            })
+        })
         .collect();
-    Scene::new(scene.name(), scene.width(), scene.height(), scene.wrap(), scene.clear(), tris)
+    Scene::new(
+        scene.name(),
+        scene.width(),
+        scene.height(),
+        scene.wrap(),
+        scene.clear(),
+        tris,
+    )
 }
 
 /// `scene` with every vertex number rounded to `digits` significant decimal
@@ -137,9 +172,21 @@ pub fn round_significant(scene: &Scene, digits: usize) -> Result<Scene> {
     let tris = scene
         .triangles()
         .iter()
-        .map(|t| t.map(|v| Vertex { clip: v.clip.map(round), uv: v.uv.map(round) }))
+        .map(|t| {
+            t.map(|v| Vertex {
+                clip: v.clip.map(round),
+                uv: v.uv.map(round),
+            })
+        })
         .collect();
-    Scene::new(scene.name(), scene.width(), scene.height(), scene.wrap(), scene.clear(), tris)
+    Scene::new(
+        scene.name(),
+        scene.width(),
+        scene.height(),
+        scene.wrap(),
+        scene.clear(),
+        tris,
+    )
 }
 
 /// A screen-aligned quad covering a `width` x `height` target at
@@ -159,14 +206,24 @@ pub fn textured_quad(
     let su = f64::from(width) * texels_per_pixel / f64::from(texture.width());
     let sv = f64::from(height) * texels_per_pixel / f64::from(texture.height());
     let [u0, v0] = uv_origin;
-    let v = |x: f64, y: f64, u: f64, v: f64| Vertex { clip: [x, y, 0.5, 1.0], uv: [u, v] };
+    let v = |x: f64, y: f64, u: f64, v: f64| Vertex {
+        clip: [x, y, 0.5, 1.0],
+        uv: [u, v],
+    };
     let tris = quad(
         v(-1.0, 1.0, u0, v0),
         v(1.0, 1.0, u0 + su, v0),
         v(1.0, -1.0, u0 + su, v0 + sv),
         v(-1.0, -1.0, u0, v0 + sv),
     );
-    Scene::new("textured_quad", width, height, wrap, [0.0, 0.0, 0.0, 1.0], tris.to_vec())
+    Scene::new(
+        "textured_quad",
+        width,
+        height,
+        wrap,
+        [0.0, 0.0, 0.0, 1.0],
+        tris.to_vec(),
+    )
 }
 
 /// The peers' `floor_grid` floor (`make_examples.py`): the plane y = -1
@@ -184,11 +241,23 @@ pub fn floor_plane(width: u32, height: u32, yaw_deg: f64, uv_per_unit: f64) -> R
     let mut tris = Vec::new();
     for pair in zs.windows(2) {
         let (z0, z1) = (pair[0], pair[1]);
-        let p = [(-x, z0), (x, z0), (x, z1), (-x, z1)]
-            .map(|(px, pz)| project(&mvp, DVec3::new(px, -1.0, pz), [px * uv_per_unit, -pz * uv_per_unit]));
+        let p = [(-x, z0), (x, z0), (x, z1), (-x, z1)].map(|(px, pz)| {
+            project(
+                &mvp,
+                DVec3::new(px, -1.0, pz),
+                [px * uv_per_unit, -pz * uv_per_unit],
+            )
+        });
         tris.extend(quad(p[0], p[1], p[2], p[3]));
     }
-    Scene::new("floor_plane", width, height, Wrap::both(WrapMode::Repeat), [0.1, 0.1, 0.1, 1.0], tris)
+    Scene::new(
+        "floor_plane",
+        width,
+        height,
+        Wrap::both(WrapMode::Repeat),
+        [0.1, 0.1, 0.1, 1.0],
+        tris,
+    )
 }
 
 /// A plane at `angle_deg` (0 < angle <= 90) to the view direction, filling
@@ -200,10 +269,18 @@ pub fn floor_plane(width: u32, height: u32, yaw_deg: f64, uv_per_unit: f64) -> R
 /// where the centre ray meets the plane (square texels there); v grows
 /// towards the viewer. Anisotropy at the centre is 1 / sin(angle) and
 /// grows towards the top edge. Name `grazing_plane`, clear black.
-pub fn grazing_plane(width: u32, height: u32, angle_deg: f64, uv_repeat: f64, wrap: Wrap) -> Result<Scene> {
+pub fn grazing_plane(
+    width: u32,
+    height: u32,
+    angle_deg: f64,
+    uv_repeat: f64,
+    wrap: Wrap,
+) -> Result<Scene> {
     check_finite("grazing angle", angle_deg)?;
     if angle_deg <= 0.0 || angle_deg > 90.0 {
-        return Err(Error::InvalidScene(format!("grazing angle {angle_deg} is outside (0, 90] degrees")));
+        return Err(Error::InvalidScene(format!(
+            "grazing angle {angle_deg} is outside (0, 90] degrees"
+        )));
     }
     let aspect = f64::from(width) / f64::from(height);
     let fovy = (1.8 * angle_deg).min(60.0);
@@ -211,7 +288,11 @@ pub fn grazing_plane(width: u32, height: u32, angle_deg: f64, uv_repeat: f64, wr
     let (s, c) = angle_deg.to_radians().sin_cos();
     // Plane through p0 = (0, 0, -1) spanned by x and the receding direction
     // `along` = (0, s, -c), which makes `angle` with the view direction -z.
-    let (normal, along, p0) = (DVec3::new(0.0, c, s), DVec3::new(0.0, s, -c), DVec3::new(0.0, 0.0, -1.0));
+    let (normal, along, p0) = (
+        DVec3::new(0.0, c, s),
+        DVec3::new(0.0, s, -c),
+        DVec3::new(0.0, 0.0, -1.0),
+    );
     let mvp = perspective(fovy, aspect, 0.05, 1000.0);
     let uv_scale = uv_repeat / (2.0 * t * aspect);
     // The ray through NDC (sx, sy) * 1.02 hits the plane at lambda * ray;
@@ -222,8 +303,20 @@ pub fn grazing_plane(width: u32, height: u32, angle_deg: f64, uv_repeat: f64, wr
         let (a, b) = (hit.x, (hit - p0).dot(along));
         project(&mvp, hit, [a * uv_scale, -b * uv_scale])
     };
-    let tris = quad(corner(-1.0, 1.0), corner(1.0, 1.0), corner(1.0, -1.0), corner(-1.0, -1.0));
-    Scene::new("grazing_plane", width, height, wrap, [0.0, 0.0, 0.0, 1.0], tris.to_vec())
+    let tris = quad(
+        corner(-1.0, 1.0),
+        corner(1.0, 1.0),
+        corner(1.0, -1.0),
+        corner(-1.0, -1.0),
+    );
+    Scene::new(
+        "grazing_plane",
+        width,
+        height,
+        wrap,
+        [0.0, 0.0, 0.0, 1.0],
+        tris.to_vec(),
+    )
 }
 
 /// A floor and a side wall that pass beside and behind the eye, so their
@@ -236,7 +329,9 @@ pub fn grazing_plane(width: u32, height: u32, angle_deg: f64, uv_repeat: f64, wr
 pub fn near_plane_crossing(width: u32, height: u32) -> Result<Scene> {
     let mvp = perspective(60.0, f64::from(width) / f64::from(height), 0.1, 200.0)
         * DMat4::from_rotation_x(20f64.to_radians());
-    let p = |x: f64, y: f64, z: f64, u: f64, v: f64| project(&mvp, DVec3::new(x, y, z), [u / 2.0, v / 2.0]);
+    let p = |x: f64, y: f64, z: f64, u: f64, v: f64| {
+        project(&mvp, DVec3::new(x, y, z), [u / 2.0, v / 2.0])
+    };
     let (z_back, z_front) = (6.0, -80.0);
     let mut tris = Vec::new();
     // Floor: u = x, v = -z.
@@ -253,7 +348,14 @@ pub fn near_plane_crossing(width: u32, height: u32) -> Result<Scene> {
         p(1.5, -1.0, z_front, -z_front, 1.0),
         p(1.5, -1.0, z_back, -z_back, 1.0),
     ));
-    Scene::new("near_plane_crossing", width, height, Wrap::both(WrapMode::Repeat), [0.05, 0.05, 0.2, 1.0], tris)
+    Scene::new(
+        "near_plane_crossing",
+        width,
+        height,
+        Wrap::both(WrapMode::Repeat),
+        [0.05, 0.05, 0.2, 1.0],
+        tris,
+    )
 }
 
 /// A tunnel seen from inside: a cylinder of radius 1 around the z axis from
@@ -271,8 +373,14 @@ pub fn tunnel(width: u32, height: u32, segments: u32, rings: u32, length: f64) -
             "tunnel needs segments >= 3, rings >= 1, length > 0.3 (got {segments}, {rings}, {length})"
         )));
     }
-    let view = DMat4::from_rotation_y(5f64.to_radians()) * DMat4::from_translation(DVec3::new(-0.25, 0.15, 0.0));
-    let mvp = perspective(70.0, f64::from(width) / f64::from(height), 0.05, length + 10.0) * view;
+    let view = DMat4::from_rotation_y(5f64.to_radians())
+        * DMat4::from_translation(DVec3::new(-0.25, 0.15, 0.0));
+    let mvp = perspective(
+        70.0,
+        f64::from(width) / f64::from(height),
+        0.05,
+        length + 10.0,
+    ) * view;
     let around = 4.0;
     let z = |i: u32| -0.3 - (length - 0.3) * f64::from(i) / f64::from(rings);
     let ring: Vec<Vec<Vertex>> = (0..=rings)
@@ -294,7 +402,14 @@ pub fn tunnel(width: u32, height: u32, segments: u32, rings: u32, length: f64) -
             tris.extend(quad(near[j], near[j + 1], far[j + 1], far[j]));
         }
     }
-    Scene::new("tunnel", width, height, Wrap::both(WrapMode::Repeat), [0.0, 0.0, 0.0, 1.0], tris)
+    Scene::new(
+        "tunnel",
+        width,
+        height,
+        Wrap::both(WrapMode::Repeat),
+        [0.0, 0.0, 0.0, 1.0],
+        tris,
+    )
 }
 
 /// `count` triangles around a shared vertex at pixel `centre` (y down),
@@ -306,7 +421,9 @@ pub fn tunnel(width: u32, height: u32, segments: u32, rings: u32, length: f64) -
 /// rim polygon must be covered exactly once (watertightness). Name `fan`.
 pub fn fan(width: u32, height: u32, centre: [f64; 2], radius: f64, count: u32) -> Result<Scene> {
     if count < 3 {
-        return Err(Error::InvalidScene(format!("a fan needs at least 3 triangles, got {count}")));
+        return Err(Error::InvalidScene(format!(
+            "a fan needs at least 3 triangles, got {count}"
+        )));
     }
     let (w, h) = (f64::from(width), f64::from(height));
     let at = |px: f64, py: f64| pixel_vertex(px, py, width, height, 0.5, [px / w, py / h]);
@@ -323,7 +440,14 @@ pub fn fan(width: u32, height: u32, centre: [f64; 2], radius: f64, count: u32) -
             if k % 2 == 0 { [hub, a, b] } else { [hub, b, a] }
         })
         .collect();
-    Scene::new("fan", width, height, Wrap::both(WrapMode::Clamp), [0.0, 0.0, 0.0, 1.0], tris)
+    Scene::new(
+        "fan",
+        width,
+        height,
+        Wrap::both(WrapMode::Clamp),
+        [0.0, 0.0, 0.0, 1.0],
+        tris,
+    )
 }
 
 #[cfg(test)]
@@ -333,7 +457,10 @@ mod tests {
     /// Screen position in pixels of a clip-space vertex (SCENES.md mapping).
     fn screen(v: &Vertex, w: u32, h: u32) -> (f64, f64) {
         let [x, y, _, cw] = v.clip;
-        ((x / cw + 1.0) / 2.0 * f64::from(w), (1.0 - y / cw) / 2.0 * f64::from(h))
+        (
+            (x / cw + 1.0) / 2.0 * f64::from(w),
+            (1.0 - y / cw) / 2.0 * f64::from(h),
+        )
     }
 
     #[test]
@@ -349,7 +476,11 @@ mod tests {
         ];
         for (r, row) in rows.iter().enumerate() {
             for (c, &x) in row.iter().enumerate() {
-                assert!((m.col(c)[r] - x).abs() < 1e-12, "m[{r}][{c}] = {} vs {x}", m.col(c)[r]);
+                assert!(
+                    (m.col(c)[r] - x).abs() < 1e-12,
+                    "m[{r}][{c}] = {} vs {x}",
+                    m.col(c)[r]
+                );
             }
         }
         // A point on the near plane maps to ndc z = -1, on the far plane to +1.
@@ -363,7 +494,10 @@ mod tests {
         let t = checker(8, 4, 4).unwrap();
         let b = rgba8_bytes(&t);
         let px = |x: usize, y: usize| b[(y * 8 + x) * 4];
-        assert_eq!([px(0, 0), px(1, 0), px(2, 0), px(0, 1), px(2, 1)], [255, 255, 0, 0, 255]);
+        assert_eq!(
+            [px(0, 0), px(1, 0), px(2, 0), px(0, 1), px(2, 1)],
+            [255, 255, 0, 0, 255]
+        );
         assert!(checker(0, 4, 4).is_err());
     }
 
@@ -390,13 +524,18 @@ mod tests {
     #[test]
     fn textured_quad_at_one_texel_per_pixel_is_the_texel_grid_layout() {
         let size = TextureSize::new(256, 192).unwrap();
-        let s = textured_quad(256, 192, 1.0, size, Wrap::both(WrapMode::Clamp), [0.0, 0.0]).unwrap();
+        let s =
+            textured_quad(256, 192, 1.0, size, Wrap::both(WrapMode::Clamp), [0.0, 0.0]).unwrap();
         let t = s.triangles();
         assert_eq!(t.len(), 2);
         assert_eq!(t[0][0], Vertex::from_array([-1.0, 1.0, 0.5, 1.0, 0.0, 0.0]));
         assert_eq!(t[0][2], Vertex::from_array([1.0, -1.0, 0.5, 1.0, 1.0, 1.0]));
-        assert_eq!(t[1][2], Vertex::from_array([-1.0, -1.0, 0.5, 1.0, 0.0, 1.0]));
-        let s = textured_quad(100, 50, 2.0, size, Wrap::both(WrapMode::Repeat), [3.0, 0.0]).unwrap();
+        assert_eq!(
+            t[1][2],
+            Vertex::from_array([-1.0, -1.0, 0.5, 1.0, 0.0, 1.0])
+        );
+        let s =
+            textured_quad(100, 50, 2.0, size, Wrap::both(WrapMode::Repeat), [3.0, 0.0]).unwrap();
         assert_eq!(s.triangles()[0][1].uv, [3.0 + 200.0 / 256.0, 0.0]);
     }
 
@@ -411,7 +550,10 @@ mod tests {
             }
         }
         for bad in [0.0, 91.0, f64::NAN] {
-            assert!(grazing_plane(8, 8, bad, 1.0, Wrap::both(WrapMode::Repeat)).is_err(), "{bad}");
+            assert!(
+                grazing_plane(8, 8, bad, 1.0, Wrap::both(WrapMode::Repeat)).is_err(),
+                "{bad}"
+            );
         }
     }
 
@@ -422,7 +564,10 @@ mod tests {
         let t = &s.triangles()[0];
         let du = t[1].uv[0] - t[0].uv[0];
         let dv = t[2].uv[1] - t[1].uv[1];
-        assert!((du - 4.0 * 1.02).abs() < 1e-9 && (dv - du).abs() < 1e-9, "{du} {dv}");
+        assert!(
+            (du - 4.0 * 1.02).abs() < 1e-9 && (dv - du).abs() < 1e-9,
+            "{du} {dv}"
+        );
     }
 
     #[test]
@@ -463,7 +608,10 @@ mod tests {
         assert_eq!(t[0][2], t[1][1]);
         for v in t.iter().flatten() {
             for x in v.clip.iter().chain(&v.uv) {
-                let digits = format!("{x:e}").chars().filter(|c| c.is_ascii_digit()).count();
+                let digits = format!("{x:e}")
+                    .chars()
+                    .filter(|c| c.is_ascii_digit())
+                    .count();
                 assert!(digits <= 7 + 3, "{x}");
             }
         }

@@ -14,7 +14,10 @@ fn peers_dir() -> PathBuf {
 
 /// The shared original, when it is checked out beside the repo.
 fn shared_peers_dir() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/peers/examples/"))
+    PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/peers/examples/"
+    ))
 }
 
 #[test]
@@ -56,7 +59,10 @@ fn repo_copies_of_peer_examples_match_shared_ones_when_present() {
         let a = load_scene(&peers_dir().join(name)).unwrap();
         let b = load_scene(&shared.join(name)).unwrap();
         assert_eq!(a.scene, b.scene, "{name}");
-        assert_eq!(std::fs::read(&a.texture_path).unwrap(), std::fs::read(&b.texture_path).unwrap());
+        assert_eq!(
+            std::fs::read(&a.texture_path).unwrap(),
+            std::fs::read(&b.texture_path).unwrap()
+        );
     }
 }
 
@@ -73,10 +79,22 @@ fn malformed_file_error_names_the_file_and_place() {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("scene_file_errors");
     std::fs::create_dir_all(&dir).unwrap();
     let cases: [(&str, &[u8], &str); 4] = [
-        ("truncated.json", b"{\n  \"name\": \"x\",\n  \"width\": 4,", "ends too early (truncated file?): input ended at line 3"),
-        ("nan.json", b"{\"name\": \"x\", \"width\": NaN}", "line 1 column 24: `NaN` is not a JSON number"),
+        (
+            "truncated.json",
+            b"{\n  \"name\": \"x\",\n  \"width\": 4,",
+            "ends too early (truncated file?): input ended at line 3",
+        ),
+        (
+            "nan.json",
+            b"{\"name\": \"x\", \"width\": NaN}",
+            "line 1 column 24: `NaN` is not a JSON number",
+        ),
         ("binary.json", b"{\"name\": \"\xff\"}", "not UTF-8 text"),
-        ("extra.json", b"{\"name\": \"x\", \"bump\": 1}", "unknown field `bump`"),
+        (
+            "extra.json",
+            b"{\"name\": \"x\", \"bump\": 1}",
+            "unknown field `bump`",
+        ),
     ];
     for (file, bytes, expected) in cases {
         let p = dir.join(file);
@@ -84,7 +102,10 @@ fn malformed_file_error_names_the_file_and_place() {
         let e = load_scene(&p).unwrap_err();
         assert!(matches!(e, Error::InvalidScene(_)), "{e:?}");
         let msg = e.to_string();
-        assert!(msg.starts_with(&format!("invalid scene: {}: ", p.display())), "{msg}");
+        assert!(
+            msg.starts_with(&format!("invalid scene: {}: ", p.display())),
+            "{msg}"
+        );
         assert!(msg.contains(expected), "{msg}");
     }
 }
@@ -95,4 +116,59 @@ fn peer_example_survives_write_and_reload() {
     let json = write_scene(&f.scene, "textures/grid300x200.png");
     let back = parse_scene(&json, &peers_dir()).unwrap();
     assert_eq!(back, f);
+}
+
+#[test]
+fn generated_scene_set_loads_with_every_texture() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
+    let mut names = Vec::new();
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "json") {
+            let f = load_scene(&path).unwrap();
+            assert_eq!(
+                Some(f.scene.name()),
+                path.file_stem().and_then(|s| s.to_str())
+            );
+            load_png(&f.texture_path, ColorEncoding::Linear).unwrap();
+            names.push(f.scene.name().to_string());
+        }
+    }
+    names.sort();
+    for required in [
+        "floor_grid",
+        "mirror_npot",
+        "near_plane_crossing",
+        "plane_grazing",
+        "ramp16_magnified",
+        "texel_grid",
+        "tunnel",
+    ] {
+        assert!(
+            names.iter().any(|n| n == required),
+            "{required} missing from {names:?}"
+        );
+    }
+    let tunnel = load_scene(&dir.join("tunnel.json")).unwrap();
+    assert_eq!(tunnel.scene.triangles().len(), 5760);
+    let pair = load_scene(&dir.join("wrap_mirror_clamp.json")).unwrap();
+    assert_eq!(
+        pair.scene.wrap(),
+        Wrap {
+            u: WrapMode::Mirror,
+            v: WrapMode::Clamp
+        }
+    );
+}
+
+#[test]
+fn generated_texel_grid_equals_the_peer_example() {
+    let ours =
+        load_scene(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/texel_grid.json"))
+            .unwrap();
+    let peer = load_scene(&peers_dir().join("texel_grid.json")).unwrap();
+    assert_eq!(ours.scene, peer.scene);
+    let a = load_png(&ours.texture_path, ColorEncoding::Linear).unwrap();
+    let b = load_png(&peer.texture_path, ColorEncoding::Linear).unwrap();
+    assert_eq!(a.levels()[0], b.levels()[0]);
 }
