@@ -197,9 +197,9 @@ fn check_token(token: &str) -> std::result::Result<(), String> {
 )]
 struct RawScene {
     name: String,
-    #[serde(deserialize_with = "target_side")]
+    #[serde(deserialize_with = "target_width")]
     width: u32,
-    #[serde(deserialize_with = "target_side")]
+    #[serde(deserialize_with = "target_height")]
     height: u32,
     texture: String,
     wrap: RawWrap,
@@ -214,13 +214,21 @@ fn default_clear() -> [f32; 4] {
 
 /// `width` / `height`: an integer in 1..=16384. An integral float such as
 /// `1024.0` (what some generators write) is accepted as that integer.
-fn target_side<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<u32, D::Error> {
+fn target_width<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<u32, D::Error> {
+    target_side("width", d)
+}
+
+fn target_height<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<u32, D::Error> {
+    target_side("height", d)
+}
+
+fn target_side<'de, D: Deserializer<'de>>(field: &str, d: D) -> std::result::Result<u32, D::Error> {
     let x = f64::deserialize(d)?;
     if x.fract() == 0.0 && (1.0..=MAX_TARGET_SIDE as f64).contains(&x) {
         Ok(x as u32)
     } else {
         Err(de::Error::custom(format!(
-            "target size {x} is not an integer in 1..={MAX_TARGET_SIDE}"
+            "{field} {x} is not an integer in 1..={MAX_TARGET_SIDE}"
         )))
     }
 }
@@ -620,7 +628,7 @@ mod tests {
             assert!(e.contains("invalid scene: scene JSON: "), "{e}");
             assert!(e.contains("line"), "{bad}: {e}");
         }
-        assert!(err(&with("height", "0")).contains("target size 0 is not an integer in 1..=16384"));
+        assert!(err(&with("height", "0")).contains("height 0 is not an integer in 1..=16384"));
         let f = parse_scene(&with("width", "16384.0"), Path::new("")).unwrap();
         assert_eq!(f.scene.width(), 16384);
     }

@@ -463,6 +463,48 @@ mod tests {
         )
     }
 
+    /// True when pixel position `p` lies inside the projection of some
+    /// triangle (all vertices must have w > 0).
+    fn covered(s: &Scene, p: (f64, f64)) -> bool {
+        s.triangles().iter().any(|t| {
+            let q = t.map(|v| screen(&v, s.width(), s.height()));
+            let edge = |a: (f64, f64), b: (f64, f64)| {
+                (b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0)
+            };
+            let e = [edge(q[0], q[1]), edge(q[1], q[2]), edge(q[2], q[0])];
+            e.iter().all(|&x| x >= 0.0) || e.iter().all(|&x| x <= 0.0)
+        })
+    }
+
+    #[test]
+    fn grazing_plane_and_tunnel_walls_fill_the_screen() {
+        let plane = grazing_plane(64, 48, 10.0, 8.0, Wrap::both(WrapMode::Repeat)).unwrap();
+        for j in 0..48 {
+            for i in 0..64 {
+                assert!(
+                    covered(&plane, (i as f64 + 0.5, j as f64 + 0.5)),
+                    "plane pixel {i}, {j}"
+                );
+            }
+        }
+        // The tunnel's walls reach every screen border; only its far opening is empty.
+        let t = tunnel(64, 48, 96, 30, 40.0).unwrap();
+        for k in 0..64 {
+            let x = k as f64 + 0.5;
+            assert!(
+                covered(&t, (x, 0.5)) && covered(&t, (x, 47.5)),
+                "tunnel column {k}"
+            );
+        }
+        for k in 0..48 {
+            let y = k as f64 + 0.5;
+            assert!(
+                covered(&t, (0.5, y)) && covered(&t, (63.5, y)),
+                "tunnel row {k}"
+            );
+        }
+    }
+
     #[test]
     fn perspective_matches_glam_gl_convention() {
         let m = perspective(70.0, 4.0 / 3.0, 0.1, 1000.0);
