@@ -16,11 +16,11 @@ fn main() {
     tex512.build_mips();
     let r = Renderer::new(threads).unwrap();
     for (name, sc, t) in [("floor", &scene, &tex), ("plane1024", &plane, &tex512)] {
-        for m in ["point", "bilinear", "trilinear", "aniso16", "ewa"] {
+        for m in std::env::var("MODES").unwrap_or("point,bilinear,trilinear,aniso16,ewa".into()).split(',') {
             let opts = RenderOptions::with_mode(m.parse().unwrap());
             r.render(sc, t, &opts).unwrap();
             let mut ts = vec![];
-            for _ in 0..5 { let s = Instant::now(); r.render(sc, t, &opts).unwrap(); ts.push(s.elapsed().as_secs_f64() * 1e3); }
+            for _ in 0..std::env::var("FRAMES").map(|s| s.parse().unwrap()).unwrap_or(5) { let s = Instant::now(); r.render(sc, t, &opts).unwrap(); ts.push(s.elapsed().as_secs_f64() * 1e3); }
             ts.sort_by(f64::total_cmp);
             println!("{name} {m}: {:.2} ms", ts[2]);
         }

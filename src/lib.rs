@@ -13,6 +13,9 @@ pub mod raster;
 pub mod render;
 pub mod sampler;
 pub mod scene;
+#[cfg(feature = "scene")]
+pub mod scene_file;
+pub mod scenes;
 pub mod shade;
 pub mod texture;
 
