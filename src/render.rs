@@ -174,7 +174,7 @@ impl KernelVisitor for DrawTiles<'_> {
 
 /// Copies tiles into one image (the resolve of a single-sample target).
 fn resolve(width: u32, height: u32, tiles: &[TileBuffers]) -> Image {
-    let mut image = Image::filled(width, height, [0; 4]);
+    let mut image = Image::zeroed(width, height);
     let bytes = image.as_bytes_mut();
     for t in tiles {
         let w = t.rect.width() as usize;

@@ -18,6 +18,11 @@ impl Image {
         Self { width, height, data }
     }
 
+    /// An image of zero bytes (cheap: the allocator hands out zeroed pages).
+    pub fn zeroed(width: u32, height: u32) -> Self {
+        Self { width, height, data: vec![0; width as usize * height as usize * 4] }
+    }
+
     /// Width in pixels.
     pub fn width(&self) -> u32 {
         self.width

@@ -150,6 +150,9 @@ pub struct TriangleSetup {
     pub v: Plane,
     /// Index of the input triangle this piece came from.
     pub source: u32,
+    /// The largest vertex depth: when it is below 1 (with margin) and the
+    /// tile has no depth buffer, no pixel needs its depth computed.
+    pub max_depth: f64,
 }
 
 impl TriangleSetup {
@@ -199,6 +202,7 @@ impl TriangleSetup {
             u: plane([v[0].uv.x, v[1].uv.x, v[2].uv.x]),
             v: plane([v[0].uv.y, v[1].uv.y, v[2].uv.y]),
             source,
+            max_depth: v[0].depth.max(v[1].depth).max(v[2].depth),
         })
     }
 

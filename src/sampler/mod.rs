@@ -26,7 +26,7 @@ pub use reference::ReferenceSampler;
 pub use texels::Texels;
 pub use trilinear::{MipKernel, nearest_level};
 pub use wrap::{
-    ClampWrap, INDEX_LIMIT, MirrorWrap, MixedWrap, RepeatWrap, WrapAxis, ceil_positive, floor_i64, floor_index,
+    AxisSize, ClampWrap, INDEX_LIMIT, MirrorWrap, MixedWrap, RepeatWrap, WrapAxis, ceil_positive, floor_i64, floor_index,
     wrap_index_i64,
 };
 

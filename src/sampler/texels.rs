@@ -31,8 +31,9 @@ impl<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Texels<'a, WU, WV, D> {
     /// The decoded texel at integer index `(i, j)` of `level`, wrapped.
     #[inline(always)]
     pub fn fetch(&self, level: &Level, i: i32, j: i32) -> Vec4 {
-        let x = self.wrap_u.wrap(i, level.width());
-        let y = self.wrap_v.wrap(j, level.height());
+        let [ax, ay] = level.axes();
+        let x = self.wrap_u.wrap(i, ax);
+        let y = self.wrap_v.wrap(j, ay);
         self.decode.decode(level.texel(x, y))
     }
 

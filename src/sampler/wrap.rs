@@ -15,17 +15,20 @@ use super::mode::WrapMode;
 pub const INDEX_LIMIT: f32 = (1u32 << 30) as f32;
 
 /// Converts a continuous texel coordinate to the integer index `floor(x)`,
-/// clamped to +-[`INDEX_LIMIT`] first; NaN maps to 0.
+/// clamped to +-[`INDEX_LIMIT`]; NaN maps to `-INDEX_LIMIT`.
 ///
-/// Truncate-and-adjust instead of `f32::floor`: without SSE4.1 (not in the
-/// x86_64 baseline) `floor` is a libm call, which cost a third of a
-/// point-sampled frame.
+/// The comparisons are written so they compile to `maxss`/`minss` (which
+/// pass the bound through for NaN), after which the value is a finite
+/// float in range and converts with a single `cvttss2si`.
 #[inline(always)]
 pub fn floor_index(x: f32) -> i32 {
-    // clamp keeps NaN, and `NaN as i32` is 0; the comparison is then false.
-    let c = x.clamp(-INDEX_LIMIT, INDEX_LIMIT);
-    let t = c as i32;
-    t - ((t as f32) > c) as i32
+    let f = x.floor();
+    #[allow(clippy::manual_clamp)]
+    let c = if f > -INDEX_LIMIT { f } else { -INDEX_LIMIT };
+    let c = if c < INDEX_LIMIT { c } else { INDEX_LIMIT };
+    // SAFETY: c is not NaN (NaN fails `f > -INDEX_LIMIT`) and lies in
+    // [-2^30, 2^30], which i32 represents exactly.
+    unsafe { c.to_int_unchecked::<i32>() }
 }
 
 /// `ceil(x)` for `x` in `[0, 2^31)` without a libm call; NaN maps to 0.
@@ -42,10 +45,87 @@ pub fn floor_i64(x: f64) -> i64 {
     t.saturating_sub(((t as f64) > x) as i64)
 }
 
-/// One wrap mode along one axis of `n` texels.
+/// One axis of a level with what wrapping needs precomputed: a mask for
+/// power-of-two sizes, otherwise Lemire's direct remainder (Lemire, Kaser,
+/// Kurz 2019, "Faster Remainder by Direct Computation") for `n` and `2n`,
+/// so no texel fetch pays for an integer division.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AxisSize {
+    n: u32,
+    pot: bool,
+    magic: u64,
+    magic2: u64,
+    offset: u32,
+    offset2: u32,
+}
+
+/// Indices reaching the wrap lie within +-(2^30 + 1) (see [`INDEX_LIMIT`]);
+/// adding a multiple of the period at least this large makes them
+/// non-negative and below 2^32.
+const INDEX_SPAN: u64 = (1 << 30) + 2;
+
+impl AxisSize {
+    /// Precomputes wrapping for an axis of `n >= 1` texels.
+    pub fn new(n: u32) -> Self {
+        let n = n.max(1);
+        // For d = 1 the magic wraps to 0, and 0 is then every remainder.
+        let magic = |d: u64| (u64::MAX / d).wrapping_add(1);
+        let offset = |d: u64| (INDEX_SPAN.div_ceil(d) * d) as u32;
+        Self {
+            n,
+            pot: n.is_power_of_two(),
+            magic: magic(n as u64),
+            magic2: magic(2 * n as u64),
+            offset: offset(n as u64),
+            offset2: offset(2 * n as u64),
+        }
+    }
+
+    /// The number of texels.
+    #[inline(always)]
+    pub fn len(&self) -> u32 {
+        self.n
+    }
+
+    /// Always false: an axis has at least one texel.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// `i mod n` in `0..n` for `|i| <= 2^30 + 1`.
+    #[inline(always)]
+    fn rem(&self, i: i32) -> u32 {
+        if self.pot {
+            i as u32 & (self.n - 1)
+        } else {
+            fastmod((i as i64 + self.offset as i64) as u32, self.magic, self.n)
+        }
+    }
+
+    /// `i mod 2n` in `0..2n` for `|i| <= 2^30 + 1`.
+    #[inline(always)]
+    fn rem2(&self, i: i32) -> u32 {
+        if self.pot {
+            i as u32 & (2 * self.n - 1)
+        } else {
+            fastmod((i as i64 + self.offset2 as i64) as u32, self.magic2, 2 * self.n)
+        }
+    }
+}
+
+/// `a mod d` from the precomputed `magic = floor((2^64 - 1) / d) + 1`;
+/// exact for every 32-bit `a` and `d` (Lemire et al. 2019, theorem 1).
+#[inline(always)]
+fn fastmod(a: u32, magic: u64, d: u32) -> u32 {
+    let low = magic.wrapping_mul(a as u64);
+    ((low as u128 * d as u128) >> 64) as u32
+}
+
+/// One wrap mode along one axis.
 pub trait WrapAxis: Copy + Send + Sync {
-    /// The wrapped index in `0..n` for any integer index.
-    fn wrap(&self, i: i32, n: u32) -> u32;
+    /// The wrapped index in `0..n` for an integer index with
+    /// `|i| <= 2^30 + 1` (what [`floor_index`] and its `+ 1` produce).
+    fn wrap(&self, i: i32, axis: &AxisSize) -> u32;
 }
 
 /// GL REPEAT.
@@ -62,56 +142,51 @@ pub struct MirrorWrap;
 pub struct MixedWrap(pub WrapMode);
 
 #[inline(always)]
-fn repeat(i: i32, n: u32) -> u32 {
-    // Indices are nearly always already in range after per-triangle
-    // rebasing; the remainder is the rare path.
-    if (i as u32) < n { i as u32 } else { (i as i64).rem_euclid(n as i64) as u32 }
+fn repeat(i: i32, a: &AxisSize) -> u32 {
+    a.rem(i)
 }
 
 #[inline(always)]
-fn clamp(i: i32, n: u32) -> u32 {
-    i.clamp(0, n as i32 - 1) as u32
+fn clamp(i: i32, a: &AxisSize) -> u32 {
+    i.clamp(0, a.n as i32 - 1) as u32
 }
 
 #[inline(always)]
-fn mirror(i: i32, n: u32) -> u32 {
-    if (i as u32) < n {
-        return i as u32;
-    }
+fn mirror(i: i32, a: &AxisSize) -> u32 {
     // GL: mirror(a) = a if a >= 0 else -(1 + a); then
     // (size - 1) - mirror((i mod 2 size) - size).
-    let m = (i as i64).rem_euclid(2 * n as i64);
-    (if m < n as i64 { m } else { 2 * n as i64 - 1 - m }) as u32
+    let m = a.rem2(i);
+    if m < a.n { m } else { 2 * a.n - 1 - m }
 }
 
 impl WrapAxis for RepeatWrap {
     #[inline(always)]
-    fn wrap(&self, i: i32, n: u32) -> u32 {
-        repeat(i, n)
+    fn wrap(&self, i: i32, a: &AxisSize) -> u32 {
+        repeat(i, a)
     }
 }
 
 impl WrapAxis for ClampWrap {
     #[inline(always)]
-    fn wrap(&self, i: i32, n: u32) -> u32 {
-        clamp(i, n)
+    fn wrap(&self, i: i32, a: &AxisSize) -> u32 {
+        clamp(i, a)
     }
 }
 
 impl WrapAxis for MirrorWrap {
     #[inline(always)]
-    fn wrap(&self, i: i32, n: u32) -> u32 {
-        mirror(i, n)
+    fn wrap(&self, i: i32, a: &AxisSize) -> u32 {
+        mirror(i, a)
     }
 }
 
 impl WrapAxis for MixedWrap {
     #[inline(always)]
-    fn wrap(&self, i: i32, n: u32) -> u32 {
+    fn wrap(&self, i: i32, a: &AxisSize) -> u32 {
         match self.0 {
-            WrapMode::Repeat => repeat(i, n),
-            WrapMode::Clamp => clamp(i, n),
-            WrapMode::Mirror => mirror(i, n),
+            WrapMode::Repeat => repeat(i, a),
+            WrapMode::Clamp => clamp(i, a),
+            WrapMode::Mirror => mirror(i, a),
         }
     }
 }
@@ -135,7 +210,7 @@ mod tests {
 
     #[test]
     fn each_mode_matches_the_gl_table_around_the_edges() {
-        let n = 3;
+        let n = &AxisSize::new(3);
         let idx = [-4, -3, -2, -1, 0, 1, 2, 3, 4, 5, 6];
         let rep: Vec<u32> = idx.iter().map(|&i| RepeatWrap.wrap(i, n)).collect();
         let cla: Vec<u32> = idx.iter().map(|&i| ClampWrap.wrap(i, n)).collect();
@@ -147,13 +222,16 @@ mod tests {
 
     #[test]
     fn fast_paths_agree_with_the_i64_reference_at_extreme_indices() {
-        for n in [1u32, 2, 3, 7, 300, 16384] {
-            for i in [i32::MIN, -(1 << 30), -12345, -1, 0, 5, 99999, 1 << 30, i32::MAX] {
+        for n in [1u32, 2, 3, 7, 300, 16383, 16384] {
+            let a = &AxisSize::new(n);
+            let edge = (1 << 30) + 1;
+            for i in [-edge, -(1 << 30), -12345, -1, 0, 5, 99999, 1 << 30, edge] {
                 for (mode, got) in [
-                    (WrapMode::Repeat, RepeatWrap.wrap(i, n)),
-                    (WrapMode::Clamp, ClampWrap.wrap(i, n)),
-                    (WrapMode::Mirror, MirrorWrap.wrap(i, n)),
-                    (WrapMode::Mirror, MixedWrap(WrapMode::Mirror).wrap(i, n)),
+                    (WrapMode::Repeat, RepeatWrap.wrap(i, a)),
+                    (WrapMode::Clamp, ClampWrap.wrap(i, a)),
+                    (WrapMode::Mirror, MirrorWrap.wrap(i, a)),
+                    (WrapMode::Mirror, MixedWrap(WrapMode::Mirror).wrap(i, a)),
+                    (WrapMode::Repeat, MixedWrap(WrapMode::Repeat).wrap(i, a)),
                 ] {
                     assert_eq!(got, wrap_index_i64(mode, i as i64, n), "{mode} {i} {n}");
                 }
@@ -162,9 +240,20 @@ mod tests {
     }
 
     #[test]
-    fn floor_index_clamps_and_maps_nan_to_zero() {
+    fn direct_remainder_is_exact_over_a_sweep_of_sizes_and_indices() {
+        for n in (1u32..=70).chain([255, 299, 300, 1000, 12345, 16384]) {
+            let a = &AxisSize::new(n);
+            for i in (-3000..3000).chain([(1 << 30) + 1, -(1 << 30) - 1, 777_777_777]) {
+                assert_eq!(RepeatWrap.wrap(i, a), wrap_index_i64(WrapMode::Repeat, i as i64, n), "{i} {n}");
+                assert_eq!(MirrorWrap.wrap(i, a), wrap_index_i64(WrapMode::Mirror, i as i64, n), "{i} {n}");
+            }
+        }
+    }
+
+    #[test]
+    fn floor_index_clamps_and_maps_nan_to_the_lower_limit() {
         assert_eq!(floor_index(-0.5), -1);
-        assert_eq!(floor_index(f32::NAN), 0);
+        assert_eq!(floor_index(f32::NAN), -(1 << 30));
         assert_eq!(floor_index(f32::INFINITY), 1 << 30);
         assert_eq!(floor_index(-1e20), -(1 << 30));
     }

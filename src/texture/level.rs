@@ -1,6 +1,7 @@
 //! One mip level: packed RGBA8 texels in row-major order, row 0 = file row 0.
 
 use super::size::TextureSize;
+use crate::sampler::AxisSize;
 
 /// One level of a texture: `width * height` packed RGBA8 texels (R in the
 /// low byte), row-major, row 0 the first row of the image file.
@@ -8,13 +9,21 @@ use super::size::TextureSize;
 pub struct Level {
     size: TextureSize,
     texels: Vec<u32>,
+    axes: [AxisSize; 2],
 }
 
 impl Level {
     /// A level from packed texels; `texels.len()` must equal the size's count.
     pub(crate) fn new(size: TextureSize, texels: Vec<u32>) -> Self {
         debug_assert_eq!(texels.len(), size.texel_count());
-        Self { size, texels }
+        let axes = [AxisSize::new(size.width()), AxisSize::new(size.height())];
+        Self { size, texels, axes }
+    }
+
+    /// Wrapping data for the columns (x) and rows (y).
+    #[inline(always)]
+    pub fn axes(&self) -> &[AxisSize; 2] {
+        &self.axes
     }
 
     /// The level's size.
