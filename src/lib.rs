@@ -3,6 +3,7 @@
 #![cfg_attr(not(test), deny(clippy::unwrap_used))]
 
 pub mod error;
+pub mod reference;
 pub mod sampler;
 pub mod scene;
 pub mod texture;

@@ -1,0 +1,332 @@
+//! Behaviour of the ground truth and the metrics (src/reference).
+
+use texrast::reference::{
+    PSNR_CAP_DB, Truth, TruthOptions, compare, difference_image, psnr, render_truth, truth_rmse,
+};
+use texrast::scene::{Scene, Triangle, Vertex};
+use texrast::texture::LinearImage;
+use texrast::{ColorEncoding, Texture, Wrap, WrapMode};
+
+fn v(a: [f64; 6]) -> Vertex {
+    Vertex::from_array(a)
+}
+
+/// Two triangles covering clip rectangle `[x0, x1] x [y0, y1]` at depth `z`,
+/// w = 1, uv `[u0, u1] x [v0, v1]` (v down, so v0 at the top).
+fn quad(x: [f64; 2], y: [f64; 2], z: f64, u: [f64; 2], vv: [f64; 2]) -> Vec<Triangle> {
+    let tl = v([x[0], y[1], z, 1.0, u[0], vv[0]]);
+    let tr = v([x[1], y[1], z, 1.0, u[1], vv[0]]);
+    let br = v([x[1], y[0], z, 1.0, u[1], vv[1]]);
+    let bl = v([x[0], y[0], z, 1.0, u[0], vv[1]]);
+    vec![[tl, tr, br], [tl, br, bl]]
+}
+
+fn texture(w: u32, h: u32, f: impl Fn(u32, u32) -> [u8; 4]) -> LinearImage {
+    Texture::from_fn(w, h, ColorEncoding::Linear, f).unwrap().reference_image()
+}
+
+/// A deterministic high-contrast "random" texture (worst case for sampling).
+fn noise(x: u32, y: u32) -> [u8; 4] {
+    let h = (x.wrapping_mul(73_856_093) ^ y.wrapping_mul(19_349_663)).wrapping_mul(2_654_435_761);
+    [(h >> 24) as u8, (h >> 16) as u8, (h >> 8) as u8, 255]
+}
+
+/// The texture filtered by [1, 6, 1] / 8 on each axis, indices wrapped.
+fn filtered_161(img: &LinearImage, wrap: Wrap, i: u32, j: u32) -> [f64; 3] {
+    let (w, h) = (img.size().width(), img.size().height());
+    let k = [(-1i64, 1.0 / 8.0), (0, 6.0 / 8.0), (1, 1.0 / 8.0)];
+    let mut out = [0.0; 3];
+    for (dy, wy) in k {
+        for (dx, wx) in k {
+            let x = texrast::sampler::wrap_index_i64(wrap.u, i as i64 + dx, w);
+            let y = texrast::sampler::wrap_index_i64(wrap.v, j as i64 + dy, h);
+            let t = img.texel(x, y);
+            for c in 0..3 {
+                out[c] += wx * wy * t[c] as f64;
+            }
+        }
+    }
+    out
+}
+
+/// Max and RMS error in 8-bit units of a truth against an expected RGB image.
+fn errors(t: &Truth, want: impl Fn(u32, u32) -> [f64; 3]) -> (f64, f64) {
+    let (mut max, mut sq) = (0.0f64, 0.0f64);
+    for j in 0..t.height() {
+        for i in 0..t.width() {
+            let (p, e) = (t.pixel(i, j), want(i, j));
+            for c in 0..3 {
+                let d = 255.0 * (p[c] - e[c]);
+                max = max.max(d.abs());
+                sq += d * d;
+            }
+        }
+    }
+    (max, (sq / (t.width() * t.height() * 3) as f64).sqrt())
+}
+
+#[test]
+fn one_texel_per_pixel_is_the_texture_filtered_by_1_6_1() {
+    // The numbers of peers/examples/texel_grid.json, with a noise texture.
+    let img = texture(256, 192, noise);
+    let wrap = Wrap::both(WrapMode::Clamp);
+    let tris = quad([-1.0, 1.0], [-1.0, 1.0], 0.5, [0.0, 1.0], [0.0, 1.0]);
+    let scene = Scene::new("texel_grid", 256, 192, wrap, [0.0, 0.0, 0.0, 1.0], tris).unwrap();
+    let t = render_truth(&scene, &img, &TruthOptions::default()).unwrap();
+    let (max, rms) = errors(&t, |i, j| filtered_161(&img, wrap, i, j));
+    // Default tolerance 0.5: every pixel's standard error is <= 0.5 units.
+    assert!(rms < 0.25 && max < 2.0, "rms {rms} max {max} residual {}", t.residual());
+    assert!(t.residual() < 0.5, "{}", t.residual());
+
+    // Repeat and mirror borders on a smaller target, with a tighter run.
+    let img = texture(24, 16, noise);
+    let opts = TruthOptions { tolerance: 0.1, ..Default::default() };
+    for mode in [WrapMode::Repeat, WrapMode::Mirror] {
+        let wrap = Wrap::both(mode);
+        let tris = quad([-1.0, 1.0], [-1.0, 1.0], 0.5, [0.0, 1.0], [0.0, 1.0]);
+        let scene = Scene::new("texel_grid", 24, 16, wrap, [0.0; 4], tris).unwrap();
+        let t = render_truth(&scene, &img, &opts).unwrap();
+        let (max, rms) = errors(&t, |i, j| filtered_161(&img, wrap, i, j));
+        assert!(rms < 0.1 && max < 0.5, "{mode}: rms {rms} max {max}");
+    }
+}
+
+/// A floor receding to the horizon: rows of pixels from magnified to
+/// hundreds of texels per pixel, and a near-plane crossing.
+fn floor(width: u32, height: u32, uv_offset: f64, far: f64) -> Vec<Triangle> {
+    // Eye at the origin looking down -z, floor at y = -1 from z = +1 (behind
+    // the eye) to z = -far; GL perspective with fovy 60 degrees, near 0.1.
+    let (n, f) = (0.1, 1000.0);
+    let fy = 1.0 / (30f64.to_radians()).tan();
+    let fx = fy * height as f64 / width as f64;
+    let clip = |x: f64, y: f64, z: f64, u: f64, vv: f64| {
+        v([
+            fx * x,
+            fy * y,
+            (f + n) / (n - f) * z + 2.0 * f * n / (n - f),
+            -z,
+            u + uv_offset,
+            vv + uv_offset,
+        ])
+    };
+    let (a, b, c, d) = (
+        clip(-8.0, -1.0, 1.0, 0.0, 0.0),
+        clip(8.0, -1.0, 1.0, 4.0, 0.0),
+        clip(8.0, -1.0, -far, 4.0, far / 4.0),
+        clip(-8.0, -1.0, -far, 0.0, far / 4.0),
+    );
+    vec![[a, b, c], [a, c, d]]
+}
+
+#[test]
+fn constant_texture_gives_a_constant_truth() {
+    let img = texture(7, 5, |_, _| [200, 10, 99, 77]);
+    let t0 = img.texel(0, 0);
+    let want = [t0.x as f64, t0.y as f64, t0.z as f64];
+    let wrap = Wrap::both(WrapMode::Repeat);
+    // A perspective floor (covers the bottom half) over a full-screen quad
+    // behind it: every pixel sees the texture, whatever triangle.
+    let mut tris = quad([-2.0, 2.0], [-2.0, 2.0], 0.999, [0.0, 3.0], [0.0, 3.0]);
+    tris.extend(floor(40, 30, 0.0, 200.0));
+    let scene = Scene::new("constant", 40, 30, wrap, [1.0, 0.0, 0.0, 1.0], tris).unwrap();
+    let t = render_truth(&scene, &img, &TruthOptions::default()).unwrap();
+    let (max, _) = errors(&t, |_, _| want);
+    assert!(max < 1e-9, "max {max}");
+    assert!(t.residual() < 1e-9);
+}
+
+#[test]
+fn checkerboard_minified_over_whole_periods_is_half_grey() {
+    // 16x16 texture, 4x4-texel checks: one period is 1 uv unit. 32 pixels
+    // span 32 periods per axis, so each pixel averages exactly one period
+    // (16 texels per pixel), whose bilinear mean is exactly 0.5.
+    let img = texture(16, 16, |x, y| if (x / 4 + y / 4) % 2 == 0 { [255; 4] } else { [0, 0, 0, 255] });
+    let wrap = Wrap::both(WrapMode::Repeat);
+    let tris = quad([-1.0, 1.0], [-1.0, 1.0], 0.0, [0.0, 32.0], [0.0, 32.0]);
+    let scene = Scene::new("checker", 32, 32, wrap, [0.0; 4], tris).unwrap();
+    let t = render_truth(&scene, &img, &TruthOptions::default()).unwrap();
+    let (max, rms) = errors(&t, |_, _| [0.5; 3]);
+    // Per pixel the stop rule bounds the standard error by 0.5 units; allow
+    // 4 standard errors for the worst of 1024 pixels.
+    assert!(max < 2.0 && rms < 0.5, "max {max} rms {rms}");
+}
+
+#[test]
+fn residual_shrinks_with_refinement_and_bounds_the_error() {
+    let img = texture(32, 32, noise);
+    let wrap = Wrap::both(WrapMode::Repeat);
+    let scene = Scene::new("floor", 48, 32, wrap, [0.1, 0.2, 0.3, 1.0], floor(48, 32, 0.0, 300.0))
+        .unwrap();
+    let run = |tolerance: f64, samples_per_texel: f64| {
+        let opts = TruthOptions { tolerance, samples_per_texel, max_grid: 512, ..Default::default() };
+        render_truth(&scene, &img, &opts).unwrap()
+    };
+    let coarse = run(8.0, 0.25);
+    let mid = run(2.0, 0.5);
+    let fine = run(0.5, 1.0);
+    assert!(
+        coarse.residual() > mid.residual() && mid.residual() > fine.residual(),
+        "{} {} {}",
+        coarse.residual(),
+        mid.residual(),
+        fine.residual()
+    );
+    assert!(fine.stats().total_samples > mid.stats().total_samples);
+    // A much denser run (4x the samples per axis at the start, 16x tighter).
+    let dense = run(0.125, 4.0);
+    for t in [&mid, &fine] {
+        let e = truth_rmse(t, &dense).unwrap();
+        assert!(e <= 2.0 * t.residual(), "error {e} vs residual {}", t.residual());
+    }
+}
+
+#[test]
+fn uv_offset_of_1e7_periods_renders_like_0() {
+    let img = texture(16, 16, noise);
+    for mode in [WrapMode::Repeat, WrapMode::Mirror] {
+        let wrap = Wrap::both(mode);
+        let s0 = Scene::new("f", 24, 16, wrap, [0.0; 4], floor(24, 16, 0.0, 50.0)).unwrap();
+        let s1 = Scene::new("f", 24, 16, wrap, [0.0; 4], floor(24, 16, 2e7, 50.0)).unwrap();
+        let opts = TruthOptions::default();
+        let (a, b) = (render_truth(&s0, &img, &opts).unwrap(), render_truth(&s1, &img, &opts).unwrap());
+        let e = truth_rmse(&a, &b).unwrap();
+        assert!(e < 0.05, "{mode}: {e}");
+    }
+}
+
+/// Texture 4x1 = red, red, green, green (clamp): u = 0.125 reads pure red,
+/// u = 0.875 pure green.
+fn red_green() -> LinearImage {
+    texture(4, 1, |x, _| if x < 2 { [255, 0, 0, 255] } else { [0, 255, 0, 255] })
+}
+
+#[test]
+fn depth_test_less_in_drawing_order() {
+    let img = red_green();
+    let wrap = Wrap::both(WrapMode::Clamp);
+    let red = |z| quad([-2.0, 2.0], [-2.0, 2.0], z, [0.125, 0.125], [0.5, 0.5]);
+    let green = |z| quad([-2.0, 2.0], [-2.0, 2.0], z, [0.875, 0.875], [0.5, 0.5]);
+    let render = |tris: Vec<Vec<Triangle>>| {
+        let s = Scene::new("d", 8, 8, wrap, [0.0, 0.0, 1.0, 1.0], tris.concat()).unwrap();
+        render_truth(&s, &img, &TruthOptions::default()).unwrap()
+    };
+    let is = |t: &Truth, want: [f64; 3]| errors(t, |_, _| want).0 < 1e-9;
+    const R: [f64; 3] = [1.0, 0.0, 0.0];
+    const G: [f64; 3] = [0.0, 1.0, 0.0];
+    // Nearer wins, whatever the order.
+    assert!(is(&render(vec![red(0.2), green(0.5)]), R));
+    assert!(is(&render(vec![green(0.5), red(0.2)]), R));
+    // Equal depth: the first drawn wins (LESS).
+    assert!(is(&render(vec![red(0.3), green(0.3)]), R));
+    assert!(is(&render(vec![green(0.3), red(0.3)]), G));
+    // Beyond the far plane (z > w) nothing draws: the clear colour.
+    assert!(is(&render(vec![red(1.5)]), [0.0, 0.0, 1.0]));
+}
+
+#[test]
+fn near_plane_crossing_triangle_renders_only_its_visible_part() {
+    let img = texture(2, 2, |_, _| [255, 0, 0, 255]);
+    let wrap = Wrap::both(WrapMode::Repeat);
+    // Two vertices in front (w = 1, z = 0), one behind the eye (w = -1).
+    let (w, h) = (32u32, 32u32);
+    let tri: Triangle = [
+        v([-0.5, -0.5, 0.0, 1.0, 0.0, 0.0]),
+        v([0.5, -0.5, 0.0, 1.0, 1.0, 0.0]),
+        v([0.0, 1.0, 0.0, -1.0, 0.5, 1.0]),
+    ];
+    let s = Scene::new("near", w, h, wrap, [0.0, 0.0, 1.0, 1.0], vec![tri]).unwrap();
+    let t = render_truth(&s, &img, &TruthOptions::default()).unwrap();
+    assert!(t.pixels().iter().flatten().all(|x| x.is_finite()));
+    // Independent expectation, by hand: P = alpha a + beta b + gamma c has
+    // z = 0 and w = 1 - 2 gamma, so the visible part is gamma < 1/2. With
+    // s = 1 - 2 gamma in (0, 1], it projects to y = 0.25 / s - 0.75 and
+    // |x| <= 0.25 / s + 0.25, i.e. the unbounded wedge y >= -0.5,
+    // |x| <= y + 1 (NDC). Projecting c naively to (0, -1) would instead
+    // draw the region below y = -0.5.
+    let ndc = |i: f64, j: f64| (2.0 * i / w as f64 - 1.0, 1.0 - 2.0 * j / h as f64);
+    let inside = |x: f64, y: f64| y >= -0.5 && x.abs() <= y + 1.0;
+    let (mut full_in, mut full_out) = (0, 0);
+    for j in 0..h {
+        for i in 0..w {
+            let corners = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
+                .map(|(a, b)| ndc(i as f64 + a, j as f64 + b));
+            let n_in = corners.iter().filter(|&&(x, y)| inside(x, y)).count();
+            let p = t.pixel(i, j);
+            if n_in == 4 {
+                full_in += 1;
+                assert!((p[0] - 1.0).abs() < 1e-9 && p[2].abs() < 1e-9, "({i},{j}) {p:?}");
+            } else if n_in == 0 {
+                full_out += 1;
+                assert!(p[0].abs() < 1e-9 && (p[2] - 1.0).abs() < 1e-9, "({i},{j}) {p:?}");
+            }
+        }
+    }
+    assert!(full_in > 300 && full_out > 200, "{full_in} {full_out}");
+    // Entirely behind the eye: nothing at all.
+    let behind: Triangle = tri.map(|mut x| {
+        x.clip[3] = -1.0;
+        x
+    });
+    let s = Scene::new("behind", 8, 8, wrap, [0.0, 0.0, 1.0, 1.0], vec![behind]).unwrap();
+    let t = render_truth(&s, &img, &TruthOptions::default()).unwrap();
+    assert!(t.pixels().iter().all(|p| p[2] == 1.0 && p[0] == 0.0));
+}
+
+#[test]
+fn metrics_on_known_inputs() {
+    // No triangles: the truth is the clear colour 0.5 exactly.
+    let img = texture(1, 1, |_, _| [0; 4]);
+    let s = Scene::new("m", 4, 3, Wrap::both(WrapMode::Clamp), [0.5, 0.5, 0.5, 1.0], vec![]).unwrap();
+    let t = render_truth(&s, &img, &TruthOptions::default()).unwrap();
+    assert_eq!(t.residual(), 0.0);
+    assert_eq!(t.stats().empty_pixels, 12);
+    // A constant offset: out = 131 against 127.5 is 3.5 units everywhere.
+    let out = [131u8, 131, 131, 255].repeat(12);
+    let m = compare(&out, &t).unwrap();
+    assert!((m.rmse - 3.5).abs() < 1e-12 && (m.max_abs - 3.5).abs() < 1e-12, "{m:?}");
+    assert!((m.psnr - 20.0 * (255.0f64 / 3.5).log10()).abs() < 1e-12);
+    // Quantised truth is 128 (0.5 units off); one value raised to 140 is
+    // 12.5 off: RMSE = sqrt((12.5^2 + 35 * 0.5^2) / 36).
+    let mut out = t.to_rgba8();
+    assert_eq!(out[..4], [128, 128, 128, 255]);
+    out[5] = 140;
+    let m = compare(&out, &t).unwrap();
+    assert!((m.rmse - ((12.5f64 * 12.5 + 35.0 * 0.25) / 36.0).sqrt()).abs() < 1e-12, "{m:?}");
+    assert_eq!(m.max_abs, 12.5);
+    // PSNR cap.
+    assert_eq!(psnr(0.0), PSNR_CAP_DB);
+    assert_eq!(psnr(1e-9), PSNR_CAP_DB);
+    assert!((psnr(255.0)).abs() < 1e-12);
+    // Wrong size is an error; the difference image amplifies.
+    assert!(compare(&out[..8], &t).is_err());
+    let d = difference_image(&out, &t, 4.0).unwrap();
+    assert_eq!(d.get_pixel(1, 0).0, [2, 50, 2, 255]);
+    assert_eq!(truth_rmse(&t, &t).unwrap(), 0.0);
+}
+
+#[test]
+fn save_png_writes_the_quantised_image() {
+    let img = red_green();
+    let s = Scene::new("p", 8, 4, Wrap::both(WrapMode::Clamp), [0.0, 0.0, 1.0, 1.0], vec![]).unwrap();
+    let t = render_truth(&s, &img, &TruthOptions::default()).unwrap();
+    let dir = std::env::temp_dir().join(format!("texrast_truth_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("t.png");
+    t.save_png(&path).unwrap();
+    let back = image::open(&path).unwrap().to_rgba8();
+    assert_eq!(back.as_raw(), &t.to_rgba8());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[cfg(feature = "flip")]
+#[test]
+fn flip_is_zero_for_the_truth_itself_and_grows_with_error() {
+    let img = texture(16, 16, noise);
+    let wrap = Wrap::both(WrapMode::Repeat);
+    let s = Scene::new("f", 32, 24, wrap, [0.0; 4], floor(32, 24, 0.0, 50.0)).unwrap();
+    let t = render_truth(&s, &img, &TruthOptions::default()).unwrap();
+    let same = texrast::reference::flip::flip(&t.to_rgba8(), &t, 67.0).unwrap();
+    let noisy: Vec<u8> = t.to_rgba8().iter().enumerate().map(|(k, &b)| b.wrapping_add((k % 7) as u8 * 9)).collect();
+    let off = texrast::reference::flip::flip(&noisy, &t, 67.0).unwrap();
+    assert!(same.mean < 1e-3 && off.mean > same.mean + 0.01, "{} {}", same.mean, off.mean);
+}
