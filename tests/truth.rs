@@ -22,7 +22,9 @@ fn quad(x: [f64; 2], y: [f64; 2], z: f64, u: [f64; 2], vv: [f64; 2]) -> Vec<Tria
 }
 
 fn texture(w: u32, h: u32, f: impl Fn(u32, u32) -> [u8; 4]) -> LinearImage {
-    Texture::from_fn(w, h, ColorEncoding::Linear, f).unwrap().reference_image()
+    Texture::from_fn(w, h, ColorEncoding::Linear, f)
+        .unwrap()
+        .reference_image()
 }
 
 /// A deterministic high-contrast "random" texture (worst case for sampling).
@@ -75,12 +77,19 @@ fn one_texel_per_pixel_is_the_texture_filtered_by_1_6_1() {
     let t = render_truth(&scene, &img, &TruthOptions::default()).unwrap();
     let (max, rms) = errors(&t, |i, j| filtered_161(&img, wrap, i, j));
     // Default tolerance 0.5: every pixel's standard error is <= 0.5 units.
-    assert!(rms < 0.25 && max < 2.0, "rms {rms} max {max} residual {}", t.residual());
+    assert!(
+        rms < 0.25 && max < 2.0,
+        "rms {rms} max {max} residual {}",
+        t.residual()
+    );
     assert!(t.residual() < 0.5, "{}", t.residual());
 
     // Repeat and mirror borders on a smaller target, with a tighter run.
     let img = texture(24, 16, noise);
-    let opts = TruthOptions { tolerance: 0.1, ..Default::default() };
+    let opts = TruthOptions {
+        tolerance: 0.1,
+        ..Default::default()
+    };
     for mode in [WrapMode::Repeat, WrapMode::Mirror] {
         let wrap = Wrap::both(mode);
         let tris = quad([-1.0, 1.0], [-1.0, 1.0], 0.5, [0.0, 1.0], [0.0, 1.0]);
@@ -140,7 +149,13 @@ fn checkerboard_minified_over_whole_periods_is_half_grey() {
     // 16x16 texture, 4x4-texel checks: one period is 1 uv unit. 32 pixels
     // span 32 periods per axis, so each pixel averages exactly one period
     // (16 texels per pixel), whose bilinear mean is exactly 0.5.
-    let img = texture(16, 16, |x, y| if (x / 4 + y / 4) % 2 == 0 { [255; 4] } else { [0, 0, 0, 255] });
+    let img = texture(16, 16, |x, y| {
+        if (x / 4 + y / 4) % 2 == 0 {
+            [255; 4]
+        } else {
+            [0, 0, 0, 255]
+        }
+    });
     let wrap = Wrap::both(WrapMode::Repeat);
     let tris = quad([-1.0, 1.0], [-1.0, 1.0], 0.0, [0.0, 32.0], [0.0, 32.0]);
     let scene = Scene::new("checker", 32, 32, wrap, [0.0; 4], tris).unwrap();
@@ -155,10 +170,22 @@ fn checkerboard_minified_over_whole_periods_is_half_grey() {
 fn residual_shrinks_with_refinement_and_bounds_the_error() {
     let img = texture(32, 32, noise);
     let wrap = Wrap::both(WrapMode::Repeat);
-    let scene = Scene::new("floor", 48, 32, wrap, [0.1, 0.2, 0.3, 1.0], floor(48, 32, 0.0, 300.0))
-        .unwrap();
+    let scene = Scene::new(
+        "floor",
+        48,
+        32,
+        wrap,
+        [0.1, 0.2, 0.3, 1.0],
+        floor(48, 32, 0.0, 300.0),
+    )
+    .unwrap();
     let run = |tolerance: f64, samples_per_texel: f64| {
-        let opts = TruthOptions { tolerance, samples_per_texel, max_grid: 512, ..Default::default() };
+        let opts = TruthOptions {
+            tolerance,
+            samples_per_texel,
+            max_grid: 512,
+            ..Default::default()
+        };
         render_truth(&scene, &img, &opts).unwrap()
     };
     let coarse = run(8.0, 0.25);
@@ -176,7 +203,11 @@ fn residual_shrinks_with_refinement_and_bounds_the_error() {
     let dense = run(0.125, 4.0);
     for t in [&mid, &fine] {
         let e = truth_rmse(t, &dense).unwrap();
-        assert!(e <= 2.0 * t.residual(), "error {e} vs residual {}", t.residual());
+        assert!(
+            e <= 2.0 * t.residual(),
+            "error {e} vs residual {}",
+            t.residual()
+        );
     }
 }
 
@@ -188,7 +219,10 @@ fn uv_offset_of_1e7_periods_renders_like_0() {
         let s0 = Scene::new("f", 24, 16, wrap, [0.0; 4], floor(24, 16, 0.0, 50.0)).unwrap();
         let s1 = Scene::new("f", 24, 16, wrap, [0.0; 4], floor(24, 16, 2e7, 50.0)).unwrap();
         let opts = TruthOptions::default();
-        let (a, b) = (render_truth(&s0, &img, &opts).unwrap(), render_truth(&s1, &img, &opts).unwrap());
+        let (a, b) = (
+            render_truth(&s0, &img, &opts).unwrap(),
+            render_truth(&s1, &img, &opts).unwrap(),
+        );
         let e = truth_rmse(&a, &b).unwrap();
         assert!(e < 0.05, "{mode}: {e}");
     }
@@ -197,7 +231,13 @@ fn uv_offset_of_1e7_periods_renders_like_0() {
 /// Texture 4x1 = red, red, green, green (clamp): u = 0.125 reads pure red,
 /// u = 0.875 pure green.
 fn red_green() -> LinearImage {
-    texture(4, 1, |x, _| if x < 2 { [255, 0, 0, 255] } else { [0, 255, 0, 255] })
+    texture(4, 1, |x, _| {
+        if x < 2 {
+            [255, 0, 0, 255]
+        } else {
+            [0, 255, 0, 255]
+        }
+    })
 }
 
 #[test]
@@ -254,10 +294,16 @@ fn near_plane_crossing_triangle_renders_only_its_visible_part() {
             let p = t.pixel(i, j);
             if n_in == 4 {
                 full_in += 1;
-                assert!((p[0] - 1.0).abs() < 1e-9 && p[2].abs() < 1e-9, "({i},{j}) {p:?}");
+                assert!(
+                    (p[0] - 1.0).abs() < 1e-9 && p[2].abs() < 1e-9,
+                    "({i},{j}) {p:?}"
+                );
             } else if n_in == 0 {
                 full_out += 1;
-                assert!(p[0].abs() < 1e-9 && (p[2] - 1.0).abs() < 1e-9, "({i},{j}) {p:?}");
+                assert!(
+                    p[0].abs() < 1e-9 && (p[2] - 1.0).abs() < 1e-9,
+                    "({i},{j}) {p:?}"
+                );
             }
         }
     }
@@ -276,14 +322,25 @@ fn near_plane_crossing_triangle_renders_only_its_visible_part() {
 fn metrics_on_known_inputs() {
     // No triangles: the truth is the clear colour 0.5 exactly.
     let img = texture(1, 1, |_, _| [0; 4]);
-    let s = Scene::new("m", 4, 3, Wrap::both(WrapMode::Clamp), [0.5, 0.5, 0.5, 1.0], vec![]).unwrap();
+    let s = Scene::new(
+        "m",
+        4,
+        3,
+        Wrap::both(WrapMode::Clamp),
+        [0.5, 0.5, 0.5, 1.0],
+        vec![],
+    )
+    .unwrap();
     let t = render_truth(&s, &img, &TruthOptions::default()).unwrap();
     assert_eq!(t.residual(), 0.0);
     assert_eq!(t.stats().empty_pixels, 12);
     // A constant offset: out = 131 against 127.5 is 3.5 units everywhere.
     let out = [131u8, 131, 131, 255].repeat(12);
     let m = compare(&out, &t).unwrap();
-    assert!((m.rmse - 3.5).abs() < 1e-12 && (m.max_abs - 3.5).abs() < 1e-12, "{m:?}");
+    assert!(
+        (m.rmse - 3.5).abs() < 1e-12 && (m.max_abs - 3.5).abs() < 1e-12,
+        "{m:?}"
+    );
     assert!((m.psnr - 20.0 * (255.0f64 / 3.5).log10()).abs() < 1e-12);
     // Quantised truth is 128 (0.5 units off); one value raised to 140 is
     // 12.5 off: RMSE = sqrt((12.5^2 + 35 * 0.5^2) / 36).
@@ -291,7 +348,10 @@ fn metrics_on_known_inputs() {
     assert_eq!(out[..4], [128, 128, 128, 255]);
     out[5] = 140;
     let m = compare(&out, &t).unwrap();
-    assert!((m.rmse - ((12.5f64 * 12.5 + 35.0 * 0.25) / 36.0).sqrt()).abs() < 1e-12, "{m:?}");
+    assert!(
+        (m.rmse - ((12.5f64 * 12.5 + 35.0 * 0.25) / 36.0).sqrt()).abs() < 1e-12,
+        "{m:?}"
+    );
     assert_eq!(m.max_abs, 12.5);
     // PSNR cap.
     assert_eq!(psnr(0.0), PSNR_CAP_DB);
@@ -307,7 +367,15 @@ fn metrics_on_known_inputs() {
 #[test]
 fn save_png_writes_the_quantised_image() {
     let img = red_green();
-    let s = Scene::new("p", 8, 4, Wrap::both(WrapMode::Clamp), [0.0, 0.0, 1.0, 1.0], vec![]).unwrap();
+    let s = Scene::new(
+        "p",
+        8,
+        4,
+        Wrap::both(WrapMode::Clamp),
+        [0.0, 0.0, 1.0, 1.0],
+        vec![],
+    )
+    .unwrap();
     let t = render_truth(&s, &img, &TruthOptions::default()).unwrap();
     let dir = std::env::temp_dir().join(format!("texrast_truth_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -326,7 +394,110 @@ fn flip_is_zero_for_the_truth_itself_and_grows_with_error() {
     let s = Scene::new("f", 32, 24, wrap, [0.0; 4], floor(32, 24, 0.0, 50.0)).unwrap();
     let t = render_truth(&s, &img, &TruthOptions::default()).unwrap();
     let same = texrast::reference::flip::flip(&t.to_rgba8(), &t, 67.0).unwrap();
-    let noisy: Vec<u8> = t.to_rgba8().iter().enumerate().map(|(k, &b)| b.wrapping_add((k % 7) as u8 * 9)).collect();
+    let noisy: Vec<u8> = t
+        .to_rgba8()
+        .iter()
+        .enumerate()
+        .map(|(k, &b)| b.wrapping_add((k % 7) as u8 * 9))
+        .collect();
     let off = texrast::reference::flip::flip(&noisy, &t, 67.0).unwrap();
-    assert!(same.mean < 1e-3 && off.mean > same.mean + 0.01, "{} {}", same.mean, off.mean);
+    // The truth itself differs from its quantised copy only by rounding
+    // (amplified in the dark by the sRGB encoding).
+    assert!(
+        same.mean < 0.02 && off.mean > same.mean + 0.1,
+        "{} {}",
+        same.mean,
+        off.mean
+    );
+}
+
+/// Timing on the public floor scene and a 1024x768 plane (run with
+/// `cargo test --test truth -- --ignored --nocapture`); skipped when the
+/// peers' examples are not next to the project.
+#[test]
+#[ignore]
+fn timing_floor_grid_and_plane() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/peers/examples");
+    let path = dir.join("floor_grid.json");
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        eprintln!("skipped: {} not found", path.display());
+        return;
+    };
+    let j: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let num = |x: &serde_json::Value| x.as_f64().unwrap();
+    let tris: Vec<Triangle> = j["triangles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| {
+            let vs: Vec<Vertex> = t
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|p| {
+                    let a: Vec<f64> = p.as_array().unwrap().iter().map(num).collect();
+                    v([a[0], a[1], a[2], a[3], a[4], a[5]])
+                })
+                .collect();
+            [vs[0], vs[1], vs[2]]
+        })
+        .collect();
+    let clear: Vec<f32> = j["clear"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| num(x) as f32)
+        .collect();
+    let wrap = Wrap::both(WrapMode::Repeat);
+    let scene = Scene::new(
+        "floor_grid",
+        640,
+        480,
+        wrap,
+        [clear[0], clear[1], clear[2], clear[3]],
+        tris,
+    )
+    .unwrap();
+    let tex =
+        texrast::texture::load_png(dir.join("textures/grid300x200.png"), ColorEncoding::Linear)
+            .unwrap()
+            .reference_image();
+    let report = |name: &str, t: &Truth| {
+        let s = t.stats();
+        eprintln!(
+            "{name}: {:.2} s, residual {:.4}, samples {:.1} M ({:.0}/px, max {}), capped {}, empty {}",
+            s.elapsed.as_secs_f64(),
+            t.residual(),
+            s.total_samples as f64 / 1e6,
+            s.total_samples as f64 / t.pixels().len() as f64,
+            s.max_samples_per_pixel,
+            s.capped_pixels,
+            s.empty_pixels
+        );
+    };
+    let t = render_truth(&scene, &tex, &TruthOptions::default()).unwrap();
+    report("floor_grid 640x480", &t);
+    t.save_png(std::env::temp_dir().join("truth_floor_grid.png"))
+        .unwrap();
+
+    let checker = texture(512, 512, |x, y| {
+        if (x / 32 + y / 32) % 2 == 0 {
+            [230, 230, 230, 255]
+        } else {
+            [20, 40, 160, 255]
+        }
+    });
+    let scene = Scene::new(
+        "plane",
+        1024,
+        768,
+        wrap,
+        [0.2, 0.3, 0.5, 1.0],
+        floor(1024, 768, 0.0, 400.0),
+    )
+    .unwrap();
+    let t = render_truth(&scene, &checker, &TruthOptions::default()).unwrap();
+    report("plane 1024x768", &t);
+    t.save_png(std::env::temp_dir().join("truth_plane.png"))
+        .unwrap();
 }

@@ -49,7 +49,11 @@ pub fn compare(out_rgba8: &[u8], truth: &Truth) -> Result<ErrorStats> {
     }
     let n = (truth.pixels().len() * 3) as f64;
     let rmse = (sq / n).sqrt();
-    Ok(ErrorStats { rmse, psnr: psnr(rmse), max_abs })
+    Ok(ErrorStats {
+        rmse,
+        psnr: psnr(rmse),
+        max_abs,
+    })
 }
 
 /// RMSE of `out_rgba8` against `truth` in 8-bit units (see [`compare`]).
@@ -124,7 +128,9 @@ pub mod flip {
     /// display values: each linear value `k / 255` is encoded with the sRGB
     /// OETF (IEC 61966-2-1) and re-quantised.
     fn srgb_rgb8(linear: impl Iterator<Item = [f64; 3]>) -> Vec<u8> {
-        linear.flat_map(|p| p.map(|x| quantize_f64(linear_to_srgb(x.clamp(0.0, 1.0))))).collect()
+        linear
+            .flat_map(|p| p.map(|x| quantize_f64(linear_to_srgb(x.clamp(0.0, 1.0)))))
+            .collect()
     }
 
     /// FLIP at `pixels_per_degree` (67 is FLIP's default for a 0.7 m
@@ -141,7 +147,9 @@ pub mod flip {
         }
         let (w, h) = (truth.width(), truth.height());
         let test = srgb_rgb8(
-            out_rgba8.chunks_exact(4).map(|o| [0, 1, 2].map(|c| o[c] as f64 / 255.0)),
+            out_rgba8
+                .chunks_exact(4)
+                .map(|o| [0, 1, 2].map(|c| o[c] as f64 / 255.0)),
         );
         let reference = srgb_rgb8(truth.pixels().iter().map(|t| [t[0], t[1], t[2]]));
         let map = nv_flip::flip(
@@ -150,7 +158,10 @@ pub mod flip {
             pixels_per_degree,
         );
         let mean = nv_flip::FlipPool::from_image(&map).mean() as f64;
-        Ok(FlipResult { mean, map: map.to_vec() })
+        Ok(FlipResult {
+            mean,
+            map: map.to_vec(),
+        })
     }
 
     /// FLIP's default pixels per degree.

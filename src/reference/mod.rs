@@ -4,6 +4,7 @@
 //! `flip` feature).
 
 mod metrics;
+mod sat;
 mod truth;
 
 #[cfg(feature = "flip")]

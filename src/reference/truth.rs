@@ -56,15 +56,26 @@
 //!    a pixel whose samples still vary a lot.
 //! 4. Or it stops at `n = max_grid` (counted as capped in [`TruthStats`]).
 //!
+//! Box strata (option `box_strata`, experimental and OFF by default, textures up to
+//! [`MAX_SAT_ENTRIES`](super::sat) entries): a covered stratum whose
+//! texel-space footprint (the Jacobian's parallelogram) has a bounding box at
+//! least 2 texels long is valued by the exact mean of the bilinear
+//! reconstruction over that box (summed-area table) instead of one point;
+//! pairs of two such strata are left out of `SE_n`. The box blurs by at most
+//! one stratum, so every level is a consistent estimate that converges to
+//! the definition as `n` grows (boxes shrink below 2 texels and the
+//! stratum becomes a point sample again).
+//!
 //! The pixel's value is the last level's mean. [`Truth::residual`] is the
 //! RMSE, in 8-bit units over all RGB values, of the difference between each
 //! pixel's last two levels (0 for pixels that no triangle touches, which are
 //! exactly the clear colour). The last level is the better of the two, so
 //! the residual is a conservative estimate of the truth's own RMSE.
 
+use super::sat::Sat;
 use crate::error::{Error, Result};
-use crate::scene::{Scene, Triangle};
 use crate::sampler::{Wrap, WrapMode, wrap_index_i64};
+use crate::scene::{Scene, Triangle};
 use crate::texture::LinearImage;
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -92,11 +103,25 @@ pub struct TruthOptions {
     pub samples_per_texel: f64,
     /// Seed of the jitter sequence. Default 0.
     pub seed: u64,
+    /// Integrate strata whose texel-space footprint is large exactly over
+    /// its bounding box (summed-area table) instead of point-sampling them.
+    /// Default false (plain point supersampling). EXPERIMENTAL: with boxes
+    /// that overlap their neighbours two levels can agree by chance while
+    /// both are biased (a 4-texel checker at 16 texels per pixel stopped
+    /// 6 units off), so it is not the default.
+    pub box_strata: bool,
 }
 
 impl Default for TruthOptions {
     fn default() -> Self {
-        Self { tolerance: 0.5, min_grid: 4, max_grid: 256, samples_per_texel: 1.0, seed: 0 }
+        Self {
+            tolerance: 0.5,
+            min_grid: 4,
+            max_grid: 256,
+            samples_per_texel: 1.0,
+            seed: 0,
+            box_strata: false,
+        }
     }
 }
 
@@ -105,13 +130,22 @@ impl TruthOptions {
     pub fn validate(&self) -> Result<()> {
         let bad = |m: String| Err(Error::InvalidTarget(format!("truth options: {m}")));
         if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
-            return bad(format!("tolerance {} must be finite and > 0", self.tolerance));
+            return bad(format!(
+                "tolerance {} must be finite and > 0",
+                self.tolerance
+            ));
         }
         if !(self.samples_per_texel.is_finite() && self.samples_per_texel > 0.0) {
-            return bad(format!("samples_per_texel {} must be finite and > 0", self.samples_per_texel));
+            return bad(format!(
+                "samples_per_texel {} must be finite and > 0",
+                self.samples_per_texel
+            ));
         }
         if !self.min_grid.is_power_of_two() || self.min_grid < 2 {
-            return bad(format!("min_grid {} must be a power of two >= 2", self.min_grid));
+            return bad(format!(
+                "min_grid {} must be a power of two >= 2",
+                self.min_grid
+            ));
         }
         if !self.max_grid.is_power_of_two()
             || self.max_grid < 2 * self.min_grid
@@ -196,7 +230,10 @@ impl Truth {
     /// `q = floor(clamp(x, 0, 1) * 255 + 0.5)` per channel (NaN maps to 0),
     /// RGBA8 row-major.
     pub fn to_rgba8(&self) -> Vec<u8> {
-        self.pixels.iter().flat_map(|p| p.map(quantize_f64)).collect()
+        self.pixels
+            .iter()
+            .flat_map(|p| p.map(quantize_f64))
+            .collect()
     }
 
     /// The quantised image as an `image` buffer.
@@ -209,9 +246,10 @@ impl Truth {
     /// renderer's output is).
     pub fn save_png(&self, path: impl AsRef<Path>) -> Result<()> {
         let path = path.as_ref();
-        self.to_image()?
-            .save(path)
-            .map_err(|source| Error::Image { path: path.to_path_buf(), source })
+        self.to_image()?.save(path).map_err(|source| Error::Image {
+            path: path.to_path_buf(),
+            source,
+        })
     }
 }
 
@@ -254,16 +292,27 @@ fn prepare(tri: &Triangle, wrap: Wrap, width: f64, height: f64) -> Option<Prepar
     let c = tri.map(|v| v.clip);
     // Entirely outside the near plane (z < -w) or far plane (z > w), or
     // behind the eye: nothing visible.
-    if c.iter().all(|p| p[2] < -p[3]) || c.iter().all(|p| p[2] > p[3]) || c.iter().all(|p| p[3] <= 0.0)
+    if c.iter().all(|p| p[2] < -p[3])
+        || c.iter().all(|p| p[2] > p[3])
+        || c.iter().all(|p| p[3] <= 0.0)
     {
         return None;
     }
     // Columns of M: 2D homogeneous screen coordinates of each vertex.
-    let m: [[f64; 3]; 3] =
-        c.map(|p| [(p[0] + p[3]) * 0.5 * width, (p[3] - p[1]) * 0.5 * height, p[3]]);
+    let m: [[f64; 3]; 3] = c.map(|p| {
+        [
+            (p[0] + p[3]) * 0.5 * width,
+            (p[3] - p[1]) * 0.5 * height,
+            p[3],
+        ]
+    });
     // Rows of adj(M): E_k = (m_{k+1} x m_{k+2}) . p (Olano and Greer 1997).
     let cross = |a: [f64; 3], b: [f64; 3]| {
-        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
     };
     let e = [cross(m[1], m[2]), cross(m[2], m[0]), cross(m[0], m[1])];
     // det(M) = m_0 . (m_1 x m_2); zero means the triangle projects to a
@@ -410,18 +459,37 @@ fn resolve(cands: &[&Prepared], x: f64, y: f64) -> Hit {
     }
 }
 
-/// Texels per pixel along the longer screen axis (GL's rho with Euclidean
-/// norms) of candidate `t` at `(x, y)` with uv `(u, v)`:
+/// The analytic Jacobian in texels per pixel `[dudx, dvdx, dudy, dvdy]`
+/// of candidate `t` at `(x, y)` with uv `(u, v)`:
 /// `du/dx = (nu_x - u s_x) / s`, likewise for the others.
-fn footprint(t: &Prepared, x: f64, y: f64, u: f64, v: f64, tw: f64, th: f64) -> f64 {
+fn jacobian(t: &Prepared, x: f64, y: f64, u: f64, v: f64, tw: f64, th: f64) -> [f64; 4] {
     let s = dot3(&t.s, x, y);
-    let dudx = (t.nu[0] - u * t.s[0]) / s * tw;
-    let dvdx = (t.nv[0] - v * t.s[0]) / s * th;
-    let dudy = (t.nu[1] - u * t.s[1]) / s * tw;
-    let dvdy = (t.nv[1] - v * t.s[1]) / s * th;
-    let r = dudx.hypot(dvdx).max(dudy.hypot(dvdy));
+    [
+        (t.nu[0] - u * t.s[0]) / s * tw,
+        (t.nv[0] - v * t.s[0]) / s * th,
+        (t.nu[1] - u * t.s[1]) / s * tw,
+        (t.nv[1] - v * t.s[1]) / s * th,
+    ]
+}
+
+/// Texels per pixel along the longer screen axis (GL's rho, Euclidean).
+fn rho(j: [f64; 4]) -> f64 {
+    let r = j[0].hypot(j[1]).max(j[2].hypot(j[3]));
     if r.is_finite() { r } else { f64::MAX }
 }
+
+/// A stratum whose footprint's bounding box is at least this many texels
+/// on its longer side is box-integrated; smaller ones are point-sampled
+/// (a box of a texel or two holds little variance, and the point sample
+/// is exact where the box is only an approximation of the footprint).
+const BOX_MIN_TEXELS: f64 = 2.0;
+/// The shorter side of an integrated box is widened to this many texels so
+/// the summed-area differences keep their precision. The widening vanishes
+/// with refinement: once the longer side is below [`BOX_MIN_TEXELS`] the
+/// stratum is point-sampled.
+const BOX_MIN_SIDE: f64 = 0.5;
+/// Largest box half-side in texels (keeps prefix indices far inside i64).
+const BOX_MAX_HALF: f64 = 1e12;
 
 /// SplitMix64 finaliser (Steele, Lea and Flood 2014): a fast, well-mixed
 /// 64-bit hash for the deterministic jitter.
@@ -456,9 +524,33 @@ struct PixelCtx<'a> {
     seed: u64,
     tw: f64,
     th: f64,
+    sat: Option<Sat>,
 }
 
 impl PixelCtx<'_> {
+    /// The value of one stratum of side `h` pixels around a covered sample
+    /// at `(u, v)`: the bilinear point value, or, when the stratum's
+    /// footprint (the parallelogram `J [-h/2, h/2]^2`, approximated by its
+    /// bounding box) spans at least [`BOX_MIN_TEXELS`], the exact mean of
+    /// the bilinear reconstruction over that box. Either way the level is a
+    /// consistent estimate: as `h -> 0` every stratum is point-sampled.
+    #[inline]
+    fn stratum_value(&self, jac: [f64; 4], h: f64, u: f64, v: f64) -> ([f64; 4], bool) {
+        if let Some(sat) = &self.sat {
+            let ex = 0.5 * h * (jac[0].abs() + jac[2].abs());
+            let ey = 0.5 * h * (jac[1].abs() + jac[3].abs());
+            if ex.max(ey) * 2.0 >= BOX_MIN_TEXELS && ex.is_finite() && ey.is_finite() {
+                let ex = ex.clamp(0.5 * BOX_MIN_SIDE, BOX_MAX_HALF);
+                let ey = ey.clamp(0.5 * BOX_MIN_SIDE, BOX_MAX_HALF);
+                let (s, t) = (u * self.tw - 0.5, v * self.th - 0.5);
+                if s.abs() < BOX_MAX_HALF && t.abs() < BOX_MAX_HALF {
+                    return (sat.box_mean(s - ex, s + ex, t - ey, t + ey), true);
+                }
+            }
+        }
+        (bilinear(self.img, self.wrap, u, v), false)
+    }
+
     /// Stratified jittered estimate of pixel `(i, j)` on an `n x n` grid.
     fn level(&self, cands: &[&Prepared], i: u32, j: u32, n: u32, want_sigma: bool) -> Level {
         let key = mix64(self.seed ^ mix64(((j as u64) << 32) | i as u64) ^ ((n as u64) << 52));
@@ -467,31 +559,38 @@ impl PixelCtx<'_> {
         let mut pair_sq = [0.0f64; 3];
         let mut sigma = 0.0f64;
         let mut prev = [0.0f64; 4];
+        let mut prev_boxed = false;
         for sy in 0..n {
             for sx in 0..n {
                 let h = mix64(key ^ ((sy as u64) << 16 | sx as u64));
                 let (jx, jy) = jitter(h);
                 let x = i as f64 + (sx as f64 + jx) * inv;
                 let y = j as f64 + (sy as f64 + jy) * inv;
-                let c = match resolve(cands, x, y) {
-                    Hit::Background => self.clear,
+                let (c, boxed) = match resolve(cands, x, y) {
+                    Hit::Background => (self.clear, false),
                     Hit::Texture(k, u, v) => {
+                        let jac = jacobian(cands[k], x, y, u, v, self.tw, self.th);
                         if want_sigma {
-                            sigma = sigma.max(footprint(cands[k], x, y, u, v, self.tw, self.th));
+                            sigma = sigma.max(rho(jac));
                         }
-                        bilinear(self.img, self.wrap, u, v)
+                        self.stratum_value(jac, inv, u, v)
                     }
                 };
                 for ch in 0..4 {
                     sum[ch] += c[ch];
                 }
-                if sx & 1 == 1 {
+                // Pairs of box-integrated strata are left out: their values
+                // differ by real content, but their sum is nearly a
+                // partition of the footprint, so that spread is not the
+                // estimator's error (the level difference still judges it).
+                if sx & 1 == 1 && !(boxed && prev_boxed) {
                     for ch in 0..3 {
                         let d = c[ch] - prev[ch];
                         pair_sq[ch] += d * d;
                     }
                 }
                 prev = c;
+                prev_boxed = boxed;
             }
         }
         let count = (n as f64) * (n as f64);
@@ -515,15 +614,36 @@ struct PixelOut {
     empty: bool,
 }
 
-fn render_pixel(ctx: &PixelCtx, opts: &TruthOptions, cands: &[&Prepared], i: u32, j: u32) -> PixelOut {
+fn render_pixel(
+    ctx: &PixelCtx,
+    opts: &TruthOptions,
+    cands: &[&Prepared],
+    i: u32,
+    j: u32,
+) -> PixelOut {
     if cands.is_empty() {
-        return PixelOut { value: ctx.clear, empty: true, ..Default::default() };
+        return PixelOut {
+            value: ctx.clear,
+            empty: true,
+            ..Default::default()
+        };
     }
     let tol = opts.tolerance / 255.0;
     let probe = ctx.level(cands, i, j, opts.min_grid, true);
     let mut samples = opts.min_grid * opts.min_grid;
-    let want = (probe.sigma * opts.samples_per_texel).min(opts.max_grid as f64).ceil().max(1.0) as u32;
-    let n_min = want.next_power_of_two().clamp(2 * opts.min_grid, opts.max_grid);
+    // With box strata a stratum integrates its whole footprint, so no
+    // footprint-based minimum level is needed.
+    let want = if ctx.sat.is_some() {
+        1
+    } else {
+        (probe.sigma * opts.samples_per_texel)
+            .min(opts.max_grid as f64)
+            .ceil()
+            .max(1.0) as u32
+    };
+    let n_min = want
+        .next_power_of_two()
+        .clamp(2 * opts.min_grid, opts.max_grid);
     let (mut prev, mut n) = if n_min / 2 > opts.min_grid {
         samples += (n_min / 2) * (n_min / 2);
         (ctx.level(cands, i, j, n_min / 2, false), n_min)
@@ -533,11 +653,15 @@ fn render_pixel(ctx: &PixelCtx, opts: &TruthOptions, cands: &[&Prepared], i: u32
     loop {
         let cur = ctx.level(cands, i, j, n, false);
         samples += n * n;
-        let diff = (0..3).map(|c| (cur.mean[c] - prev.mean[c]).abs()).fold(0.0, f64::max);
+        let diff = (0..3)
+            .map(|c| (cur.mean[c] - prev.mean[c]).abs())
+            .fold(0.0, f64::max);
         let se = cur.se.iter().copied().fold(0.0, f64::max);
         let converged = diff <= tol && se <= tol;
         if converged || n >= opts.max_grid {
-            let residual_sq = (0..3).map(|c| (255.0 * (cur.mean[c] - prev.mean[c])).powi(2)).sum();
+            let residual_sq = (0..3)
+                .map(|c| (255.0 * (cur.mean[c] - prev.mean[c])).powi(2))
+                .sum();
             return PixelOut {
                 value: cur.mean,
                 residual_sq,
@@ -561,8 +685,11 @@ pub fn render_truth(scene: &Scene, image: &LinearImage, opts: &TruthOptions) -> 
     let start = Instant::now();
     let (width, height) = (scene.width(), scene.height());
     let (wf, hf) = (width as f64, height as f64);
-    let prepared: Vec<Prepared> =
-        scene.triangles().iter().filter_map(|t| prepare(t, scene.wrap(), wf, hf)).collect();
+    let prepared: Vec<Prepared> = scene
+        .triangles()
+        .iter()
+        .filter_map(|t| prepare(t, scene.wrap(), wf, hf))
+        .collect();
 
     // Bin triangles (in drawing order) into TILE x TILE screen tiles.
     let (tiles_x, tiles_y) = (width.div_ceil(TILE), height.div_ceil(TILE));
@@ -591,6 +718,11 @@ pub fn render_truth(scene: &Scene, image: &LinearImage, opts: &TruthOptions) -> 
         seed: opts.seed,
         tw: image.size().width() as f64,
         th: image.size().height() as f64,
+        sat: if opts.box_strata {
+            Sat::new(image, scene.wrap())
+        } else {
+            None
+        },
     };
     let row = |j: u32| -> Vec<PixelOut> {
         let mut cands: Vec<&Prepared> = Vec::new();
@@ -651,11 +783,26 @@ mod tests {
     fn options_are_validated() {
         assert!(TruthOptions::default().validate().is_ok());
         for bad in [
-            TruthOptions { tolerance: 0.0, ..Default::default() },
-            TruthOptions { min_grid: 3, ..Default::default() },
-            TruthOptions { max_grid: 4, ..Default::default() },
-            TruthOptions { max_grid: 8192, ..Default::default() },
-            TruthOptions { samples_per_texel: f64::NAN, ..Default::default() },
+            TruthOptions {
+                tolerance: 0.0,
+                ..Default::default()
+            },
+            TruthOptions {
+                min_grid: 3,
+                ..Default::default()
+            },
+            TruthOptions {
+                max_grid: 4,
+                ..Default::default()
+            },
+            TruthOptions {
+                max_grid: 8192,
+                ..Default::default()
+            },
+            TruthOptions {
+                samples_per_texel: f64::NAN,
+                ..Default::default()
+            },
         ] {
             assert!(bad.validate().is_err(), "{bad:?}");
         }
@@ -672,7 +819,10 @@ mod tests {
 
     #[test]
     fn rebase_uses_whole_periods_and_never_clamp() {
-        assert_eq!(rebase_shift(WrapMode::Repeat, [1e7 + 0.25, 1e7 + 1.5, 1e7]), 1e7);
+        assert_eq!(
+            rebase_shift(WrapMode::Repeat, [1e7 + 0.25, 1e7 + 1.5, 1e7]),
+            1e7
+        );
         assert_eq!(rebase_shift(WrapMode::Mirror, [3.5, 4.0, 5.0]), 2.0);
         assert_eq!(rebase_shift(WrapMode::Clamp, [3.5, 4.0, 5.0]), 0.0);
         assert_eq!(rebase_shift(WrapMode::Repeat, [-0.5, 0.0, 1.0]), -1.0);
