@@ -11,6 +11,7 @@ pub mod framebuffer;
 pub mod plan;
 pub mod raster;
 pub mod render;
+pub mod reference;
 pub mod sampler;
 pub mod scene;
 #[cfg(feature = "scene")]
