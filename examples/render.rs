@@ -54,6 +54,7 @@ fn main() -> ExitCode {
         Ok(a) => a,
         Err(e) if e.use_stderr() => {
             eprintln!("render: {}", e.to_string().lines().next().unwrap_or("bad arguments"));
+            remove_stale_output(raw_out_arg());
             return ExitCode::from(2);
         }
         Err(e) => {
@@ -69,9 +70,28 @@ fn main() -> ExitCode {
         }
         Err(e) => {
             eprintln!("render: {e}");
+            remove_stale_output(Some(args.out.clone()));
             ExitCode::FAILURE
         }
     }
+}
+
+/// A file left at --out by an earlier run would pass for this run's
+/// result: a failed run removes it, so it leaves no PNG.
+fn remove_stale_output(out: Option<PathBuf>) {
+    if let Some(out) = out.filter(|p| p.is_file()) {
+        let _ = std::fs::remove_file(out);
+    }
+}
+
+/// The `--out` value from the raw arguments (when clap rejected them).
+fn raw_out_arg() -> Option<PathBuf> {
+    let args: Vec<String> = std::env::args().collect();
+    args.iter().enumerate().find_map(|(i, a)| match a.strip_prefix("--out=") {
+        Some(v) => Some(PathBuf::from(v)),
+        None if a == "--out" => args.get(i + 1).map(PathBuf::from),
+        None => None,
+    })
 }
 
 fn run(args: &Args) -> texrast::Result<String> {

@@ -5,7 +5,7 @@
 use texrast::*;
 
 fn texel_grid() -> (Scene, Texture) {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/peers/examples/");
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/peers/");
     let tex = texture::load_png(format!("{dir}textures/grid256x192.png"), ColorEncoding::Linear).unwrap();
     let v = |a: [f64; 6]| Vertex::from_array(a);
     let (a, b, c, d) = (
