@@ -1,7 +1,7 @@
 //! From scene triangles to set-up pieces: per-triangle uv rebasing,
 //! clipping, projection, fan triangulation and setup.
 
-use super::clip::{ClipVertex, clip_triangle, guard_band};
+use super::clip::{ClipVertex, MAX_PIXEL_COORD, clip_triangle, guard_band};
 use super::interpolate::{Interpolation, LodGranularity};
 use super::setup::{ScreenVertex, TriangleSetup};
 use crate::sampler::{Wrap, WrapMode};
@@ -37,6 +37,31 @@ pub fn rebased_uv(t: &Triangle, wrap: Wrap) -> [DVec2; 3] {
     [0, 1, 2].map(|k| DVec2::new(u[k], v[k]))
 }
 
+/// `2^k` for `k` in `-1022..=1023`, exactly.
+fn pow2(k: i32) -> f64 {
+    f64::from_bits(((1023 + k.clamp(-1022, 1023)) as u64) << 52)
+}
+
+/// Scales a triangle's clip coordinates by one power of two so the largest
+/// magnitude lies in `[1, 2)`. Homogeneous coordinates of a whole triangle
+/// may be scaled by any positive factor without changing the image (the
+/// projection, the clip distances' signs and the perspective weights are
+/// invariant), and a power of two is exact in f64, so ordinary triangles
+/// render bit-identically, while tiny ones (w of 1e-310, a denormal) no
+/// longer overflow `1 / w` and huge ones keep headroom.
+pub fn normalize_clip(p: [DVec4; 3]) -> [DVec4; 3] {
+    let m = p.iter().map(|v| v.abs().max_element()).fold(0.0, f64::max);
+    if !(m > 0.0) || !m.is_finite() {
+        return p;
+    }
+    // Exponent of m (denormals included: log2 is exact enough to pick k
+    // within one, and the result is only required to be near 1).
+    let e = m.log2().floor() as i32;
+    // Two factors so that 2^-e never overflows for denormal m.
+    let (a, b) = (-e / 2, -e - (-e / 2));
+    p.map(|v| v * pow2(a) * pow2(b))
+}
+
 /// Clips and sets up every triangle of `scene`, in drawing order.
 pub fn prepare(scene: &Scene, interp: Interpolation, granularity: LodGranularity) -> Vec<Piece> {
     let (w, h) = (scene.width(), scene.height());
@@ -44,14 +69,22 @@ pub fn prepare(scene: &Scene, interp: Interpolation, granularity: LodGranularity
     let mut out = Vec::with_capacity(scene.triangles().len());
     for (index, t) in scene.triangles().iter().enumerate() {
         let uv = rebased_uv(t, scene.wrap());
-        let cv: [ClipVertex; 3] =
-            [0, 1, 2].map(|k| ClipVertex { pos: DVec4::from_array(t[k].clip), uv: uv[k] });
+        let pos = normalize_clip([0, 1, 2].map(|k| DVec4::from_array(t[k].clip)));
+        let cv: [ClipVertex; 3] = [0, 1, 2].map(|k| ClipVertex { pos: pos[k], uv: uv[k] });
         let poly = clip_triangle(&cv, g);
         let verts = poly.vertices();
         if verts.len() < 3 {
             continue;
         }
         let screen: Vec<ScreenVertex> = verts.iter().map(|v| ScreenVertex::project(v, w, h)).collect();
+        // A clipped vertex arbitrarily close to the eye point (w -> 0 with
+        // x, y, z -> 0) can still project to a non-finite or out-of-band
+        // position; such a polygon has no usable extent, and letting it through
+        // would overflow the fixed-point setup.
+        let limit = 2.0 * MAX_PIXEL_COORD;
+        if !screen.iter().all(|s| s.exact.is_finite() && s.exact.abs().max_element() <= limit && s.inv_w.is_finite()) {
+            continue;
+        }
         let first = out.len();
         for k in 1..screen.len() - 1 {
             if let Some(setup) = TriangleSetup::new([screen[0], screen[k], screen[k + 1]], w, h, index as u32) {
@@ -82,5 +115,42 @@ mod tests {
         let m = rebase([7.5, 8.5, 8.0], WrapMode::Mirror);
         assert_eq!(m, [-0.5, 0.5, 0.0]);
         assert_eq!(rebase([5.0, 6.0, 7.0], WrapMode::Clamp), [5.0, 6.0, 7.0]);
+    }
+
+    fn scene_scaled(scale: f64) -> Scene {
+        let v = |x: f64, y: f64, w: f64| {
+            crate::scene::Vertex { clip: [x * w * scale, y * w * scale, 0.0, w * scale], uv: [x, y] }
+        };
+        let t = [v(-0.9, -0.8, 1.0), v(0.9, -0.7, 3.0), v(0.1, 0.9, 7.0)];
+        Scene::new("s", 32, 32, crate::sampler::Wrap::both(WrapMode::Repeat), [0.0; 4], vec![t]).unwrap()
+    }
+
+    #[test]
+    fn denormal_clip_coordinates_set_up_like_ordinary_ones() {
+        // Before normalisation, 1 / 1e-310 = inf made the fixed-point
+        // positions saturate and the area product overflow (a panic with
+        // overflow checks).
+        let base = prepare(&scene_scaled(1.0), Interpolation::Perspective, LodGranularity::Pixel);
+        for s in [1e-310, 1e-300, 1e-30, 1e30] {
+            let p = prepare(&scene_scaled(s), Interpolation::Perspective, LodGranularity::Pixel);
+            assert_eq!(p.len(), base.len(), "scale {s}");
+            for (a, b) in p.iter().zip(&base) {
+                assert_eq!(a.setup.edges, b.setup.edges, "scale {s}");
+                assert_eq!(a.setup.bbox, b.setup.bbox, "scale {s}");
+                let (x, y) = (10.5, 12.5);
+                let (ua, ub) = (a.setup.uv_at(Interpolation::Perspective, x, y), b.setup.uv_at(Interpolation::Perspective, x, y));
+                assert!((ua - ub).abs().max_element() < 1e-12, "scale {s}: {ua} {ub}");
+            }
+        }
+    }
+
+    #[test]
+    fn power_of_two_normalisation_is_exact_on_ordinary_triangles() {
+        let p = [DVec4::new(0.3, -0.7, 0.1, 1.5), DVec4::new(2.0, 1.0, 0.5, 3.0), DVec4::new(-1.0, 0.2, 0.9, 0.75)];
+        let n = normalize_clip(p);
+        for k in 0..3 {
+            // Scaled by exactly 1/2: every component halves exactly.
+            assert_eq!(n[k] * 2.0, p[k]);
+        }
     }
 }

@@ -98,6 +98,11 @@ impl Jacobian {
     #[inline(always)]
     pub fn lod(self, model: LodModel) -> f32 {
         let j = self.sanitized();
+        // An infinite entry is the coarsest LOD under every model (module
+        // docs); without this, Sharp's min() would pick the finite column.
+        if j.dudx.is_infinite() | j.dudy.is_infinite() | j.dvdx.is_infinite() | j.dvdy.is_infinite() {
+            return f32::INFINITY;
+        }
         // 0.5 * log2(squared norm) avoids a square root per pixel.
         let sq = match model {
             LodModel::Blur => j.column_x().length_squared().max(j.column_y().length_squared()),
@@ -212,7 +217,7 @@ mod tests {
         let nan = jac(f32::NAN, 1.0, 0.0, 1.0);
         for m in LodModel::all() {
             assert_eq!(nan.lod(m), f32::NEG_INFINITY);
-            assert_eq!(jac(f32::INFINITY, 0.0, 0.0, 1.0).lod(LodModel::Blur), f32::INFINITY);
+            assert_eq!(jac(f32::INFINITY, 0.0, 0.0, 1.0).lod(m), f32::INFINITY);
         }
         let f = nan.footprint(LodModel::Exact);
         assert!(f.rho_max == 0.0 && f.major.is_finite());

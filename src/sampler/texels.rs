@@ -2,7 +2,7 @@
 //! filters (nearest, bilinear) on one level, compiled once per wrap pair and
 //! encoding.
 
-use super::wrap::{WrapAxis, floor_index};
+use super::wrap::{INDEX_LIMIT, WrapAxis, floor_index};
 use crate::texture::{Level, TexelDecode};
 use glam::{Vec2, Vec4};
 
@@ -53,12 +53,14 @@ impl<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Texels<'a, WU, WV, D> {
         let tx = uv.x * level.width() as f32 - 0.5;
         let ty = uv.y * level.height() as f32 - 0.5;
         let (i0, j0) = (floor_index(tx), floor_index(ty));
-        // max/min (not clamp) so a NaN or infinite coordinate yields weight 0
-        // instead of a NaN colour.
+        // Weights from the coordinate clamped as floor_index clamps it, so an
+        // infinite (or beyond +-2^30) coordinate has weight 0 at index
+        // +-2^30, as the reference documents (unclamped, inf - 2^30 gave
+        // weight 1). max/min (not clamp) so NaN yields weight 0, not a NaN colour.
         #[allow(clippy::manual_clamp)]
-        let wx = (tx - i0 as f32).max(0.0).min(1.0);
+        let wx = (tx.clamp(-INDEX_LIMIT, INDEX_LIMIT) - i0 as f32).max(0.0).min(1.0);
         #[allow(clippy::manual_clamp)]
-        let wy = (ty - j0 as f32).max(0.0).min(1.0);
+        let wy = (ty.clamp(-INDEX_LIMIT, INDEX_LIMIT) - j0 as f32).max(0.0).min(1.0);
         let t00 = self.fetch(level, i0, j0);
         let t10 = self.fetch(level, i0 + 1, j0);
         let t01 = self.fetch(level, i0, j0 + 1);
