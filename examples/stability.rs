@@ -47,17 +47,18 @@ fn main() -> ExitCode {
     let mut failed = false;
     for case in cases::cases() {
         if case.heavy && skip_heavy {
-            writeln!(md, "| `{}` | (skipped: heavy) | | | {} | |", case.name, case.stable_by).ok();
+            writeln!(md, "| `{}` | (skipped: heavy) | | | {} | |", case.name, case.stable_by.replace('|', "\\|")).ok();
             continue;
         }
         let start = Instant::now();
         let o = (case.run)();
+        let stable_by = case.stable_by.replace('|', "\\|");
         let secs = start.elapsed().as_secs_f64();
         eprintln!("{}: {:.1} s", case.name, secs);
         for (k, c) in o.checks.iter().enumerate() {
             let ok = c.measured <= c.bound;
             failed |= !ok;
-            let (stable, time) = if k == 0 { (case.stable_by, format!("{secs:.2} s")) } else { ("", String::new()) };
+            let (stable, time) = if k == 0 { (stable_by.as_str(), format!("{secs:.2} s")) } else { ("", String::new()) };
             writeln!(
                 md,
                 "| `{}` | {}{} | {} | {} | {} | {} |",
