@@ -63,7 +63,7 @@ fn main() -> ExitCode {
                 md,
                 "| `{}` | {}{} | {} | {} | {} | {} |",
                 case.name,
-                c.what,
+                c.what.replace('|', "\\|"),
                 if ok { "" } else { " **FAILED**" },
                 fmt(c.bound),
                 fmt(c.measured),
