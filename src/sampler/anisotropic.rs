@@ -45,7 +45,7 @@ pub fn plan(rho_max: f32, rho_min: f32, major: Vec2, max_aniso: f32, bias: f32, 
     // then to 1 through the upper bound max(1, rho_max).
     let eta = ratio.min(max_aniso).max(1.0).min(rho_max.max(1.0));
     let probes = super::wrap::ceil_positive(eta - PROBE_COUNT_SLACK).clamp(1, 16);
-    let lambda = (rho_max / eta).log2() + bias;
+    let lambda = super::lod::fast_log2(rho_max / eta) + bias;
     let span = if probes > 1 { major * (1.0 - 1.0 / eta) / size } else { Vec2::ZERO };
     AnisoPlan { eta, probes, lambda, span }
 }

@@ -18,6 +18,7 @@
 
 use super::mode::LodModel;
 use glam::{DVec2, Vec2};
+use std::sync::LazyLock;
 
 /// Screen-space derivatives of normalised texture coordinates, per pixel.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -114,7 +115,7 @@ impl Jacobian {
             }
             LodModel::Exact => return (j.singular_values().0.log2()) as f32,
         };
-        0.5 * sq.log2()
+        0.5 * fast_log2(sq)
     }
 
     /// The singular values `(sigma1, sigma2)` in f64; `sigma2 = |det J| /
@@ -176,9 +177,57 @@ impl Jacobian {
     }
 }
 
+const LOG2_TABLE_BITS: u32 = 8;
+const LOG2_TABLE_SIZE: usize = 1 << LOG2_TABLE_BITS;
+
+/// `log2(1 + k / 256)` for `k = 0..=256`.
+static LOG2_TABLE: LazyLock<[f32; LOG2_TABLE_SIZE + 1]> =
+    LazyLock::new(|| std::array::from_fn(|k| (1.0 + k as f64 / LOG2_TABLE_SIZE as f64).log2() as f32));
+
+/// `log2(x)` from the exponent bits and a 257-entry table of the mantissa's
+/// log, linearly interpolated: absolute error below 3e-6 plus the f32
+/// rounding of the result (the LOD's
+/// fraction is a lerp weight, where 3e-6 is invisible), exact at powers of
+/// two (so `rho = 1` is exactly LOD 0, the magnification threshold), and
+/// monotone. Zero, subnormal, infinite and NaN inputs take `f32::log2`.
+#[inline(always)]
+pub fn fast_log2(x: f32) -> f32 {
+    let bits = x.to_bits();
+    let exp = (bits >> 23) as i32; // sign bit set => >= 256
+    if !(1..255).contains(&exp) {
+        return x.log2();
+    }
+    let mant = bits & 0x007f_ffff;
+    let shift = 23 - LOG2_TABLE_BITS;
+    let k = (mant >> shift) as usize;
+    let frac = (mant & ((1 << shift) - 1)) as f32 * (1.0 / (1u32 << shift) as f32);
+    let t = &*LOG2_TABLE;
+    (exp - 127) as f32 + t[k] + (t[k + 1] - t[k]) * frac
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fast_log2_is_within_3e6_exact_at_powers_of_two_and_monotone() {
+        let mut prev = f32::NEG_INFINITY;
+        for i in 0..200_000 {
+            let x = 1e-6f32 * 1.0002f32.powi(i);
+            let got = fast_log2(x);
+            // Interpolation error plus the f32 rounding of the result.
+            let exact = (x as f64).log2();
+            assert!((got as f64 - exact).abs() < 3e-6 + exact.abs() * 1.2e-7, "{x}");
+            assert!(got >= prev, "not monotone at {x}");
+            prev = got;
+        }
+        for k in -126..128 {
+            assert_eq!(fast_log2(2f32.powi(k)), k as f32);
+        }
+        assert_eq!(fast_log2(0.0), f32::NEG_INFINITY);
+        assert_eq!(fast_log2(f32::INFINITY), f32::INFINITY);
+        assert!(fast_log2(f32::NAN).is_nan() && fast_log2(-1.0).is_nan());
+    }
 
     fn jac(dudx: f32, dudy: f32, dvdx: f32, dvdy: f32) -> Jacobian {
         Jacobian { dudx, dudy, dvdx, dvdy }

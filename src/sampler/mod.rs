@@ -19,7 +19,7 @@ mod wrap;
 
 pub use anisotropic::{AnisoKernel, AnisoPlan, PROBE_COUNT_SLACK, plan as aniso_plan};
 pub use ewa::{EWA_ALPHA, EWA_TEXEL_BUDGET, Ellipse, EwaKernel, ewa_weight};
-pub use lod::{Footprint, Jacobian, UvDerivatives};
+pub use lod::{Footprint, Jacobian, UvDerivatives, fast_log2};
 pub use mode::{FilterMode, LodModel, MAX_ANISOTROPY_LIMIT, MaxAnisotropy, Wrap, WrapMode};
 pub use point::{BilinearKernel, PointKernel};
 pub use reference::ReferenceSampler;

@@ -34,7 +34,7 @@ impl<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Texels<'a, WU, WV, D> {
         let [ax, ay] = level.axes();
         let x = self.wrap_u.wrap(i, ax);
         let y = self.wrap_v.wrap(j, ay);
-        self.decode.decode(level.texel(x, y))
+        self.decode.decode(level.texel_at(y * level.width() + x))
     }
 
     /// GL NEAREST on level `l`: texel `wrap(floor(u * W)), wrap(floor(v * H))`.
@@ -62,10 +62,16 @@ impl<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Texels<'a, WU, WV, D> {
         let wx = (tx.clamp(-INDEX_LIMIT, INDEX_LIMIT) - i0 as f32).max(0.0).min(1.0);
         #[allow(clippy::manual_clamp)]
         let wy = (ty.clamp(-INDEX_LIMIT, INDEX_LIMIT) - j0 as f32).max(0.0).min(1.0);
-        let t00 = self.fetch(level, i0, j0);
-        let t10 = self.fetch(level, i0 + 1, j0);
-        let t01 = self.fetch(level, i0, j0 + 1);
-        let t11 = self.fetch(level, i0 + 1, j0 + 1);
+        // Four wraps (not eight) and two row offsets for the 2x2 footprint.
+        let [ax, ay] = level.axes();
+        let (x0, x1) = (self.wrap_u.wrap(i0, ax), self.wrap_u.wrap(i0 + 1, ax));
+        let w = level.width();
+        let (r0, r1) = (self.wrap_v.wrap(j0, ay) * w, self.wrap_v.wrap(j0 + 1, ay) * w);
+        let d = &self.decode;
+        let t00 = d.decode(level.texel_at(r0 + x0));
+        let t10 = d.decode(level.texel_at(r0 + x1));
+        let t01 = d.decode(level.texel_at(r1 + x0));
+        let t11 = d.decode(level.texel_at(r1 + x1));
         let top = t00.lerp(t10, wx);
         let bottom = t01.lerp(t11, wx);
         top.lerp(bottom, wy)

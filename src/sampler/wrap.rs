@@ -121,8 +121,19 @@ fn fastmod(a: u32, magic: u64, d: u32) -> u32 {
     ((low as u128 * d as u128) >> 64) as u32
 }
 
-/// One wrap mode along one axis.
-pub trait WrapAxis: Copy + Send + Sync {
+mod sealed {
+    /// Only this module's wrap modes exist: the texel fetch relies on
+    /// their results being in range.
+    pub trait Sealed {}
+    impl Sealed for super::RepeatWrap {}
+    impl Sealed for super::ClampWrap {}
+    impl Sealed for super::MirrorWrap {}
+    impl Sealed for super::MixedWrap {}
+}
+
+/// One wrap mode along one axis (sealed: the fetch relies on `wrap`
+/// returning an index below the axis length for every input).
+pub trait WrapAxis: Copy + Send + Sync + sealed::Sealed {
     /// The wrapped index in `0..n` for an integer index with
     /// `|i| <= 2^30 + 1` (what [`floor_index`] and its `+ 1` produce).
     fn wrap(&self, i: i32, axis: &AxisSize) -> u32;

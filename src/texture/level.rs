@@ -48,6 +48,18 @@ impl Level {
         &self.texels
     }
 
+    /// The packed texel at row-major index `i = y * width + x`, for indices
+    /// produced by wrapping (always in range: the wrap traits are sealed and
+    /// each returns `x < width`, `y < height`).
+    #[inline(always)]
+    pub(crate) fn texel_at(&self, i: u32) -> u32 {
+        debug_assert!((i as usize) < self.texels.len());
+        // SAFETY: every caller builds `i` from `WrapAxis::wrap` results,
+        // which are `< width` and `< height` for every input (sealed trait,
+        // proven in wrap.rs tests), so `i < width * height = len`.
+        unsafe { *self.texels.get_unchecked(i as usize) }
+    }
+
     /// The packed texel at column `x`, row `y`. Callers pass wrapped indices;
     /// an index outside the level is clamped rather than panicking.
     #[inline(always)]
