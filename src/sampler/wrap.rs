@@ -45,14 +45,12 @@ pub fn floor_i64(x: f64) -> i64 {
     t.saturating_sub(((t as f64) > x) as i64)
 }
 
-/// One axis of a level with what wrapping needs precomputed: a mask for
-/// power-of-two sizes, otherwise Lemire's direct remainder (Lemire, Kaser,
+/// One axis of a level with what wrapping needs precomputed: Lemire's direct remainder (Lemire, Kaser,
 /// Kurz 2019, "Faster Remainder by Direct Computation") for `n` and `2n`,
 /// so no texel fetch pays for an integer division.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct AxisSize {
     n: u32,
-    pot: bool,
     magic: u64,
     magic2: u64,
     offset: u32,
@@ -73,7 +71,6 @@ impl AxisSize {
         let offset = |d: u64| (INDEX_SPAN.div_ceil(d) * d) as u32;
         Self {
             n,
-            pot: n.is_power_of_two(),
             magic: magic(n as u64),
             magic2: magic(2 * n as u64),
             offset: offset(n as u64),
@@ -95,21 +92,15 @@ impl AxisSize {
     /// `i mod n` in `0..n` for `|i| <= 2^30 + 1`.
     #[inline(always)]
     fn rem(&self, i: i32) -> u32 {
-        if self.pot {
-            i as u32 & (self.n - 1)
-        } else {
-            fastmod((i as i64 + self.offset as i64) as u32, self.magic, self.n)
-        }
+        // One branch-free path for every size: a mask for powers of two
+        // would save a multiply but cost a branch (or both paths as cmov).
+        fastmod((i as i64 + self.offset as i64) as u32, self.magic, self.n)
     }
 
     /// `i mod 2n` in `0..2n` for `|i| <= 2^30 + 1`.
     #[inline(always)]
     fn rem2(&self, i: i32) -> u32 {
-        if self.pot {
-            i as u32 & (2 * self.n - 1)
-        } else {
-            fastmod((i as i64 + self.offset2 as i64) as u32, self.magic2, 2 * self.n)
-        }
+        fastmod((i as i64 + self.offset2 as i64) as u32, self.magic2, 2 * self.n)
     }
 }
 
