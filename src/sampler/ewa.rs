@@ -138,8 +138,11 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> EwaKernel<'_, WU, WV, D> {
         }
         // Q = Sigma^-1; r^2 = A dx^2 + 2 B dx dy + C dy^2.
         let (qa, qb, qc) = (syy / det, -sxy / det, sxx / det);
-        let cx = uv.x as f64 * w - 0.5;
-        let cy = uv.y as f64 * h - 0.5;
+        // Beyond +-2^30 texels the coordinate's own rounding step exceeds
+        // the ellipse; clamp as floor_index does so rows stay short.
+        let lim = super::INDEX_LIMIT as f64;
+        let cx = (uv.x as f64 * w - 0.5).clamp(-lim, lim);
+        let cy = (uv.y as f64 * h - 0.5).clamp(-lim, lim);
         if !cx.is_finite() || !cy.is_finite() {
             return (Vec4::ZERO, 0.0, 0);
         }

@@ -122,16 +122,25 @@ impl Texture {
         }
         self.levels.truncate(1);
         let size = self.size();
-        let mut prev: Vec<Vec4> = self.linear_level0();
+        let mut prev: Vec<Vec4> = Vec::new();
         let mut prev_size = size;
         for l in 1..size.level_count() {
             let next_size = size.level_size(l);
             let w = prev_size.width() as usize;
             let src = &prev;
+            let this = &*self;
+            // Level 1 reads level 0's rows decoded on the fly, so a 16384^2
+            // texture never holds a 4 GiB f32 copy of level 0.
             let next = mip::box_resample(
                 (prev_size.width(), prev_size.height()),
                 (next_size.width(), next_size.height()),
-                |y, row| row.copy_from_slice(&src[y as usize * w..(y as usize + 1) * w]),
+                |y, row| {
+                    if l == 1 {
+                        this.linear_row0(y, row)
+                    } else {
+                        row.copy_from_slice(&src[y as usize * w..(y as usize + 1) * w])
+                    }
+                },
             );
             let texels = next.iter().map(|&v| self.encode(v)).collect();
             self.levels.push(Level::new(next_size, texels));
@@ -143,23 +152,34 @@ impl Texture {
 
     /// Level 0 as linear RGBA f32, from the widest data available.
     fn linear_level0(&self) -> Vec<Vec4> {
+        let w = self.size().width() as usize;
+        let mut out = vec![Vec4::ZERO; self.size().texel_count()];
+        for (y, row) in out.chunks_exact_mut(w).enumerate() {
+            self.linear_row0(y as u32, row);
+        }
+        out
+    }
+
+    /// Row `y` of level 0 as linear RGBA f32, from the widest data available.
+    fn linear_row0(&self, y: u32, row: &mut [Vec4]) {
         let decode = |c: usize, x: f64| match self.encoding {
             ColorEncoding::Srgb if c < 3 => srgb_to_linear(x),
             _ => x,
         };
+        let w = self.size().width() as usize;
+        let range = y as usize * w..(y as usize + 1) * w;
         match &self.level0_wide {
-            Some(wide) => wide
-                .iter()
-                .map(|t| Vec4::from_array(std::array::from_fn(|c| decode(c, t[c] as f64 / 65535.0) as f32)))
-                .collect(),
-            None => self.levels[0]
-                .texels()
-                .iter()
-                .map(|t| {
+            Some(wide) => {
+                for (o, t) in row.iter_mut().zip(&wide[range]) {
+                    *o = Vec4::from_array(std::array::from_fn(|c| decode(c, t[c] as f64 / 65535.0) as f32));
+                }
+            }
+            None => {
+                for (o, t) in row.iter_mut().zip(&self.levels[0].texels()[range]) {
                     let b = t.to_le_bytes();
-                    Vec4::from_array(std::array::from_fn(|c| decode(c, b[c] as f64 / 255.0) as f32))
-                })
-                .collect(),
+                    *o = Vec4::from_array(std::array::from_fn(|c| decode(c, b[c] as f64 / 255.0) as f32));
+                }
+            }
         }
     }
 

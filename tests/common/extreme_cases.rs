@@ -135,7 +135,7 @@ pub fn cases() -> Vec<Case> {
         },
         Case {
             name: "texture_16384x16384",
-            stable_by: "RGBA8 store (1 GiB, chain +1.3 GiB; build_mips peaks near 6 GiB through an f32 copy of level 0); usize texel offsets",
+            stable_by: "RGBA8 store (1 GiB, chain +1.3 GiB; build_mips streams level 0 rows, peak f32 is level 1 (1 GiB)); usize texel offsets",
             heavy: true,
             run: texture_16384,
         },
