@@ -92,7 +92,11 @@ impl Renderer {
             Ok(Self { threads, pool })
         }
         #[cfg(not(feature = "parallel"))]
-        Ok(Self { threads: 1 })
+        {
+            // Serial build: the requested count is validated but unused.
+            let _ = threads;
+            Ok(Self { threads: 1 })
+        }
     }
 
     /// The number of threads renders use.
