@@ -8,6 +8,7 @@
 pub mod aa;
 pub mod error;
 pub mod framebuffer;
+pub mod gallery;
 pub mod plan;
 pub mod raster;
 pub mod render;

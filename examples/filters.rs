@@ -1,0 +1,96 @@
+//! Renders one floor to the horizon with every filter mode and writes
+//! `<mode>.png` for each plus `filters_sheet.png`, all modes side by side.
+//!
+//! ```text
+//! cargo run --release --example filters -- OUT_DIR
+//! ```
+//!
+//! The floor carries a coarse 64x64 grid texture (`scenes::grid_texture`),
+//! so near the camera it is magnified about 10 times (point shows texel
+//! blocks, bilinear blurs them) while towards the horizon it is minified
+//! strongly and at a grazing angle (no mips: aliasing and moire;
+//! trilinear: grey blur; anisotropic and EWA: sharp lines further out).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use texrast::gallery::{sheet, tiled_floor};
+use texrast::scenes::grid_texture;
+use texrast::{FilterMode, RenderOptions, Renderer};
+
+/// Size of each render.
+const WIDTH: u32 = 640;
+/// Height of each render.
+const HEIGHT: u32 = 480;
+/// Contact-sheet columns.
+const SHEET_COLUMNS: usize = 4;
+/// Pixels between the sheet's tiles.
+const GAP: u32 = 4;
+
+fn usage() -> &'static str {
+    "usage: cargo run --release --example filters -- OUT_DIR"
+}
+
+fn out_dir() -> Result<PathBuf, String> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match args.as_slice() {
+        [a] if a == "-h" || a == "--help" => Err(usage().to_string()),
+        [a] if !a.starts_with('-') => Ok(PathBuf::from(a)),
+        [] => Err(format!("missing OUT_DIR; {}", usage())),
+        _ => Err(format!("expected exactly one argument, OUT_DIR; {}", usage())),
+    }
+}
+
+fn main() -> ExitCode {
+    let dir = match out_dir() {
+        Ok(d) => d,
+        Err(msg) => {
+            eprintln!("filters: {msg}");
+            return ExitCode::from(2);
+        }
+    };
+    match run(&dir) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("filters: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(dir: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let scene = tiled_floor(WIDTH, HEIGHT, 1, 4, 25.0, 0.45).map_err(|e| e.to_string())?;
+    let mut texture = grid_texture(64, 64).map_err(|e| e.to_string())?;
+    texture.build_mips();
+    let renderer = Renderer::new(0).map_err(|e| e.to_string())?;
+    let modes = FilterMode::all();
+    let mut images = Vec::with_capacity(modes.len());
+    for &mode in &modes {
+        let image = renderer
+            .render(&scene, &texture, &RenderOptions::with_mode(mode))
+            .map_err(|e| format!("{mode}: {e}"))?;
+        let path = dir.join(format!("{mode}.png"));
+        image.save_png(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        println!("{}: floor with a 64x64 grid texture, filter {mode}", path.display());
+        images.push(image);
+    }
+    let sheet_img = sheet(&images, SHEET_COLUMNS, GAP, [255, 255, 255, 255]);
+    let path = dir.join("filters_sheet.png");
+    sheet_img.save_png(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let legend: Vec<String> = modes
+        .chunks(SHEET_COLUMNS)
+        .enumerate()
+        .map(|(r, row)| {
+            let names: Vec<String> = row.iter().map(|m| m.to_string()).collect();
+            format!("row {}: {}", r + 1, names.join(" | "))
+        })
+        .collect();
+    println!(
+        "{}: all {} modes, {} per row, left to right: {}",
+        path.display(),
+        modes.len(),
+        SHEET_COLUMNS,
+        legend.join("; ")
+    );
+    Ok(())
+}
