@@ -1,0 +1,53 @@
+//! Whole-frame render throughput (pixels/s, Throughput::Elements = width *
+//! height) per scene, filter and thread count: the grazing plane (1024x768,
+//! 10 degrees), the tunnel (1024x768, 5760 triangles) and the peers' floor
+//! (640x480), each with point, bilinear, trilinear, aniso16 and ewa, on
+//! renderers of 1 and 2 threads built outside the timing loop. The texture
+//! is a 256x256 grid with its mip chain.
+//!
+//! `cargo bench --bench raster` takes a few minutes (10 samples, 2 s each);
+//! `cargo test --benches` renders each case once.
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use std::hint::black_box;
+use std::time::Duration;
+use texrast::scenes::{floor_plane, grazing_plane, grid_texture, tunnel};
+use texrast::{FilterMode, RenderOptions, Renderer, Scene, Wrap, WrapMode};
+
+const MODES: [&str; 5] = ["point", "bilinear", "trilinear", "aniso16", "ewa"];
+const THREADS: [usize; 2] = [1, 2];
+
+fn scenes() -> Vec<Scene> {
+    vec![
+        grazing_plane(1024, 768, 10.0, 8.0, Wrap::both(WrapMode::Repeat)).expect("grazing plane"),
+        tunnel(1024, 768, 96, 30, 40.0).expect("tunnel"),
+        floor_plane(640, 480, 25.0, 0.5).expect("floor"),
+    ]
+}
+
+fn raster(c: &mut Criterion) {
+    let mut texture = grid_texture(256, 256).expect("grid texture");
+    texture.build_mips();
+    let renderers: Vec<Renderer> = THREADS.iter().map(|&t| Renderer::new(t).expect("renderer")).collect();
+    let modes: Vec<FilterMode> = MODES.iter().map(|m| m.parse().expect("mode name")).collect();
+    for scene in scenes() {
+        let mut g = c.benchmark_group(format!("render/{}_{}x{}", scene.name(), scene.width(), scene.height()));
+        g.throughput(Throughput::Elements(u64::from(scene.width()) * u64::from(scene.height())));
+        g.sample_size(10).measurement_time(Duration::from_secs(2)).warm_up_time(Duration::from_millis(500));
+        for &mode in &modes {
+            let opts = RenderOptions::with_mode(mode);
+            for r in &renderers {
+                g.bench_function(BenchmarkId::new(mode.to_string(), format!("{}t", r.threads())), |b| {
+                    b.iter(|| {
+                        let img = r.render(black_box(&scene), black_box(&texture), black_box(&opts)).expect("render");
+                        black_box(img)
+                    })
+                });
+            }
+        }
+        g.finish();
+    }
+}
+
+criterion_group!(benches, raster);
+criterion_main!(benches);
