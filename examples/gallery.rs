@@ -137,8 +137,8 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
         Artifact {
             file: "lod_models.png",
             what: "an oblique plane (15 degrees), trilinear, LOD from BLUR | SHARP | LOCKHEED | EXACT: \
-                   blur and exact (largest axis) blur the distance, sharp (shortest axis) aliases, \
-                   lockheed lies between",
+                   sharp (shortest column) aliases; blur, lockheed and exact look alike, exact \
+                   (the largest singular value, never below the other two) the blurriest",
             scene: grazing_plane(WIDTH, HEIGHT, 15.0, 1.5, repeat)?,
             texture: fine_checker,
             panels: LodModel::all()
