@@ -107,6 +107,7 @@ struct Row {
     threads: usize,
     frames: u32,
     ms: f64,
+    min_ms: f64,
     mpix_s: f64,
     rmse: f64,
     psnr: f64,
@@ -300,8 +301,10 @@ fn run(args: &Args) -> Res<()> {
         bar.inc(1);
         bar.set_message(format!("{}: rendering", rs.name));
         let timed = time_configs(&renderer, rs, &configs, frames, &bar)?;
-        for (cfg, (image, ms)) in configs.iter().zip(timed) {
-            rows.push(evaluate(args, &renderer, rs, &truth, cfg, &image, ms, frames)?);
+        for (cfg, (image, ms, min_ms)) in configs.iter().zip(timed) {
+            let mut row = evaluate(args, &renderer, rs, &truth, cfg, &image, ms, frames)?;
+            row.min_ms = min_ms;
+            rows.push(row);
         }
         let scene_rows: Vec<&Row> = rows.iter().filter(|r| r.scene == rs.name).collect();
         say(format!("{}: {}", rs.name, scene_findings(&scene_rows)));
@@ -352,7 +355,7 @@ fn time_configs(
     configs: &[Config],
     frames: u32,
     bar: &ProgressBar,
-) -> Res<Vec<(texrast::Image, f64)>> {
+) -> Res<Vec<(texrast::Image, f64, f64)>> {
     let opts: Vec<RenderOptions> = configs
         .iter()
         .map(|c| RenderOptions { mode: c.mode, lod_model: c.lod, aa: c.aa, ..RenderOptions::default() })
@@ -371,7 +374,14 @@ fn time_configs(
             bar.inc(1);
         }
     }
-    Ok(images.into_iter().zip(times.iter_mut().map(|t| median(t))).collect())
+    Ok(images
+        .into_iter()
+        .zip(times.iter_mut())
+        .map(|(image, t)| {
+            let m = median(t);
+            (image, m, t.first().copied().unwrap_or(f64::NAN))
+        })
+        .collect())
 }
 
 /// Metrics of one configuration's image against the truth; writes its
@@ -410,6 +420,7 @@ fn evaluate(
         threads: renderer.threads(),
         frames,
         ms,
+        min_ms: ms,
         mpix_s: f64::from(w) * f64::from(h) / (ms * 1e3),
         rmse: stats.rmse,
         psnr: stats.psnr,
@@ -488,6 +499,10 @@ fn scene_findings(rows: &[&Row]) -> String {
         return s;
     };
     let worst = rows.iter().copied().max_by(|a, b| a.rmse.total_cmp(&b.rmse)).unwrap_or(best);
+    if worst.rmse - best.rmse <= 0.01 * worst.rmse {
+        write!(s, "Every configuration has the same RMSE ({:.2}): they render the same image.", best.rmse).ok();
+        return s;
+    }
     write!(
         s,
         "Closest to the truth: **{}** (RMSE {:.2}, {:.2} ms); farthest: {} (RMSE {:.2}).",
@@ -512,8 +527,18 @@ fn scene_findings(rows: &[&Row]) -> String {
         .ok();
     }
     if let Some((e, a)) = pair("ewa", "aniso16") {
-        let cmp = if e.rmse < a.rmse { "beats" } else { "loses to" };
+        let cmp = if (e.rmse - a.rmse).abs() <= 0.01 * a.rmse {
+            "ties with"
+        } else if e.rmse < a.rmse {
+            "beats"
+        } else {
+            "loses to"
+        };
         write!(s, " ewa {cmp} aniso16 ({:.2} vs {:.2}) at {:.2}x its time.", e.rmse, a.rmse, ratio(e.ms, a.ms)).ok();
+    }
+    let flips: Vec<(&Row, f64)> = rows.iter().copied().filter_map(|r| Some((r, r.flip?))).collect();
+    if let Some((fb, f)) = flips.iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
+        write!(s, " Lowest FLIP: {} ({f:.4}).", fb.label).ok();
     }
     let lods: Vec<&Row> = rows.iter().copied().filter(|r| r.mode == "trilinear" && r.aa == "none").collect();
     if let Some(bl) = lods.iter().min_by(|a, b| a.rmse.total_cmp(&b.rmse)) {
@@ -586,6 +611,21 @@ fn overall_findings(rows: &[Row], truths: &[TruthInfo]) -> String {
         let scene_rows: Vec<&Row> = rows.iter().filter(|r| r.scene == t.scene).collect();
         if let Some(b) = scene_rows.iter().min_by(|a, b| a.rmse.total_cmp(&b.rmse)) {
             wins.push((t.scene.clone(), b.label.clone()));
+            let by_flip = scene_rows
+                .iter()
+                .filter_map(|r| Some((r, r.flip?)))
+                .min_by(|a, b| a.1.total_cmp(&b.1));
+            // Only when the RMSE winner's FLIP is clearly (2%) worse.
+            let clear = |fv: f64| b.flip.is_some_and(|bf| bf > 1.02 * fv);
+            if let Some((f, fv)) = by_flip.filter(|(f, fv)| f.label != b.label && clear(*fv)) {
+                writeln!(
+                    s,
+                    "- {}: FLIP ranks {} first ({fv:.4}), RMSE ranks {} first: the perceptual metric and the \
+                     box truth disagree.",
+                    t.scene, f.label, b.label
+                )
+                .ok();
+            }
         }
         let get = |l: &str| find(&scene_rows, l).map(|r| r.rmse);
         if let (Some(p), Some(tr)) = (get("point"), get("trilinear")) {
@@ -625,12 +665,13 @@ fn overall_findings(rows: &[Row], truths: &[TruthInfo]) -> String {
             Some((find(&sr, "ewa")?.rmse, find(&sr, "aniso16")?.rmse))
         })
         .collect();
-    let losses = ewa_vs.iter().filter(|(e, a)| e > a).count();
+    let losses = ewa_vs.iter().filter(|(e, a)| *e > 1.01 * a).count();
+    let ties = ewa_vs.iter().filter(|(e, a)| (e - a).abs() <= 0.01 * a).count();
     if !ewa_vs.is_empty() {
         let (unit, lo, hi) = ewa_sigmas();
         writeln!(
             s,
-            "- ewa has a higher RMSE than aniso16 on {losses} of {} scenes. The truth is a box of one pixel \
+            "- ewa has a higher RMSE than aniso16 on {losses} of {} scenes (within 1% on {ties}). The truth is a box of one pixel \
              (standard deviation {:.3} px per axis); ewa's truncated Gaussian (alpha {}) over a footprint of one \
              pixel radius has {unit:.3} px, and the one-texel reconstruction term it adds in the level chosen by the \
              minor axis (0.5 to 1 px there) widens that to {lo:.2} to {hi:.2} px across the minor axis: {:.1} to {:.1} \
@@ -667,12 +708,12 @@ fn ewa_sigmas() -> (f64, f64, f64) {
 
 fn csv(rows: &[Row]) -> String {
     let mut s = String::from(
-        "scene,width,height,mode,aa,lod,threads,frames,ms,mpixels_per_s,rmse,psnr_db,max_error,flip,truth_residual\n",
+        "scene,width,height,mode,aa,lod,threads,frames,ms,min_ms,mpixels_per_s,rmse,psnr_db,max_error,flip,truth_residual\n",
     );
     for r in rows {
         writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{:.4},{:.3},{:.4},{:.3},{:.2},{},{:.4}",
+            "{},{},{},{},{},{},{},{},{:.4},{:.4},{:.3},{:.4},{:.3},{:.2},{},{:.4}",
             r.scene,
             r.width,
             r.height,
@@ -682,6 +723,7 @@ fn csv(rows: &[Row]) -> String {
             r.threads,
             r.frames,
             r.ms,
+            r.min_ms,
             r.mpix_s,
             r.rmse,
             r.psnr,
@@ -700,7 +742,7 @@ fn json(rows: &[Row], truths: &[TruthInfo], total_s: f64) -> Res<String> {
         .map(|r| {
             serde_json::json!({
                 "scene": r.scene, "width": r.width, "height": r.height, "mode": r.mode, "aa": r.aa,
-                "lod": r.lod, "threads": r.threads, "frames": r.frames, "median_ms": r.ms,
+                "lod": r.lod, "threads": r.threads, "frames": r.frames, "median_ms": r.ms, "min_ms": r.min_ms,
                 "mpixels_per_s": r.mpix_s, "rmse": r.rmse, "psnr_db": r.psnr, "max_error": r.max_err,
                 "flip": r.flip, "truth_residual": r.truth_residual,
             })
@@ -800,6 +842,7 @@ mod tests {
             threads: 1,
             frames: 5,
             ms,
+            min_ms: ms,
             mpix_s: 8.0 / (ms * 1e3),
             rmse,
             psnr: texrast::reference::psnr(rmse),
@@ -863,6 +906,13 @@ mod tests {
         let (unit, lo, hi) = ewa_sigmas();
         let bx = 1.0 / 12f64.sqrt();
         assert!(unit > bx && lo > 1.4 * bx && hi < 1.9 * bx, "{unit} {lo} {hi} vs {bx}");
+    }
+
+    #[test]
+    fn findings_say_when_all_configurations_tie() {
+        let rows = [row("point", 1.0, 5.0), row("trilinear", 2.0, 5.0)];
+        let refs: Vec<&Row> = rows.iter().collect();
+        assert!(scene_findings(&refs).contains("same RMSE (5.00)"));
     }
 
     #[test]
