@@ -11,7 +11,7 @@
 //! strongly and at a grazing angle (no mips: aliasing and moire;
 //! trilinear: grey blur; anisotropic and EWA: sharp lines further out).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 use texrast::gallery::{sheet, tiled_floor};
 use texrast::scenes::grid_texture;
@@ -26,35 +26,11 @@ const SHEET_COLUMNS: usize = 4;
 /// Pixels between the sheet's tiles.
 const GAP: u32 = 4;
 
-fn usage() -> &'static str {
-    "usage: cargo run --release --example filters -- OUT_DIR"
-}
-
-fn out_dir() -> Result<PathBuf, String> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.as_slice() {
-        [a] if a == "-h" || a == "--help" => Err(usage().to_string()),
-        [a] if !a.starts_with('-') => Ok(PathBuf::from(a)),
-        [] => Err(format!("missing OUT_DIR; {}", usage())),
-        _ => Err(format!("expected exactly one argument, OUT_DIR; {}", usage())),
-    }
-}
+#[path = "common/out_dir.rs"]
+mod out_dir;
 
 fn main() -> ExitCode {
-    let dir = match out_dir() {
-        Ok(d) => d,
-        Err(msg) => {
-            eprintln!("filters: {msg}");
-            return ExitCode::from(2);
-        }
-    };
-    match run(&dir) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("filters: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    out_dir::main_with_out_dir("filters", run)
 }
 
 fn run(dir: &Path) -> Result<(), String> {

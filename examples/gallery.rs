@@ -8,7 +8,7 @@
 //! Prints one line per file: its name, the panels left to right, and what
 //! to look for.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 use texrast::gallery::{magnified_quad, perspective_quad, side_by_side, tiled_floor};
 use texrast::scenes::{checker, grazing_plane, grid_texture};
@@ -32,35 +32,11 @@ struct Artifact {
     panels: Vec<(&'static str, RenderOptions)>,
 }
 
-fn usage() -> &'static str {
-    "usage: cargo run --release --example gallery -- OUT_DIR"
-}
-
-fn out_dir() -> Result<PathBuf, String> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.as_slice() {
-        [a] if a == "-h" || a == "--help" => Err(usage().to_string()),
-        [a] if !a.starts_with('-') => Ok(PathBuf::from(a)),
-        [] => Err(format!("missing OUT_DIR; {}", usage())),
-        _ => Err(format!("expected exactly one argument, OUT_DIR; {}", usage())),
-    }
-}
+#[path = "common/out_dir.rs"]
+mod out_dir;
 
 fn main() -> ExitCode {
-    let dir = match out_dir() {
-        Ok(d) => d,
-        Err(msg) => {
-            eprintln!("gallery: {msg}");
-            return ExitCode::from(2);
-        }
-    };
-    match run(&dir) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("gallery: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    out_dir::main_with_out_dir("gallery", run)
 }
 
 fn opts(mode: FilterMode) -> RenderOptions {
