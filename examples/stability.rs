@@ -7,6 +7,8 @@
 //! Exits non-zero if a case misses its bound. `tests/extreme.rs` asserts
 //! the same checks and that STABILITY.md lists exactly these cases.
 
+#[path = "../tests/common/rng.rs"]
+mod rng;
 #[path = "../tests/common/extreme_cases.rs"]
 #[allow(dead_code, clippy::all)]
 mod cases;

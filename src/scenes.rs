@@ -143,24 +143,7 @@ pub fn renamed(scene: &Scene, name: &str) -> Result<Scene> {
 /// `scene` with every texture coordinate shifted by `offset` (e.g. whole
 /// periods, to check that rebasing makes 1e7 periods render like 0).
 pub fn shift_uv(scene: &Scene, offset: [f64; 2]) -> Result<Scene> {
-    let tris = scene
-        .triangles()
-        .iter()
-        .map(|t| {
-            t.map(|v| Vertex {
-                clip: v.clip,
-                uv: [v.uv[0] + offset[0], v.uv[1] + offset[1]],
-            })
-        })
-        .collect();
-    Scene::new(
-        scene.name(),
-        scene.width(),
-        scene.height(),
-        scene.wrap(),
-        scene.clear(),
-        tris,
-    )
+    map_vertices(scene, |v| Vertex { clip: v.clip, uv: [v.uv[0] + offset[0], v.uv[1] + offset[1]] })
 }
 
 /// `scene` with every vertex number rounded to `digits` significant decimal
@@ -169,24 +152,13 @@ pub fn shift_uv(scene: &Scene, offset: [f64; 2]) -> Result<Scene> {
 pub fn round_significant(scene: &Scene, digits: usize) -> Result<Scene> {
     let digits = digits.clamp(1, 17);
     let round = |x: f64| format!("{:.*e}", digits - 1, x).parse::<f64>().unwrap_or(x);
-    let tris = scene
-        .triangles()
-        .iter()
-        .map(|t| {
-            t.map(|v| Vertex {
-                clip: v.clip.map(round),
-                uv: v.uv.map(round),
-            })
-        })
-        .collect();
-    Scene::new(
-        scene.name(),
-        scene.width(),
-        scene.height(),
-        scene.wrap(),
-        scene.clear(),
-        tris,
-    )
+    map_vertices(scene, |v| Vertex { clip: v.clip.map(round), uv: v.uv.map(round) })
+}
+
+/// `scene` with `f` applied to every vertex (re-validated by `Scene::new`).
+fn map_vertices(scene: &Scene, f: impl Fn(Vertex) -> Vertex) -> Result<Scene> {
+    let tris = scene.triangles().iter().map(|t| t.map(&f)).collect();
+    Scene::new(scene.name(), scene.width(), scene.height(), scene.wrap(), scene.clear(), tris)
 }
 
 /// A screen-aligned quad covering a `width` x `height` target at

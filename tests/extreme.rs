@@ -2,6 +2,8 @@
 //! expectations and bounds live in `common/extreme_cases.rs`, shared with
 //! `examples/stability.rs`, which tables them into STABILITY.md.
 
+#[path = "common/rng.rs"]
+mod rng;
 #[path = "common/extreme_cases.rs"]
 mod cases;
 

@@ -25,23 +25,9 @@ use texrast::sampler::ReferenceSampler;
 use texrast::texture::{LinearImage, decode_channel_f64};
 use texrast::{ColorEncoding, FilterMode, LodModel, Sampler, SamplerDesc, Texture, UvDerivatives, Wrap, WrapMode};
 
-/// SplitMix64: a small seeded generator.
-struct Rng(u64);
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.f64()
-    }
-}
+#[path = "common/rng.rs"]
+mod rng;
+use rng::Rng;
 
 fn noise_texture(w: u32, h: u32, encoding: ColorEncoding, seed: u64) -> Texture {
     let mut rng = Rng(seed);
