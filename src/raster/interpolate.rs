@@ -93,27 +93,27 @@ impl TriangleSetup {
     pub fn uv_and_derivatives(&self, interp: Interpolation, x: f64, y: f64) -> PixelUv {
         match interp {
             Interpolation::Perspective => {
-                let q = self.inv_w.at(x, y);
-                let r = 1.0 / q;
-                let u = self.u_w.at(x, y) * r;
-                let v = self.v_w.at(x, y) * r;
-                PixelUv {
-                    uv: DVec2::new(u, v),
-                    duv_dx: DVec2::new(
-                        (self.u_w.dx - u * self.inv_w.dx) * r,
-                        (self.v_w.dx - v * self.inv_w.dx) * r,
-                    ),
-                    duv_dy: DVec2::new(
-                        (self.u_w.dy - u * self.inv_w.dy) * r,
-                        (self.v_w.dy - v * self.inv_w.dy) * r,
-                    ),
-                }
+                self.perspective_from_planes(self.inv_w.at(x, y), self.u_w.at(x, y), self.v_w.at(x, y))
             }
             Interpolation::Affine => PixelUv {
                 uv: DVec2::new(self.u.at(x, y), self.v.at(x, y)),
                 duv_dx: DVec2::new(self.u.dx, self.v.dx),
                 duv_dy: DVec2::new(self.u.dy, self.v.dy),
             },
+        }
+    }
+
+    /// uv and analytic derivatives from the plane values `1/w`, `u/w`,
+    /// `v/w` at a pixel: one reciprocal, then the quotient rule
+    /// `du/dx = (d(u/w)/dx - u d(1/w)/dx) * w`.
+    #[inline(always)]
+    pub fn perspective_from_planes(&self, q: f64, uw: f64, vw: f64) -> PixelUv {
+        let r = 1.0 / q;
+        let (u, v) = (uw * r, vw * r);
+        PixelUv {
+            uv: DVec2::new(u, v),
+            duv_dx: DVec2::new((self.u_w.dx - u * self.inv_w.dx) * r, (self.v_w.dx - v * self.inv_w.dx) * r),
+            duv_dy: DVec2::new((self.u_w.dy - u * self.inv_w.dy) * r, (self.v_w.dy - v * self.inv_w.dy) * r),
         }
     }
 

@@ -62,11 +62,8 @@ pub fn shade_tile<K: SampleKernel, const DERIVS: bool>(
                         match params.granularity {
                             LodGranularity::Pixel => match params.interp {
                                 Interpolation::Perspective => {
-                                    let r = 1.0 / q;
-                                    let (u, v) = (uw * r, vw * r);
-                                    let dx = DVec2::new((s.u_w.dx - u * s.inv_w.dx) * r, (s.v_w.dx - v * s.inv_w.dx) * r);
-                                    let dy = DVec2::new((s.u_w.dy - u * s.inv_w.dy) * r, (s.v_w.dy - v * s.inv_w.dy) * r);
-                                    (DVec2::new(u, v), to_uv_derivatives(dx, dy))
+                                    let p = s.perspective_from_planes(q, uw, vw);
+                                    (p.uv, to_uv_derivatives(p.duv_dx, p.duv_dy))
                                 }
                                 Interpolation::Affine => (
                                     DVec2::new(ua, va),
