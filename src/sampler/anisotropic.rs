@@ -14,7 +14,8 @@
 use super::LodParams;
 use super::SampleKernel;
 use super::lod::UvDerivatives;
-use super::texels::Texels;
+use super::texels::{Arith, FixedArith, FloatArith, Texels};
+use crate::framebuffer::pack_unorm8;
 use super::wrap::WrapAxis;
 use crate::texture::TexelDecode;
 use glam::{Vec2, Vec4};
@@ -61,27 +62,48 @@ pub struct AnisoKernel<'a, WU, WV, D> {
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for AnisoKernel<'_, WU, WV, D> {
     #[inline(always)]
     fn sample(&self, uv: Vec2, d: &UvDerivatives) -> Vec4 {
+        self.filter::<FloatArith>(uv, d)
+    }
+
+    #[inline(always)]
+    fn shade_run(&self, uv: &[Vec2], d: &[UvDerivatives], out: &mut [u32]) {
+        if D::BYTES_ARE_LINEAR {
+            for ((o, uv), d) in out.iter_mut().zip(uv).zip(d) {
+                *o = self.filter::<FixedArith>(*uv, d);
+            }
+        } else {
+            for ((o, uv), d) in out.iter_mut().zip(uv).zip(d) {
+                *o = pack_unorm8(self.filter::<FloatArith>(*uv, d));
+            }
+        }
+    }
+}
+
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
+    /// The filter in arithmetic `A`: the plan, then the mean of its probes.
+    #[inline(always)]
+    fn filter<A: Arith>(&self, uv: Vec2, d: &UvDerivatives) -> A::Out {
         let f = d.to_texels(self.size).footprint(self.lod.model);
         let p = plan(f.rho_max, f.rho_min, f.major, self.max_aniso, self.lod.bias, self.size);
         let lambda = self.lod.clamp(p.lambda);
         let t = &self.texels;
         let probe = |at: Vec2| {
             if lambda <= 0.0 {
-                t.bilinear(0, at)
+                t.bilinear_in::<A>(0, at)
             } else {
-                t.trilinear_clamped(lambda.min(t.last_level() as f32), at)
+                t.trilinear_in::<A>(lambda.min(t.last_level() as f32), at)
             }
         };
         if p.probes == 1 {
-            return probe(uv);
+            return A::finish(probe(uv));
         }
         let n = p.probes;
         let step = 1.0 / (n - 1) as f32;
-        let mut sum = Vec4::ZERO;
+        let mut sum = A::zero();
         for i in 0..n {
-            sum += probe(uv + p.span * (i as f32 * step - 0.5));
+            sum = A::add(sum, probe(uv + p.span * (i as f32 * step - 0.5)));
         }
-        sum * (1.0 / n as f32)
+        A::mean(sum, n)
     }
 }
 

@@ -18,7 +18,6 @@
 
 use super::mode::LodModel;
 use glam::{DVec2, Vec2};
-use std::sync::LazyLock;
 
 /// Screen-space derivatives of normalised texture coordinates, per pixel.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -98,23 +97,47 @@ impl Jacobian {
     /// `log2(rho)` for `model`, without bias or clamping; never NaN.
     #[inline(always)]
     pub fn lod(self, model: LodModel) -> f32 {
+        // The sum is finite exactly when no entry is NaN or infinite (or
+        // the entries are so large it overflows): one test keeps the
+        // special cases off the common path.
+        let total = self.dudx + self.dudy + self.dvdx + self.dvdy;
+        if total.is_finite() && model != LodModel::Exact {
+            return 0.5 * fast_log2(self.squared_rho(model));
+        }
+        self.lod_total(model)
+    }
+
+    /// The squared `rho` of the models that have one (not `Exact`).
+    #[inline(always)]
+    fn squared_rho(self, model: LodModel) -> f32 {
+        let j = self;
+        match model {
+            LodModel::Blur => j.column_x().length_squared().max(j.column_y().length_squared()),
+            LodModel::Sharp => j.column_x().length_squared().min(j.column_y().length_squared()),
+            // Exact has no squared rho (its callers take the SVD first);
+            // it shares Lockheed's arm only so the match needs no panic.
+            LodModel::Lockheed | LodModel::Exact => {
+                let ru = j.dudx * j.dudx + j.dudy * j.dudy;
+                let rv = j.dvdx * j.dvdx + j.dvdy * j.dvdy;
+                ru.max(rv)
+            }
+        }
+    }
+
+    /// [`Self::lod`] for every input, NaN and infinite entries included.
+    #[cold]
+    fn lod_total(self, model: LodModel) -> f32 {
         let j = self.sanitized();
         // An infinite entry is the coarsest LOD under every model (module
         // docs); without this, Sharp's min() would pick the finite column.
         if j.dudx.is_infinite() | j.dudy.is_infinite() | j.dvdx.is_infinite() | j.dvdy.is_infinite() {
             return f32::INFINITY;
         }
+        if model == LodModel::Exact {
+            return (j.singular_values().0.log2()) as f32;
+        }
         // 0.5 * log2(squared norm) avoids a square root per pixel.
-        let sq = match model {
-            LodModel::Blur => j.column_x().length_squared().max(j.column_y().length_squared()),
-            LodModel::Sharp => j.column_x().length_squared().min(j.column_y().length_squared()),
-            LodModel::Lockheed => {
-                let ru = j.dudx * j.dudx + j.dudy * j.dudy;
-                let rv = j.dvdx * j.dvdx + j.dvdy * j.dvdy;
-                ru.max(rv)
-            }
-            LodModel::Exact => return (j.singular_values().0.log2()) as f32,
-        };
+        let sq = j.squared_rho(model);
         0.5 * fast_log2(sq)
     }
 
@@ -177,12 +200,43 @@ impl Jacobian {
     }
 }
 
-const LOG2_TABLE_BITS: u32 = 8;
+pub(crate) const LOG2_TABLE_BITS: u32 = 8;
 const LOG2_TABLE_SIZE: usize = 1 << LOG2_TABLE_BITS;
 
-/// `log2(1 + k / 256)` for `k = 0..=256`.
-static LOG2_TABLE: LazyLock<[f32; LOG2_TABLE_SIZE + 1]> =
-    LazyLock::new(|| std::array::from_fn(|k| (1.0 + k as f64 / LOG2_TABLE_SIZE as f64).log2() as f32));
+/// `[log2(1 + k / 256), log2(1 + (k + 1) / 256) - log2(1 + k / 256)]` for
+/// `k = 0..256` (f32 values, the difference taken in f32), built at compile
+/// time so no lookup pays for a lazy-initialisation check.
+pub(crate) static LOG2_TABLE: [[f32; 2]; LOG2_TABLE_SIZE] = log2_table();
+
+/// `ln(y)` for `y` in `[1, 2]` by `2 atanh((y - 1) / (y + 1))`: with
+/// `z <= 1/3` forty terms of the series are far below f64 precision.
+const fn ln_1_to_2(y: f64) -> f64 {
+    let z = (y - 1.0) / (y + 1.0);
+    let (z2, mut term, mut sum) = (z * z, z, 0.0);
+    let mut n = 0;
+    while n < 40 {
+        sum += term / (2 * n + 1) as f64;
+        term *= z2;
+        n += 1;
+    }
+    2.0 * sum
+}
+
+/// `log2(1 + k / 256)` rounded to f32.
+const fn log2_entry(k: usize) -> f32 {
+    (ln_1_to_2(1.0 + k as f64 / LOG2_TABLE_SIZE as f64) / std::f64::consts::LN_2) as f32
+}
+
+const fn log2_table() -> [[f32; 2]; LOG2_TABLE_SIZE] {
+    let mut t = [[0.0; 2]; LOG2_TABLE_SIZE];
+    let mut k = 0;
+    while k < LOG2_TABLE_SIZE {
+        let (a, b) = (log2_entry(k), log2_entry(k + 1));
+        t[k] = [a, b - a];
+        k += 1;
+    }
+    t
+}
 
 /// `log2(x)` from the exponent bits and a 257-entry table of the mantissa's
 /// log, linearly interpolated: absolute error below 3e-6 plus the f32
@@ -201,8 +255,8 @@ pub fn fast_log2(x: f32) -> f32 {
     let shift = 23 - LOG2_TABLE_BITS;
     let k = (mant >> shift) as usize;
     let frac = (mant & ((1 << shift) - 1)) as f32 * (1.0 / (1u32 << shift) as f32);
-    let t = &*LOG2_TABLE;
-    (exp - 127) as f32 + t[k] + (t[k + 1] - t[k]) * frac
+    let [base, step] = LOG2_TABLE[k];
+    (exp - 127) as f32 + base + step * frac
 }
 
 #[cfg(test)]

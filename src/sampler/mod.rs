@@ -9,12 +9,15 @@
 
 mod anisotropic;
 mod ewa;
+mod fixed;
 mod lod;
 mod mode;
 mod point;
 mod reference;
 mod texels;
 mod trilinear;
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+mod wide;
 mod wrap;
 
 pub use anisotropic::{AnisoKernel, AnisoPlan, PROBE_COUNT_SLACK, plan as aniso_plan};
@@ -23,7 +26,8 @@ pub use lod::{Footprint, Jacobian, UvDerivatives, fast_log2};
 pub use mode::{FilterMode, LodModel, MAX_ANISOTROPY_LIMIT, MaxAnisotropy, Wrap, WrapMode};
 pub use point::{BilinearKernel, PointKernel};
 pub use reference::ReferenceSampler;
-pub use texels::Texels;
+pub use fixed::{Accum, TexelPair, Weights, weight_units};
+pub use texels::{Arith, FixedArith, FloatArith, Texels};
 pub use trilinear::{MipKernel, nearest_level};
 pub use wrap::{
     AxisSize, ClampWrap, INDEX_LIMIT, MirrorWrap, MixedWrap, RepeatWrap, WrapAxis, ceil_positive, floor_i64, floor_index,
@@ -107,6 +111,18 @@ impl LodParams {
 pub trait SampleKernel: Sync {
     /// The filtered linear RGBA value at `uv` for a pixel with derivatives `d`.
     fn sample(&self, uv: Vec2, d: &UvDerivatives) -> Vec4;
+
+    /// Shades a run of pixels to RGBA8: `out[k]` is `sample(uv[k], d[k])`
+    /// quantised by SCENES.md's rule. Kernels with a fixed-point path
+    /// ([`FixedArith`]) override this for UNORM textures; the default is the
+    /// f32 path. Slices have equal lengths; `d` may be all zero for kernels
+    /// that take no LOD.
+    #[inline(always)]
+    fn shade_run(&self, uv: &[Vec2], d: &[UvDerivatives], out: &mut [u32]) {
+        for ((o, uv), d) in out.iter_mut().zip(uv).zip(d) {
+            *o = crate::framebuffer::pack_unorm8(self.sample(*uv, d));
+        }
+    }
 
     /// The texels one sample reads, for kernels that count them (EWA, so
     /// tests can check [`EWA_TEXEL_BUDGET`]); `None` for the others.

@@ -1,10 +1,122 @@
-//! Texel access for the fast path: wrapped fetches and the two texel
-//! filters (nearest, bilinear) on one level, compiled once per wrap pair and
-//! encoding.
+//! Texel access for the fast paths: wrapped fetches and the two texel
+//! filters (nearest, bilinear) on one level, compiled once per wrap pair,
+//! encoding and arithmetic ([`FloatArith`] or [`FixedArith`]).
 
+use super::fixed::{Accum, TexelPair, Weights, weight_units};
 use super::wrap::{INDEX_LIMIT, WrapAxis, floor_index};
 use crate::texture::{Level, TexelDecode};
 use glam::{Vec2, Vec4};
+
+/// The arithmetic a filter runs in. [`FloatArith`] (linear f32, the
+/// reference for the fast path) or [`FixedArith`] (15-bit fixed point on
+/// UNORM bytes, straight to RGBA8). The filters are written once, generic
+/// over this trait, so both paths share every addressing and LOD rule.
+pub trait Arith: Copy {
+    /// A filtered texel.
+    type Value: Copy;
+    /// A running sum of texels (anisotropic probes).
+    type Sum: Copy;
+    /// What a kernel returns.
+    type Out;
+    /// One stored texel.
+    fn texel<D: TexelDecode>(decode: &D, t: u32) -> Self::Value;
+    /// `a + (b - a) * w`, `w` in `[0, 1)`.
+    fn lerp(a: Self::Value, b: Self::Value, w: f32) -> Self::Value;
+    /// The bilinear blend of texels `[t00, t10, t01, t11]` (row 0 first).
+    #[inline(always)]
+    fn bilinear<D: TexelDecode>(decode: &D, t: [u32; 4], wx: f32, wy: f32) -> Self::Value {
+        let top = Self::lerp(Self::texel(decode, t[0]), Self::texel(decode, t[1]), wx);
+        let bottom = Self::lerp(Self::texel(decode, t[2]), Self::texel(decode, t[3]), wx);
+        Self::lerp(top, bottom, wy)
+    }
+    /// A value as the kernel's output.
+    fn finish(v: Self::Value) -> Self::Out;
+    /// The empty sum.
+    fn zero() -> Self::Sum;
+    /// `s + v`.
+    fn add(s: Self::Sum, v: Self::Value) -> Self::Sum;
+    /// The mean of `n >= 1` summed values as output.
+    fn mean(s: Self::Sum, n: u32) -> Self::Out;
+}
+
+/// Linear f32 RGBA: the kernels' [`super::SampleKernel::sample`].
+#[derive(Debug, Clone, Copy)]
+pub struct FloatArith;
+
+impl Arith for FloatArith {
+    type Value = Vec4;
+    type Sum = Vec4;
+    type Out = Vec4;
+    #[inline(always)]
+    fn texel<D: TexelDecode>(decode: &D, t: u32) -> Vec4 {
+        decode.decode(t)
+    }
+    #[inline(always)]
+    fn lerp(a: Vec4, b: Vec4, w: f32) -> Vec4 {
+        a.lerp(b, w)
+    }
+    #[inline(always)]
+    fn finish(v: Vec4) -> Vec4 {
+        v
+    }
+    #[inline(always)]
+    fn zero() -> Vec4 {
+        Vec4::ZERO
+    }
+    #[inline(always)]
+    fn add(s: Vec4, v: Vec4) -> Vec4 {
+        s + v
+    }
+    #[inline(always)]
+    fn mean(s: Vec4, n: u32) -> Vec4 {
+        s * (1.0 / n as f32)
+    }
+}
+
+/// 15-bit fixed point on the stored bytes (see [`super::fixed`]), for
+/// encodings whose bytes are linear ([`TexelDecode::BYTES_ARE_LINEAR`]);
+/// outputs packed RGBA8. The value's low texel is the result.
+#[derive(Debug, Clone, Copy)]
+pub struct FixedArith;
+
+impl Arith for FixedArith {
+    type Value = TexelPair;
+    type Sum = Accum;
+    type Out = u32;
+    #[inline(always)]
+    fn texel<D: TexelDecode>(_: &D, t: u32) -> TexelPair {
+        debug_assert!(D::BYTES_ARE_LINEAR);
+        TexelPair::from_texels(t, t)
+    }
+    #[inline(always)]
+    fn lerp(a: TexelPair, b: TexelPair, w: f32) -> TexelPair {
+        a.lerp(b, Weights::splat(weight_units(w)))
+    }
+    /// Both rows in one value: `[t00 | t01]` and `[t10 | t11]` lerped by
+    /// `wx` give `[top | bottom]`; one more lerp against the swapped value.
+    #[inline(always)]
+    fn bilinear<D: TexelDecode>(_: &D, t: [u32; 4], wx: f32, wy: f32) -> TexelPair {
+        debug_assert!(D::BYTES_ARE_LINEAR);
+        let rows = TexelPair::from_texels(t[0], t[2]).lerp(TexelPair::from_texels(t[1], t[3]), Weights::splat(weight_units(wx)));
+        rows.lerp(rows.swap_halves(), Weights::splat(weight_units(wy)))
+    }
+    #[inline(always)]
+    fn finish(v: TexelPair) -> u32 {
+        v.low_to_rgba8()
+    }
+    #[inline(always)]
+    fn zero() -> Accum {
+        Accum::zero()
+    }
+    #[inline(always)]
+    fn add(s: Accum, v: TexelPair) -> Accum {
+        s.add_low(v)
+    }
+    #[inline(always)]
+    fn mean(s: Accum, n: u32) -> u32 {
+        s.mean_to_rgba8(n)
+    }
+}
 
 /// A texture's levels with the wrap modes and texel decode of one draw.
 #[derive(Clone, Copy)]
@@ -37,19 +149,39 @@ impl<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Texels<'a, WU, WV, D> {
         self.decode.decode(level.texel_at(y * level.width() + x))
     }
 
-    /// GL NEAREST on level `l`: texel `wrap(floor(u * W)), wrap(floor(v * H))`.
+    /// The stored texel GL NEAREST picks on level `l`:
+    /// `wrap(floor(u * W)), wrap(floor(v * H))`.
     #[inline(always)]
-    pub fn nearest(&self, l: usize, uv: Vec2) -> Vec4 {
+    pub fn nearest_texel(&self, l: usize, uv: Vec2) -> u32 {
         let level = self.level(l);
         let i = floor_index(uv.x * level.width() as f32);
         let j = floor_index(uv.y * level.height() as f32);
-        self.fetch(level, i, j)
+        let [ax, ay] = level.axes();
+        level.texel_at(self.wrap_v.wrap(j, ay) * level.width() + self.wrap_u.wrap(i, ax))
+    }
+
+    /// GL NEAREST on level `l`, decoded.
+    #[inline(always)]
+    pub fn nearest(&self, l: usize, uv: Vec2) -> Vec4 {
+        self.nearest_in::<FloatArith>(l, uv)
+    }
+
+    /// GL NEAREST on level `l` in arithmetic `A`.
+    #[inline(always)]
+    pub fn nearest_in<A: Arith>(&self, l: usize, uv: Vec2) -> A::Value {
+        A::texel(&self.decode, self.nearest_texel(l, uv))
     }
 
     /// GL LINEAR on level `l`: `i0 = floor(u * W - 0.5)`, weight
     /// `fract(u * W - 0.5)`, three lerps (two along u, one along v).
     #[inline(always)]
     pub fn bilinear(&self, l: usize, uv: Vec2) -> Vec4 {
+        self.bilinear_in::<FloatArith>(l, uv)
+    }
+
+    /// GL LINEAR on level `l` in arithmetic `A`.
+    #[inline(always)]
+    pub fn bilinear_in<A: Arith>(&self, l: usize, uv: Vec2) -> A::Value {
         let level = self.level(l);
         let tx = uv.x * level.width() as f32 - 0.5;
         let ty = uv.y * level.height() as f32 - 0.5;
@@ -67,36 +199,37 @@ impl<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Texels<'a, WU, WV, D> {
         let (x0, x1) = (self.wrap_u.wrap(i0, ax), self.wrap_u.wrap(i0 + 1, ax));
         let w = level.width();
         let (r0, r1) = (self.wrap_v.wrap(j0, ay) * w, self.wrap_v.wrap(j0 + 1, ay) * w);
-        let d = &self.decode;
-        let t00 = d.decode(level.texel_at(r0 + x0));
-        let t10 = d.decode(level.texel_at(r0 + x1));
-        let t01 = d.decode(level.texel_at(r1 + x0));
-        let t11 = d.decode(level.texel_at(r1 + x1));
-        let top = t00.lerp(t10, wx);
-        let bottom = t01.lerp(t11, wx);
-        top.lerp(bottom, wy)
+        let t = [level.texel_at(r0 + x0), level.texel_at(r0 + x1), level.texel_at(r1 + x0), level.texel_at(r1 + x1)];
+        A::bilinear(&self.decode, t, wx, wy)
     }
 
     /// Bilinear in the two levels around `lambda`, lerped by its fraction;
     /// `lambda` is already clamped to `[0, last level]`.
     #[inline(always)]
     pub fn trilinear_clamped(&self, lambda: f32, uv: Vec2) -> Vec4 {
-        let d = lambda as usize;
-        if d >= self.last_level() {
-            return self.bilinear(self.last_level(), uv);
-        }
-        let f = lambda - d as f32;
-        self.bilinear(d, uv).lerp(self.bilinear(d + 1, uv), f)
+        self.trilinear_in::<FloatArith>(lambda, uv)
     }
 
-    /// Nearest texel in the two levels around `lambda`, lerped by its fraction.
+    /// [`Self::trilinear_clamped`] in arithmetic `A`.
     #[inline(always)]
-    pub fn mip_linear_clamped(&self, lambda: f32, uv: Vec2) -> Vec4 {
+    pub fn trilinear_in<A: Arith>(&self, lambda: f32, uv: Vec2) -> A::Value {
         let d = lambda as usize;
         if d >= self.last_level() {
-            return self.nearest(self.last_level(), uv);
+            return self.bilinear_in::<A>(self.last_level(), uv);
         }
         let f = lambda - d as f32;
-        self.nearest(d, uv).lerp(self.nearest(d + 1, uv), f)
+        A::lerp(self.bilinear_in::<A>(d, uv), self.bilinear_in::<A>(d + 1, uv), f)
+    }
+
+    /// Nearest texel in the two levels around `lambda`, lerped by its
+    /// fraction, in arithmetic `A`.
+    #[inline(always)]
+    pub fn mip_linear_in<A: Arith>(&self, lambda: f32, uv: Vec2) -> A::Value {
+        let d = lambda as usize;
+        if d >= self.last_level() {
+            return self.nearest_in::<A>(self.last_level(), uv);
+        }
+        let f = lambda - d as f32;
+        A::lerp(self.nearest_in::<A>(d, uv), self.nearest_in::<A>(d + 1, uv), f)
     }
 }

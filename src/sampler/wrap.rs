@@ -92,14 +92,21 @@ impl AxisSize {
     /// `i mod n` in `0..n` for `|i| <= 2^30 + 1`.
     #[inline(always)]
     fn rem(&self, i: i32) -> u32 {
-        // One branch-free path for every size: a mask for powers of two
-        // would save a multiply but cost a branch (or both paths as cmov).
+        // Powers of two (most textures) take a mask; the branch is the same
+        // way for a whole draw, so it predicts perfectly and skips two
+        // multiplies (measured: trilinear frame 84 -> ? ms).
+        if self.n.is_power_of_two() {
+            return i as u32 & (self.n - 1);
+        }
         fastmod((i as i64 + self.offset as i64) as u32, self.magic, self.n)
     }
 
     /// `i mod 2n` in `0..2n` for `|i| <= 2^30 + 1`.
     #[inline(always)]
     fn rem2(&self, i: i32) -> u32 {
+        if self.n.is_power_of_two() {
+            return i as u32 & (2 * self.n - 1);
+        }
         fastmod((i as i64 + self.offset2 as i64) as u32, self.magic2, 2 * self.n)
     }
 }
@@ -128,6 +135,13 @@ pub trait WrapAxis: Copy + Send + Sync + sealed::Sealed {
     /// The wrapped index in `0..n` for an integer index with
     /// `|i| <= 2^30 + 1` (what [`floor_index`] and its `+ 1` produce).
     fn wrap(&self, i: i32, axis: &AxisSize) -> u32;
+
+    /// [`Self::wrap`] on four indices (written so the compiler can keep
+    /// them in one vector register where the mode allows).
+    #[inline(always)]
+    fn wrap4(&self, i: [i32; 4], axis: &AxisSize) -> [u32; 4] {
+        i.map(|i| self.wrap(i, axis))
+    }
 }
 
 /// GL REPEAT.

@@ -1,8 +1,12 @@
 //! Shading: the one place the sampler is called. For each piece binned to
-//! a tile, walk its exact row spans, test depth, interpolate uv (and
-//! derivatives when the filter needs a LOD), sample, and store RGBA8.
+//! a tile, walk its exact row spans, cut each span into runs of visible
+//! pixels (depth test), compute the run's uv (and derivatives when the
+//! filter needs a LOD) into small arrays, and hand the whole run to the
+//! kernel's [`SampleKernel::shade_run`], which writes RGBA8 straight into
+//! the tile row. Runs keep the per-pixel loops free of branches on the
+//! depth buffer and let the kernel use its fixed-point path.
 
-use crate::framebuffer::{TILE_SIZE, TileBuffers, pack_unorm8};
+use crate::framebuffer::{TILE_SIZE, TileBuffers};
 use crate::raster::{Interpolation, LodGranularity, Piece, to_uv_derivatives};
 use crate::sampler::{SampleKernel, UvDerivatives};
 use glam::{DVec2, Vec2};
@@ -16,6 +20,15 @@ pub struct ShadeParams {
     pub granularity: LodGranularity,
 }
 
+/// The longest run: a span never leaves its tile.
+const RUN: usize = TILE_SIZE as usize;
+
+/// Per-run scratch: uv and derivatives of up to one tile row.
+struct RunCoords {
+    uv: [Vec2; RUN],
+    d: [UvDerivatives; RUN],
+}
+
 /// Shades every piece of `bin` into `tile`. `DERIVS` is false for filters
 /// without a LOD, which then skip the derivative arithmetic entirely.
 pub fn shade_tile<K: SampleKernel, const DERIVS: bool>(
@@ -27,6 +40,7 @@ pub fn shade_tile<K: SampleKernel, const DERIVS: bool>(
 ) {
     let rect = tile.rect;
     let stride = TILE_SIZE.min(rect.width()) as usize;
+    let mut coords = RunCoords { uv: [Vec2::ZERO; RUN], d: [UvDerivatives::default(); RUN] };
     for &k in bin {
         let piece = &pieces[k as usize];
         let s = &piece.setup;
@@ -44,63 +58,102 @@ pub fn shade_tile<K: SampleKernel, const DERIVS: bool>(
             }
             let y = j as f64 + 0.5;
             let row = (j - rect.y0) as usize * stride;
-            // Planes at the span start, then stepped by their x slopes
-            // (f64: 64 additions drift by ~1e-14 relative).
-            let x0 = i0 as f64 + 0.5;
-            let (mut q, mut uw, mut vw) = (s.inv_w.at(x0, y), s.u_w.at(x0, y), s.v_w.at(x0, y));
-            let (mut ua, mut va, mut z) = (s.u.at(x0, y), s.v.at(x0, y), s.depth.at(x0, y));
+            let x0 = rect.x0;
+            let mut shade = |a: u32, b: u32, color: &mut [u32]| {
+                let n = (b - a) as usize;
+                run_coords::<DERIVS>(piece, params, a, j, &mut coords.uv[..n], &mut coords.d[..n]);
+                kernel.shade_run(&coords.uv[..n], &coords.d[..n], &mut color[row + (a - x0) as usize..row + (b - x0) as usize]);
+            };
+            if tile.depth.is_none() && always_in_front {
+                shade(i0, i1, &mut tile.color);
+                continue;
+            }
+            // Depth LESS against the tile's buffer (or the far plane when
+            // there is none), written for visible pixels; contiguous
+            // visible pixels form one run.
+            let z0 = s.depth.at(i0 as f64 + 0.5, y);
+            let mut start = None;
             for i in i0..i1 {
-                let at = row + (i - rect.x0) as usize;
-                let zf = z as f32;
-                let visible = match &tile.depth {
-                    Some(d) => zf < d[at],
-                    None => always_in_front || zf < 1.0,
-                };
-                if visible {
-                    let x = i as f64 + 0.5;
-                    let (uv, d) = if DERIVS {
-                        match params.granularity {
-                            LodGranularity::Pixel => match params.interp {
-                                Interpolation::Perspective => {
-                                    let p = s.perspective_from_planes(q, uw, vw);
-                                    (p.uv, to_uv_derivatives(p.duv_dx, p.duv_dy))
-                                }
-                                Interpolation::Affine => (
-                                    DVec2::new(ua, va),
-                                    to_uv_derivatives(DVec2::new(s.u.dx, s.v.dx), DVec2::new(s.u.dy, s.v.dy)),
-                                ),
-                            },
-                            LodGranularity::Quad => {
-                                let (dx, dy) = s.quad_derivatives(params.interp, i, j);
-                                (s.uv_at(params.interp, x, y), to_uv_derivatives(dx, dy))
-                            }
-                            LodGranularity::Triangle => {
-                                let (dx, dy) = piece.triangle_derivatives.unwrap_or_default();
-                                (s.uv_at(params.interp, x, y), to_uv_derivatives(dx, dy))
-                            }
-                        }
-                    } else {
-                        let uv = match params.interp {
-                            Interpolation::Perspective => {
-                                let r = 1.0 / q;
-                                DVec2::new(uw * r, vw * r)
-                            }
-                            Interpolation::Affine => DVec2::new(ua, va),
-                        };
-                        (uv, UvDerivatives::default())
-                    };
-                    let c = kernel.sample(Vec2::new(uv.x as f32, uv.y as f32), &d);
-                    tile.color[at] = pack_unorm8(c);
-                    if let Some(d) = &mut tile.depth {
+                let zf = (z0 + (i - i0) as f64 * s.depth.dx) as f32;
+                let at = row + (i - x0) as usize;
+                let visible = match &mut tile.depth {
+                    Some(d) if zf < d[at] => {
                         d[at] = zf;
+                        true
                     }
+                    Some(_) => false,
+                    None => zf < 1.0,
+                };
+                match (visible, start) {
+                    (true, None) => start = Some(i),
+                    (false, Some(a)) => {
+                        shade(a, i, &mut tile.color);
+                        start = None;
+                    }
+                    _ => {}
                 }
-                q += s.inv_w.dx;
-                uw += s.u_w.dx;
-                vw += s.v_w.dx;
-                ua += s.u.dx;
-                va += s.v.dx;
-                z += s.depth.dx;
+            }
+            if let Some(a) = start {
+                shade(a, i1, &mut tile.color);
+            }
+        }
+    }
+}
+
+/// uv (f32) and, when `DERIVS`, derivatives for the pixels `a..a + n` of
+/// row `j`. Plane values are evaluated at each pixel from the run start
+/// (`f0 + k * dx` in f64: no drift from repeated additions).
+#[inline(always)]
+fn run_coords<const DERIVS: bool>(
+    piece: &Piece,
+    params: ShadeParams,
+    a: u32,
+    j: u32,
+    uv: &mut [Vec2],
+    d: &mut [UvDerivatives],
+) {
+    let s = &piece.setup;
+    let (x0, y) = (a as f64 + 0.5, j as f64 + 0.5);
+    let f32s = |p: DVec2| Vec2::new(p.x as f32, p.y as f32);
+    if DERIVS && params.granularity != LodGranularity::Pixel {
+        // Derivatives not from the pixel's own planes: the uv comes from
+        // the planes, the derivatives from the quad or the triangle.
+        for (k, (uv, d)) in uv.iter_mut().zip(d.iter_mut()).enumerate() {
+            let i = a + k as u32;
+            let (dx, dy) = match params.granularity {
+                LodGranularity::Quad => s.quad_derivatives(params.interp, i, j),
+                _ => piece.triangle_derivatives.unwrap_or_default(),
+            };
+            *uv = f32s(s.uv_at(params.interp, i as f64 + 0.5, y));
+            *d = to_uv_derivatives(dx, dy);
+        }
+        return;
+    }
+    match params.interp {
+        Interpolation::Perspective => {
+            let (q0, uw0, vw0) = (s.inv_w.at(x0, y), s.u_w.at(x0, y), s.v_w.at(x0, y));
+            for (k, (uv, d)) in uv.iter_mut().zip(d.iter_mut()).enumerate() {
+                let kf = k as f64;
+                let (q, uw, vw) = (q0 + kf * s.inv_w.dx, uw0 + kf * s.u_w.dx, vw0 + kf * s.v_w.dx);
+                if DERIVS {
+                    let p = s.perspective_from_planes(q, uw, vw);
+                    *uv = f32s(p.uv);
+                    *d = to_uv_derivatives(p.duv_dx, p.duv_dy);
+                } else {
+                    let r = 1.0 / q;
+                    *uv = Vec2::new((uw * r) as f32, (vw * r) as f32);
+                }
+            }
+        }
+        Interpolation::Affine => {
+            let (u0, v0) = (s.u.at(x0, y), s.v.at(x0, y));
+            let dd = to_uv_derivatives(DVec2::new(s.u.dx, s.v.dx), DVec2::new(s.u.dy, s.v.dy));
+            for (k, (uv, d)) in uv.iter_mut().zip(d.iter_mut()).enumerate() {
+                let kf = k as f64;
+                *uv = Vec2::new((u0 + kf * s.u.dx) as f32, (v0 + kf * s.v.dx) as f32);
+                if DERIVS {
+                    *d = dd;
+                }
             }
         }
     }

@@ -47,6 +47,9 @@ pub fn pack_rgba8(c: [u8; 4]) -> u32 {
 /// Decodes a packed RGBA8 texel to linear RGBA. Implementations are chosen
 /// once per draw so the texel loop has no branch on the encoding.
 pub trait TexelDecode: Copy + Send + Sync {
+    /// True when the stored bytes are already the linear values (UNORM), so
+    /// the fixed-point fast path may filter them without decoding.
+    const BYTES_ARE_LINEAR: bool = false;
     /// The linear value of one packed texel.
     fn decode(&self, texel: u32) -> Vec4;
 }
@@ -56,6 +59,7 @@ pub trait TexelDecode: Copy + Send + Sync {
 pub struct UnormDecode;
 
 impl TexelDecode for UnormDecode {
+    const BYTES_ARE_LINEAR: bool = true;
     #[inline(always)]
     fn decode(&self, texel: u32) -> Vec4 {
         unorm_bytes_to_vec4(texel) * (1.0 / 255.0)
