@@ -268,4 +268,34 @@ impl Sampler {
         }
         self.dispatch(texture, Batch(uvs, derivs, out))
     }
+
+    /// Samples `uvs[i]` with derivatives `derivs[i]` straight to packed
+    /// RGBA8 (R in the low byte), quantised by SCENES.md's rule: the
+    /// renderer's path ([`SampleKernel::shade_run`]), fixed point on UNORM
+    /// textures and four samples at a time where they share their levels.
+    /// Within 1/255 of quantising [`Sampler::sample_batch`].
+    pub fn sample_batch_rgba8(
+        &self,
+        texture: &Texture,
+        uvs: &[Vec2],
+        derivs: &[UvDerivatives],
+        out: &mut [u32],
+    ) -> Result<()> {
+        if uvs.len() != derivs.len() || uvs.len() != out.len() {
+            return Err(Error::InvalidSampler(format!(
+                "batch lengths differ: {} uvs, {} derivatives, {} outputs",
+                uvs.len(),
+                derivs.len(),
+                out.len()
+            )));
+        }
+        struct Batch<'a>(&'a [Vec2], &'a [UvDerivatives], &'a mut [u32]);
+        impl KernelVisitor for Batch<'_> {
+            type Output = ();
+            fn visit<K: SampleKernel>(self, k: &K) {
+                k.shade_run(self.0, self.1, self.2);
+            }
+        }
+        self.dispatch(texture, Batch(uvs, derivs, out))
+    }
 }
