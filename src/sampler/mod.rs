@@ -249,14 +249,7 @@ impl Sampler {
         derivs: &[UvDerivatives],
         out: &mut [Vec4],
     ) -> Result<()> {
-        if uvs.len() != derivs.len() || uvs.len() != out.len() {
-            return Err(Error::InvalidSampler(format!(
-                "batch lengths differ: {} uvs, {} derivatives, {} outputs",
-                uvs.len(),
-                derivs.len(),
-                out.len()
-            )));
-        }
+        batch_lengths(uvs.len(), derivs.len(), out.len())?;
         struct Batch<'a>(&'a [Vec2], &'a [UvDerivatives], &'a mut [Vec4]);
         impl KernelVisitor for Batch<'_> {
             type Output = ();
@@ -281,14 +274,7 @@ impl Sampler {
         derivs: &[UvDerivatives],
         out: &mut [u32],
     ) -> Result<()> {
-        if uvs.len() != derivs.len() || uvs.len() != out.len() {
-            return Err(Error::InvalidSampler(format!(
-                "batch lengths differ: {} uvs, {} derivatives, {} outputs",
-                uvs.len(),
-                derivs.len(),
-                out.len()
-            )));
-        }
+        batch_lengths(uvs.len(), derivs.len(), out.len())?;
         struct Batch<'a>(&'a [Vec2], &'a [UvDerivatives], &'a mut [u32]);
         impl KernelVisitor for Batch<'_> {
             type Output = ();
@@ -298,4 +284,14 @@ impl Sampler {
         }
         self.dispatch(texture, Batch(uvs, derivs, out))
     }
+}
+
+/// Batch slices must have one length.
+fn batch_lengths(uvs: usize, derivs: usize, out: usize) -> Result<()> {
+    if uvs != derivs || uvs != out {
+        return Err(Error::InvalidSampler(format!(
+            "batch lengths differ: {uvs} uvs, {derivs} derivatives, {out} outputs"
+        )));
+    }
+    Ok(())
 }
