@@ -14,6 +14,7 @@
 use super::LodParams;
 use super::SampleKernel;
 use super::lod::UvDerivatives;
+use super::run::Run;
 use super::texels::{Arith, FixedArith, FloatArith, Texels};
 use crate::framebuffer::pack_unorm8;
 use super::wrap::WrapAxis;
@@ -66,26 +67,46 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for AnisoKernel<'_
     }
 
     #[inline(always)]
-    fn shade_run(&self, uv: &[Vec2], d: &[UvDerivatives], out: &mut [u32]) {
+    fn shade_run(&self, run: &Run, out: &mut [u32]) {
         if D::BYTES_ARE_LINEAR {
-            for ((o, uv), d) in out.iter_mut().zip(uv).zip(d) {
-                *o = self.filter::<FixedArith>(*uv, d);
+            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
+                #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+                {
+                    *o = self.filter_fixed_wide(run.uv(k), &run.derivatives(k));
+                }
+                #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
+                {
+                    *o = self.filter::<FixedArith>(run.uv(k), &run.derivatives(k));
+                }
             }
         } else {
-            for ((o, uv), d) in out.iter_mut().zip(uv).zip(d) {
-                *o = pack_unorm8(self.filter::<FloatArith>(*uv, d));
+            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
+                *o = pack_unorm8(self.filter::<FloatArith>(run.uv(k), &run.derivatives(k)));
             }
         }
     }
 }
 
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
+    /// The plan of a pixel and its clamped LOD.
+    #[inline(always)]
+    fn plan_for(&self, d: &UvDerivatives) -> (AnisoPlan, f32) {
+        let f = d.to_texels(self.size).footprint(self.lod.model);
+        let p = plan(f.rho_max, f.rho_min, f.major, self.max_aniso, self.lod.bias, self.size);
+        (p, self.lod.clamp(p.lambda))
+    }
+
+    /// Probe `i` of `p` around `uv`.
+    #[inline(always)]
+    fn probe_at(p: &AnisoPlan, uv: Vec2, i: u32) -> Vec2 {
+        let step = 1.0 / (p.probes - 1) as f32;
+        uv + p.span * (i as f32 * step - 0.5)
+    }
+
     /// The filter in arithmetic `A`: the plan, then the mean of its probes.
     #[inline(always)]
     fn filter<A: Arith>(&self, uv: Vec2, d: &UvDerivatives) -> A::Out {
-        let f = d.to_texels(self.size).footprint(self.lod.model);
-        let p = plan(f.rho_max, f.rho_min, f.major, self.max_aniso, self.lod.bias, self.size);
-        let lambda = self.lod.clamp(p.lambda);
+        let (p, lambda) = self.plan_for(d);
         let t = &self.texels;
         let probe = |at: Vec2| {
             if lambda <= 0.0 {
@@ -97,13 +118,52 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         if p.probes == 1 {
             return A::finish(probe(uv));
         }
-        let n = p.probes;
-        let step = 1.0 / (n - 1) as f32;
         let mut sum = A::zero();
-        for i in 0..n {
-            sum = A::add(sum, probe(uv + p.span * (i as f32 * step - 0.5)));
+        for i in 0..p.probes {
+            sum = A::add(sum, probe(Self::probe_at(&p, uv, i)));
         }
-        A::mean(sum, n)
+        A::mean(sum, p.probes)
+    }
+
+    /// [`Self::filter`] in fixed point with the probes four at a time: the
+    /// probes of one pixel share their LOD, so each group of four is two
+    /// [`wide::bilinear4`] calls. Same bits as the scalar fixed path.
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[inline(always)]
+    fn filter_fixed_wide(&self, uv: Vec2, d: &UvDerivatives) -> u32 {
+        use super::wide::bilinear4;
+        use super::fixed::Accum;
+        let (p, lambda) = self.plan_for(d);
+        if p.probes < 3 {
+            return self.filter::<FixedArith>(uv, d);
+        }
+        let t = &self.texels;
+        let last = t.last_level();
+        let probe4 = |u, v| {
+            if lambda <= 0.0 {
+                return bilinear4(t, t.level(0), u, v);
+            }
+            let lam = lambda.min(last as f32);
+            let lvl = lam as usize;
+            let b0 = bilinear4(t, t.level(lvl), u, v);
+            if lvl >= last {
+                return b0;
+            }
+            let b1 = bilinear4(t, t.level(lvl + 1), u, v);
+            std::array::from_fn(|i| FixedArith::lerp(b0[i], b1[i], lam - lvl as f32))
+        };
+        let mut sum = Accum::zero();
+        for g in (0..p.probes).step_by(4) {
+            // A short last group repeats its last probe in the spare lanes,
+            // which are not added.
+            let used = (p.probes - g).min(4);
+            let at: [Vec2; 4] = std::array::from_fn(|j| Self::probe_at(&p, uv, g + (j as u32).min(used - 1)));
+            let vals = probe4(at.map(|a| a.x), at.map(|a| a.y));
+            for v in &vals[..used as usize] {
+                sum = sum.add_low(*v);
+            }
+        }
+        sum.mean_to_rgba8(p.probes)
     }
 }
 

@@ -14,6 +14,7 @@ mod lod;
 mod mode;
 mod point;
 mod reference;
+mod run;
 mod texels;
 mod trilinear;
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
@@ -26,6 +27,7 @@ pub use lod::{Footprint, Jacobian, UvDerivatives, fast_log2};
 pub use mode::{FilterMode, LodModel, MAX_ANISOTROPY_LIMIT, MaxAnisotropy, Wrap, WrapMode};
 pub use point::{BilinearKernel, PointKernel};
 pub use reference::ReferenceSampler;
+pub use run::{RUN_LEN, Run};
 pub use fixed::{Accum, TexelPair, Weights, weight_units};
 pub use texels::{Arith, FixedArith, FloatArith, Texels};
 pub use trilinear::{MipKernel, nearest_level};
@@ -112,15 +114,15 @@ pub trait SampleKernel: Sync {
     /// The filtered linear RGBA value at `uv` for a pixel with derivatives `d`.
     fn sample(&self, uv: Vec2, d: &UvDerivatives) -> Vec4;
 
-    /// Shades a run of pixels to RGBA8: `out[k]` is `sample(uv[k], d[k])`
-    /// quantised by SCENES.md's rule. Kernels with a fixed-point path
-    /// ([`FixedArith`]) override this for UNORM textures; the default is the
-    /// f32 path. Slices have equal lengths; `d` may be all zero for kernels
-    /// that take no LOD.
+    /// Shades a run of pixels to RGBA8: `out[k]` is `sample` of pixel `k`
+    /// quantised by SCENES.md's rule (`out.len() == run.len()`). Kernels
+    /// with a fixed-point path ([`FixedArith`]) override this for UNORM
+    /// textures; the default is the f32 path. Derivatives may be all zero
+    /// for kernels that take no LOD.
     #[inline(always)]
-    fn shade_run(&self, uv: &[Vec2], d: &[UvDerivatives], out: &mut [u32]) {
-        for ((o, uv), d) in out.iter_mut().zip(uv).zip(d) {
-            *o = crate::framebuffer::pack_unorm8(self.sample(*uv, d));
+    fn shade_run(&self, run: &Run, out: &mut [u32]) {
+        for (k, o) in out.iter_mut().enumerate().take(run.len()) {
+            *o = crate::framebuffer::pack_unorm8(self.sample(run.uv(k), &run.derivatives(k)));
         }
     }
 
@@ -279,7 +281,16 @@ impl Sampler {
         impl KernelVisitor for Batch<'_> {
             type Output = ();
             fn visit<K: SampleKernel>(self, k: &K) {
-                k.shade_run(self.0, self.1, self.2);
+                let mut run = Run::default();
+                let chunks = self.0.chunks(RUN_LEN).zip(self.1.chunks(RUN_LEN));
+                for ((uvs, ds), out) in chunks.zip(self.2.chunks_mut(RUN_LEN)) {
+                    run.set_len(uvs.len());
+                    for (i, (uv, d)) in uvs.iter().zip(ds).enumerate() {
+                        run.set_uv(i, *uv);
+                        run.set_derivatives(i, *d);
+                    }
+                    k.shade_run(&run, out);
+                }
             }
         }
         self.dispatch(texture, Batch(uvs, derivs, out))

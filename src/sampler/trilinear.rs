@@ -3,6 +3,7 @@
 
 use super::SampleKernel;
 use super::lod::UvDerivatives;
+use super::run::Run;
 use super::texels::{Arith, FixedArith, FloatArith, Texels};
 use crate::framebuffer::pack_unorm8;
 use super::wrap::WrapAxis;
@@ -29,18 +30,17 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     }
 
     #[inline(always)]
-    fn shade_run(&self, uv: &[Vec2], d: &[UvDerivatives], out: &mut [u32]) {
+    fn shade_run(&self, run: &Run, out: &mut [u32]) {
         if D::BYTES_ARE_LINEAR {
             #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-            if LINEAR_TEXEL && LINEAR_MIP {
-                return self.trilinear_run_wide(uv, d, out);
-            }
-            for ((o, uv), d) in out.iter_mut().zip(uv).zip(d) {
-                *o = self.filter::<FixedArith>(*uv, d);
+            self.run_wide(run, out);
+            #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
+            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
+                *o = self.filter::<FixedArith>(run.uv(k), &run.derivatives(k));
             }
         } else {
-            for ((o, uv), d) in out.iter_mut().zip(uv).zip(d) {
-                *o = pack_unorm8(self.filter::<FloatArith>(*uv, d));
+            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
+                *o = pack_unorm8(self.filter::<FloatArith>(run.uv(k), &run.derivatives(k)));
             }
         }
     }
@@ -49,58 +49,71 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const LINEAR_MIP: bool>
     MipKernel<'_, WU, WV, D, LINEAR_TEXEL, LINEAR_MIP>
 {
-    /// Trilinear over a run in groups of four pixels: when the four share
-    /// their level pair (or are all magnified, or all at the last level)
-    /// the footprints go through [`wide::bilinear4`]; otherwise, and for
-    /// the last `n % 4` pixels, the scalar fixed-point filter. Both give
-    /// the same bits.
+    /// The filter over a run in groups of four pixels: when the four are
+    /// all magnified, or all use the same level (pair), their texels go
+    /// through [`wide::bilinear4`] / [`wide::nearest4`]; otherwise, and for
+    /// the last `n % 4` pixels, the scalar fixed-point filter. Both give the
+    /// same bits.
     #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
     #[inline(always)]
-    fn trilinear_run_wide(&self, uv: &[Vec2], d: &[UvDerivatives], out: &mut [u32]) {
-        use super::wide::{bilinear4, lambda4};
+    fn run_wide(&self, run: &Run, out: &mut [u32]) {
+        use super::wide::{bilinear4, lambda4, nearest4};
+        use super::fixed::TexelPair;
         let t = &self.texels;
         let last = t.last_level();
-        let mut out_groups = out.chunks_exact_mut(4);
-        let mut uv_groups = uv.chunks_exact(4);
-        let mut d_groups = d.chunks_exact(4);
-        for ((o, uv), d) in (&mut out_groups).zip(&mut uv_groups).zip(&mut d_groups) {
-            let lam = match lambda4(&self.lod, self.size, d) {
-                Some(l) => l,
-                None => std::array::from_fn(|i| self.lod.lambda_texels(d[i].to_texels(self.size))),
-            };
-            let u = std::array::from_fn(|i| uv[i].x);
-            let v = std::array::from_fn(|i| uv[i].y);
-            if lam.iter().all(|&l| l <= 0.0) {
-                let b = bilinear4(t, t.level(0), u, v);
-                for (o, b) in o.iter_mut().zip(b) {
-                    *o = FixedArith::finish(b);
-                }
-                continue;
+        let texel4 = |l: usize, u, v| -> [TexelPair; 4] {
+            if LINEAR_TEXEL {
+                bilinear4(t, t.level(l), u, v)
+            } else {
+                nearest4(t, t.level(l), u, v).map(|x| TexelPair::from_texels(x, x))
             }
-            let lam = lam.map(|l| l.min(last as f32));
-            // lam > 0 here, so the conversion is exact truncation.
-            let lvl = lam[0] as usize;
-            if lam.iter().all(|&l| l > 0.0 && l as usize == lvl) {
-                let b0 = bilinear4(t, t.level(lvl), u, v);
-                if lvl >= last {
-                    for (o, b) in o.iter_mut().zip(b0) {
-                        *o = FixedArith::finish(b);
+        };
+        let n = run.len().min(out.len());
+        let groups = n / 4 * 4;
+        for (g, o) in out[..groups].chunks_exact_mut(4).enumerate() {
+            let k = 4 * g;
+            let lam = match lambda4(&self.lod, self.size, run, k) {
+                Some(l) => l,
+                None => std::array::from_fn(|i| self.lod.lambda_texels(run.derivatives(k + i).to_texels(self.size))),
+            };
+            let (u, v) = (Run::four(&run.u, k), Run::four(&run.v, k));
+            let vals = if lam.iter().all(|&l| l <= 0.0) {
+                Some(texel4(0, u, v))
+            } else if lam.iter().all(|&l| l > 0.0) {
+                let lam = lam.map(|l| l.min(last as f32));
+                if LINEAR_MIP {
+                    // lam > 0, so the conversion is exact truncation.
+                    let lvl = lam[0] as usize;
+                    if !lam.iter().all(|&l| l as usize == lvl) {
+                        None
+                    } else if lvl >= last {
+                        Some(texel4(last, u, v))
+                    } else {
+                        let (b0, b1) = (texel4(lvl, u, v), texel4(lvl + 1, u, v));
+                        Some(std::array::from_fn(|i| FixedArith::lerp(b0[i], b1[i], lam[i] - lvl as f32)))
                     }
                 } else {
-                    let b1 = bilinear4(t, t.level(lvl + 1), u, v);
-                    for i in 0..4 {
-                        o[i] = FixedArith::finish(FixedArith::lerp(b0[i], b1[i], lam[i] - lvl as f32));
+                    let lvl = nearest_level(lam[0]);
+                    lam.iter().all(|&l| nearest_level(l) == lvl).then(|| texel4(lvl, u, v))
+                }
+            } else {
+                None
+            };
+            match vals {
+                Some(vals) => {
+                    for (o, v) in o.iter_mut().zip(vals) {
+                        *o = FixedArith::finish(v);
                     }
                 }
-                continue;
-            }
-            for i in 0..4 {
-                o[i] = self.filter::<FixedArith>(uv[i], &d[i]);
+                None => {
+                    for (i, o) in o.iter_mut().enumerate() {
+                        *o = self.filter::<FixedArith>(run.uv(k + i), &run.derivatives(k + i));
+                    }
+                }
             }
         }
-        let rest = out_groups.into_remainder().iter_mut().zip(uv_groups.remainder()).zip(d_groups.remainder());
-        for ((o, uv), d) in rest {
-            *o = self.filter::<FixedArith>(*uv, d);
+        for (k, o) in out.iter_mut().enumerate().take(n).skip(groups) {
+            *o = self.filter::<FixedArith>(run.uv(k), &run.derivatives(k));
         }
     }
 

@@ -14,16 +14,42 @@
 
 use super::LodParams;
 use super::fixed::{TexelPair, Weights};
-use super::lod::{LOG2_TABLE, LOG2_TABLE_BITS, UvDerivatives};
-use super::mode::LodModel;
+use super::lod::{LOG2_TABLE, LOG2_TABLE_BITS};
+use super::run::{RUN_LEN, Run};
 use super::texels::Texels;
-use super::wrap::{INDEX_LIMIT, WrapAxis};
+use super::mode::{LodModel, WrapMode};
+use super::wrap::{AxisSize, INDEX_LIMIT, WrapAxis};
 use crate::texture::{Level, TexelDecode};
 use glam::Vec2;
 use std::arch::x86_64::*;
 
 /// Four f32 lanes.
 pub type Lanes = [f32; 4];
+
+/// The stored texels GL NEAREST picks on `level` for the four coordinates
+/// (the lane-wise [`Texels::nearest_texel`]).
+#[inline(always)]
+pub fn nearest4<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+    t: &Texels<'_, WU, WV, D>,
+    level: &Level,
+    u: Lanes,
+    v: Lanes,
+) -> [u32; 4] {
+    // SAFETY: as in bilinear4.
+    unsafe {
+        let (limit, neg_limit) = (_mm_set1_ps(INDEX_LIMIT), _mm_set1_ps(-INDEX_LIMIT));
+        // floor_index(c * n): floor, max/min against the limits, convert.
+        let index = |c: Lanes, n: u32| {
+            let tc = _mm_mul_ps(_mm_loadu_ps(c.as_ptr()), _mm_set1_ps(n as f32));
+            _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(_mm_floor_ps(tc), neg_limit), limit))
+        };
+        let [ax, ay] = level.axes();
+        let x = wrap_lanes(&t.wrap_u, index(u, level.width()), ax);
+        let y = wrap_lanes(&t.wrap_v, index(v, level.height()), ay);
+        let i = to_u32(_mm_add_epi32(_mm_mullo_epi32(y, _mm_set1_epi32(level.width() as i32)), x));
+        i.map(|i| level.texel_at(i))
+    }
+}
 
 /// The fixed-point bilinear filter of level `level` at the four
 /// coordinates `(u[k], v[k])`: `out[k]`'s low texel is pixel `k`'s result.
@@ -56,24 +82,59 @@ pub fn bilinear4<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
                 _mm_max_ps(_mm_mul_ps(w, _mm_set1_ps(super::fixed::WEIGHT_ONE)), _mm_setzero_ps()),
                 _mm_set1_ps(32767.0),
             ));
-            (to_i32(i0), to_i32(wu))
+            (i0, wu)
         };
         let (i0, wx) = axis(_mm_loadu_ps(u.as_ptr()), level.width());
         let (j0, wy) = axis(_mm_loadu_ps(v.as_ptr()), level.height());
+        let (wx, wy) = (to_i32(wx), to_i32(wy));
         let [ax, ay] = level.axes();
-        let x0 = t.wrap_u.wrap4(i0, ax);
-        let x1 = t.wrap_u.wrap4(i0.map(|i| i + 1), ax);
-        let w = level.width();
-        let r0 = t.wrap_v.wrap4(j0, ay).map(|y| y * w);
-        let r1 = t.wrap_v.wrap4(j0.map(|j| j + 1), ay).map(|y| y * w);
+        let one = _mm_set1_epi32(1);
+        let x0 = wrap_lanes(&t.wrap_u, i0, ax);
+        let x1 = wrap_lanes(&t.wrap_u, _mm_add_epi32(i0, one), ax);
+        let w = _mm_set1_epi32(level.width() as i32);
+        let r0 = _mm_mullo_epi32(wrap_lanes(&t.wrap_v, j0, ay), w);
+        let r1 = _mm_mullo_epi32(wrap_lanes(&t.wrap_v, _mm_add_epi32(j0, one), ay), w);
+        let (i00, i01) = (to_u32(_mm_add_epi32(r0, x0)), to_u32(_mm_add_epi32(r1, x0)));
+        let (i10, i11) = (to_u32(_mm_add_epi32(r0, x1)), to_u32(_mm_add_epi32(r1, x1)));
         std::array::from_fn(|k| {
             // [t00 | t01] and [t10 | t11], as FixedArith::bilinear pairs them.
-            let left = TexelPair::from_texels(level.texel_at(r0[k] + x0[k]), level.texel_at(r1[k] + x0[k]));
-            let right = TexelPair::from_texels(level.texel_at(r0[k] + x1[k]), level.texel_at(r1[k] + x1[k]));
+            let left = TexelPair::from_texels(level.texel_at(i00[k]), level.texel_at(i01[k]));
+            let right = TexelPair::from_texels(level.texel_at(i10[k]), level.texel_at(i11[k]));
             let rows = left.lerp(right, Weights::splat(wx[k] as i16));
             rows.lerp(rows.swap_halves(), Weights::splat(wy[k] as i16))
         })
     }
+}
+
+/// [`WrapAxis::wrap`] on four lanes: repeat and mirror on power-of-two
+/// axes are masks (mirror as `min(m, 2n - 1 - m)` of `m = i mod 2n`, which
+/// equals GL's fold), clamp is a max/min; other cases wrap lane by lane.
+#[inline(always)]
+fn wrap_lanes<W: WrapAxis>(w: &W, i: __m128i, a: &AxisSize) -> __m128i {
+    let n = a.len() as i32;
+    let pot = a.len().is_power_of_two();
+    // SAFETY: value operations (SSE4.1 enabled at compile time).
+    unsafe {
+        match W::MODE {
+            Some(WrapMode::Repeat) if pot => _mm_and_si128(i, _mm_set1_epi32(n - 1)),
+            Some(WrapMode::Mirror) if pot => {
+                let top = _mm_set1_epi32(2 * n - 1);
+                let m = _mm_and_si128(i, top);
+                _mm_min_epi32(m, _mm_sub_epi32(top, m))
+            }
+            Some(WrapMode::Clamp) => _mm_min_epi32(_mm_max_epi32(i, _mm_setzero_si128()), _mm_set1_epi32(n - 1)),
+            _ => {
+                let r = w.wrap4(to_i32(i), a);
+                _mm_loadu_si128(r.as_ptr().cast())
+            }
+        }
+    }
+}
+
+#[inline(always)]
+fn to_u32(v: __m128i) -> [u32; 4] {
+    // SAFETY: __m128i and [u32; 4] have the same size; every bit pattern is valid.
+    unsafe { std::mem::transmute::<__m128i, [u32; 4]>(v) }
 }
 
 #[inline(always)]
@@ -88,18 +149,14 @@ fn to_i32(v: __m128i) -> [i32; 4] {
 /// under- or overflows, or the `Exact` model with its f64 SVD): the caller
 /// then takes the scalar path for the group.
 #[inline(always)]
-pub fn lambda4(lod: &LodParams, size: Vec2, d: &[UvDerivatives]) -> Option<Lanes> {
+pub fn lambda4(lod: &LodParams, size: Vec2, run: &Run, k: usize) -> Option<Lanes> {
     if lod.model == LodModel::Exact {
         return None;
     }
-    // SAFETY: as in bilinear4; `d` has at least four elements (checked by
-    // the slice pattern).
+    // SAFETY: as in bilinear4; `Run::four` bounds-checks the loads.
     unsafe {
-        let [d0, d1, d2, d3] = d else { return None };
-        let row = |d: &UvDerivatives| _mm_set_ps(d.duv_dy.y, d.duv_dy.x, d.duv_dx.y, d.duv_dx.x);
-        let (mut a, mut b, mut c, mut e) = (row(d0), row(d1), row(d2), row(d3));
-        // Rows [du/dx, dv/dx, du/dy, dv/dy] -> one register per component.
-        _MM_TRANSPOSE4_PS(&mut a, &mut b, &mut c, &mut e);
+        let load = |c: &[f32; RUN_LEN]| _mm_loadu_ps(Run::four(c, k).as_ptr());
+        let (a, b, c, e) = (load(&run.dudx), load(&run.dvdx), load(&run.dudy), load(&run.dvdy));
         let dudx = _mm_mul_ps(a, _mm_set1_ps(size.x));
         let dvdx = _mm_mul_ps(b, _mm_set1_ps(size.y));
         let dudy = _mm_mul_ps(c, _mm_set1_ps(size.x));

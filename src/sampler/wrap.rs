@@ -136,6 +136,10 @@ pub trait WrapAxis: Copy + Send + Sync + sealed::Sealed {
     /// `|i| <= 2^30 + 1` (what [`floor_index`] and its `+ 1` produce).
     fn wrap(&self, i: i32, axis: &AxisSize) -> u32;
 
+    /// The mode when the type alone fixes it (`None` for [`MixedWrap`]),
+    /// so vector code can pick its form at compile time.
+    const MODE: Option<WrapMode>;
+
     /// [`Self::wrap`] on four indices (written so the compiler can keep
     /// them in one vector register where the mode allows).
     #[inline(always)]
@@ -176,6 +180,7 @@ fn mirror(i: i32, a: &AxisSize) -> u32 {
 }
 
 impl WrapAxis for RepeatWrap {
+    const MODE: Option<WrapMode> = Some(WrapMode::Repeat);
     #[inline(always)]
     fn wrap(&self, i: i32, a: &AxisSize) -> u32 {
         repeat(i, a)
@@ -183,6 +188,7 @@ impl WrapAxis for RepeatWrap {
 }
 
 impl WrapAxis for ClampWrap {
+    const MODE: Option<WrapMode> = Some(WrapMode::Clamp);
     #[inline(always)]
     fn wrap(&self, i: i32, a: &AxisSize) -> u32 {
         clamp(i, a)
@@ -190,6 +196,7 @@ impl WrapAxis for ClampWrap {
 }
 
 impl WrapAxis for MirrorWrap {
+    const MODE: Option<WrapMode> = Some(WrapMode::Mirror);
     #[inline(always)]
     fn wrap(&self, i: i32, a: &AxisSize) -> u32 {
         mirror(i, a)
@@ -197,6 +204,7 @@ impl WrapAxis for MirrorWrap {
 }
 
 impl WrapAxis for MixedWrap {
+    const MODE: Option<WrapMode> = None;
     #[inline(always)]
     fn wrap(&self, i: i32, a: &AxisSize) -> u32 {
         match self.0 {

@@ -8,7 +8,7 @@
 
 use crate::framebuffer::{TILE_SIZE, TileBuffers};
 use crate::raster::{Interpolation, LodGranularity, Piece, to_uv_derivatives};
-use crate::sampler::{SampleKernel, UvDerivatives};
+use crate::sampler::{RUN_LEN, Run, SampleKernel};
 use glam::{DVec2, Vec2};
 
 /// Interpolation settings of a draw.
@@ -20,14 +20,8 @@ pub struct ShadeParams {
     pub granularity: LodGranularity,
 }
 
-/// The longest run: a span never leaves its tile.
-const RUN: usize = TILE_SIZE as usize;
-
-/// Per-run scratch: uv and derivatives of up to one tile row.
-struct RunCoords {
-    uv: [Vec2; RUN],
-    d: [UvDerivatives; RUN],
-}
+// A span never leaves its tile, so a tile row fits one run.
+const _: () = assert!(TILE_SIZE as usize <= RUN_LEN);
 
 /// Shades every piece of `bin` into `tile`. `DERIVS` is false for filters
 /// without a LOD, which then skip the derivative arithmetic entirely.
@@ -40,7 +34,7 @@ pub fn shade_tile<K: SampleKernel, const DERIVS: bool>(
 ) {
     let rect = tile.rect;
     let stride = TILE_SIZE.min(rect.width()) as usize;
-    let mut coords = RunCoords { uv: [Vec2::ZERO; RUN], d: [UvDerivatives::default(); RUN] };
+    let mut run = Run::default();
     for &k in bin {
         let piece = &pieces[k as usize];
         let s = &piece.setup;
@@ -60,21 +54,23 @@ pub fn shade_tile<K: SampleKernel, const DERIVS: bool>(
             let row = (j - rect.y0) as usize * stride;
             let x0 = rect.x0;
             let mut shade = |a: u32, b: u32, color: &mut [u32]| {
-                let n = (b - a) as usize;
-                run_coords::<DERIVS>(piece, params, a, j, &mut coords.uv[..n], &mut coords.d[..n]);
-                kernel.shade_run(&coords.uv[..n], &coords.d[..n], &mut color[row + (a - x0) as usize..row + (b - x0) as usize]);
+                run_coords::<DERIVS>(piece, params, a, b, j, &mut run);
+                kernel.shade_run(&run, &mut color[row + (a - x0) as usize..row + (b - x0) as usize]);
             };
-            if tile.depth.is_none() && always_in_front {
-                shade(i0, i1, &mut tile.color);
-                continue;
-            }
             // Depth LESS against the tile's buffer (or the far plane when
             // there is none), written for visible pixels; contiguous
             // visible pixels form one run.
             let z0 = s.depth.at(i0 as f64 + 0.5, y);
+            let z_at = |i: u32| (z0 + (i - i0) as f64 * s.depth.dx) as f32;
+            // Without a buffer the test is "z < 1"; z(i) is monotone in i
+            // (each rounding step is), so both ends passing means all do.
+            if tile.depth.is_none() && (always_in_front || (z_at(i0) < 1.0 && z_at(i1 - 1) < 1.0)) {
+                shade(i0, i1, &mut tile.color);
+                continue;
+            }
             let mut start = None;
             for i in i0..i1 {
-                let zf = (z0 + (i - i0) as f64 * s.depth.dx) as f32;
+                let zf = z_at(i);
                 let at = row + (i - x0) as usize;
                 let visible = match &mut tile.depth {
                     Some(d) if zf < d[at] => {
@@ -100,59 +96,65 @@ pub fn shade_tile<K: SampleKernel, const DERIVS: bool>(
     }
 }
 
-/// uv (f32) and, when `DERIVS`, derivatives for the pixels `a..a + n` of
-/// row `j`. Plane values are evaluated at each pixel from the run start
-/// (`f0 + k * dx` in f64: no drift from repeated additions).
+/// uv (f32) and, when `DERIVS`, derivatives of the pixels `a..b` of row
+/// `j` into `run`. Plane values are evaluated at each pixel from the run
+/// start (`f0 + k * dx` in f64: no drift from repeated additions); loops
+/// write one component array each, so they vectorise.
 #[inline(always)]
-fn run_coords<const DERIVS: bool>(
-    piece: &Piece,
-    params: ShadeParams,
-    a: u32,
-    j: u32,
-    uv: &mut [Vec2],
-    d: &mut [UvDerivatives],
-) {
+fn run_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, a: u32, b: u32, j: u32, run: &mut Run) {
     let s = &piece.setup;
+    let n = (b - a) as usize;
+    run.set_len(n);
     let (x0, y) = (a as f64 + 0.5, j as f64 + 0.5);
-    let f32s = |p: DVec2| Vec2::new(p.x as f32, p.y as f32);
     if DERIVS && params.granularity != LodGranularity::Pixel {
         // Derivatives not from the pixel's own planes: the uv comes from
         // the planes, the derivatives from the quad or the triangle.
-        for (k, (uv, d)) in uv.iter_mut().zip(d.iter_mut()).enumerate() {
+        for k in 0..n {
             let i = a + k as u32;
             let (dx, dy) = match params.granularity {
                 LodGranularity::Quad => s.quad_derivatives(params.interp, i, j),
                 _ => piece.triangle_derivatives.unwrap_or_default(),
             };
-            *uv = f32s(s.uv_at(params.interp, i as f64 + 0.5, y));
-            *d = to_uv_derivatives(dx, dy);
+            let uv = s.uv_at(params.interp, i as f64 + 0.5, y);
+            run.set_uv(k, Vec2::new(uv.x as f32, uv.y as f32));
+            run.set_derivatives(k, to_uv_derivatives(dx, dy));
         }
         return;
     }
     match params.interp {
         Interpolation::Perspective => {
             let (q0, uw0, vw0) = (s.inv_w.at(x0, y), s.u_w.at(x0, y), s.v_w.at(x0, y));
-            for (k, (uv, d)) in uv.iter_mut().zip(d.iter_mut()).enumerate() {
+            let (dq, duw, dvw) = (s.inv_w.dx, s.u_w.dx, s.v_w.dx);
+            let (dqy, duwy, dvwy) = (s.inv_w.dy, s.u_w.dy, s.v_w.dy);
+            let Run { u: ru, v: rv, dudx, dvdx, dudy, dvdy, .. } = run;
+            let n = n.min(RUN_LEN);
+            for k in 0..n {
                 let kf = k as f64;
-                let (q, uw, vw) = (q0 + kf * s.inv_w.dx, uw0 + kf * s.u_w.dx, vw0 + kf * s.v_w.dx);
+                let (q, uw, vw) = (q0 + kf * dq, uw0 + kf * duw, vw0 + kf * dvw);
+                let r = 1.0 / q;
+                let (u, v) = (uw * r, vw * r);
+                ru[k] = u as f32;
+                rv[k] = v as f32;
                 if DERIVS {
-                    let p = s.perspective_from_planes(q, uw, vw);
-                    *uv = f32s(p.uv);
-                    *d = to_uv_derivatives(p.duv_dx, p.duv_dy);
-                } else {
-                    let r = 1.0 / q;
-                    *uv = Vec2::new((uw * r) as f32, (vw * r) as f32);
+                    // The quotient rule, as TriangleSetup::perspective_from_planes.
+                    dudx[k] = ((duw - u * dq) * r) as f32;
+                    dvdx[k] = ((dvw - v * dq) * r) as f32;
+                    dudy[k] = ((duwy - u * dqy) * r) as f32;
+                    dvdy[k] = ((dvwy - v * dqy) * r) as f32;
                 }
             }
         }
         Interpolation::Affine => {
             let (u0, v0) = (s.u.at(x0, y), s.v.at(x0, y));
-            let dd = to_uv_derivatives(DVec2::new(s.u.dx, s.v.dx), DVec2::new(s.u.dy, s.v.dy));
-            for (k, (uv, d)) in uv.iter_mut().zip(d.iter_mut()).enumerate() {
+            for k in 0..n {
                 let kf = k as f64;
-                *uv = Vec2::new((u0 + kf * s.u.dx) as f32, (v0 + kf * s.v.dx) as f32);
-                if DERIVS {
-                    *d = dd;
+                run.u[k] = (u0 + kf * s.u.dx) as f32;
+                run.v[k] = (v0 + kf * s.v.dx) as f32;
+            }
+            if DERIVS {
+                let d = to_uv_derivatives(DVec2::new(s.u.dx, s.v.dx), DVec2::new(s.u.dy, s.v.dy));
+                for k in 0..n {
+                    run.set_derivatives(k, d);
                 }
             }
         }

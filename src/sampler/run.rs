@@ -1,0 +1,84 @@
+//! A run: the coordinates of up to one tile row of pixels, as a structure
+//! of arrays so four-pixel groups load each quantity with one instruction.
+
+use super::lod::UvDerivatives;
+use glam::Vec2;
+
+/// The most pixels in one run (a tile row).
+pub const RUN_LEN: usize = 64;
+
+/// uv and derivatives of `len` pixels, one array per component.
+#[derive(Debug, Clone)]
+pub struct Run {
+    len: usize,
+    pub(crate) u: [f32; RUN_LEN],
+    pub(crate) v: [f32; RUN_LEN],
+    pub(crate) dudx: [f32; RUN_LEN],
+    pub(crate) dvdx: [f32; RUN_LEN],
+    pub(crate) dudy: [f32; RUN_LEN],
+    pub(crate) dvdy: [f32; RUN_LEN],
+}
+
+impl Default for Run {
+    fn default() -> Self {
+        let z = [0.0; RUN_LEN];
+        Self { len: 0, u: z, v: z, dudx: z, dvdx: z, dudy: z, dvdy: z }
+    }
+}
+
+impl Run {
+    /// The number of pixels.
+    #[inline(always)]
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// True for a run without pixels.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Sets the number of pixels (at most [`RUN_LEN`]); components past the
+    /// old length keep whatever they held.
+    #[inline(always)]
+    pub fn set_len(&mut self, n: usize) {
+        self.len = n.min(RUN_LEN);
+    }
+
+    /// Pixel `k`'s uv.
+    #[inline(always)]
+    pub fn uv(&self, k: usize) -> Vec2 {
+        Vec2::new(self.u[k], self.v[k])
+    }
+
+    /// Pixel `k`'s derivatives.
+    #[inline(always)]
+    pub fn derivatives(&self, k: usize) -> UvDerivatives {
+        UvDerivatives::new(self.dudx[k], self.dvdx[k], self.dudy[k], self.dvdy[k])
+    }
+
+    /// Sets pixel `k`'s uv.
+    #[inline(always)]
+    pub fn set_uv(&mut self, k: usize, uv: Vec2) {
+        self.u[k] = uv.x;
+        self.v[k] = uv.y;
+    }
+
+    /// Sets pixel `k`'s derivatives.
+    #[inline(always)]
+    pub fn set_derivatives(&mut self, k: usize, d: UvDerivatives) {
+        self.dudx[k] = d.duv_dx.x;
+        self.dvdx[k] = d.duv_dx.y;
+        self.dudy[k] = d.duv_dy.x;
+        self.dvdy[k] = d.duv_dy.y;
+    }
+
+    /// Four consecutive values of `c` from pixel `k` (`k + 4 <= len`).
+    #[inline(always)]
+    pub(crate) fn four(c: &[f32; RUN_LEN], k: usize) -> [f32; 4] {
+        match c.get(k..k + 4) {
+            Some(&[a, b, c, d]) => [a, b, c, d],
+            _ => [0.0; 4],
+        }
+    }
+}
