@@ -1,0 +1,138 @@
+#!/usr/bin/env python3
+"""Writes docs/perf.md from criterion's results, so no throughput number in
+the README is typed by hand.
+
+    cargo bench --bench sampler && cargo bench --bench raster
+    python3 tools/bench_table.py [--criterion target/criterion] [--out docs/perf.md]
+    python3 tools/readme_tables.py      (copies the tables into README.md)
+
+Reads every `<bench>/new/benchmark.json` + `estimates.json` under the
+criterion folder (the latest run of each benchmark) and reports the median.
+Tables:
+- `## sampler`: Msamples/s per filter (rows) and input (columns), for the
+  f32 path (`Sampler::sample_batch`) and the RGBA8 fast path
+  (`Sampler::sample_batch_rgba8`), one thread, 512x512 texture.
+- `## mips`: mip-chain build time.
+- `## raster`: ms per frame and Mpixels/s per scene, filter and thread count.
+The machine, the load average and the commit are written above the tables:
+numbers are comparable only within one run on one machine.
+"""
+import argparse, datetime, json, os, pathlib, platform, subprocess, sys
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+
+
+def results(folder):
+    out = {}
+    for bj in folder.rglob("new/benchmark.json"):
+        meta = json.loads(bj.read_text())
+        est = json.loads((bj.parent / "estimates.json").read_text())
+        elements = (meta.get("throughput") or {}).get("Elements")
+        parts = [meta["group_id"]] + [p for p in (meta.get("function_id"), meta.get("value_str")) if p]
+        out[tuple(parts)] = (est["median"]["point_estimate"], elements)
+    return out
+
+
+def cpu_model():
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown CPU"
+
+
+def commit():
+    try:
+        return subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def sampler_table(res):
+    found = {k[0].split("/", 1)[1] for k in res if k[0].startswith("sample/") and len(k) == 3}
+    modes = [m for m in MODE_ORDER if m in found] + sorted(found - set(MODE_ORDER))
+    inputs = ["magnified", "minified", "scanline"]
+    cols = [(p, i) for p in ("f32", "rgba8") for i in inputs]
+    lines = ["| filter | " + " | ".join(f"{p} {i}" for p, i in cols) + " |",
+             "| --- | " + " | ".join("---:" for _ in cols) + " |"]
+    for m in modes:
+        cells = []
+        for p, i in cols:
+            r = res.get((f"sample/{m}", p, i))
+            cells.append(f"{r[1] / r[0] * 1e3:.1f}" if r and r[1] else "")
+        lines.append(f"| {m} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def mips_table(res):
+    lines = ["| level 0 | build ms | Mtexels/s |", "| --- | ---: | ---: |"]
+    for k, (ns, el) in sorted(res.items()):
+        if k[0] == "build_mips":
+            lines.append(f"| {k[-1]} | {ns / 1e6:.2f} | {el / ns * 1e3:.0f} |")
+    return lines
+
+
+def raster_table(res):
+    lines = ["| scene | filter | threads | ms / frame | Mpixels/s |", "| --- | --- | ---: | ---: | ---: |"]
+    rows = [(k, v) for k, v in res.items() if k[0].startswith("render/") and len(k) == 3]
+    order = lambda kv: (kv[0][0], MODE_ORDER.index(kv[0][1]) if kv[0][1] in MODE_ORDER else 99, kv[0][2])
+    for (g, mode, threads), (ns, el) in sorted(rows, key=order):
+        lines.append(f"| {g.split('/', 1)[1]} | {mode} | {threads.rstrip('t')} | {ns / 1e6:.2f} | {el / ns * 1e3:.1f} |")
+    return lines
+
+
+MODE_ORDER = ["point", "bilinear", "mip_point", "mip_bilinear", "mip_linear", "trilinear",
+              "aniso2", "aniso4", "aniso8", "aniso16", "ewa"]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--criterion", default=str(ROOT / "target" / "criterion"))
+    ap.add_argument("--out", default=str(ROOT / "docs" / "perf.md"))
+    a = ap.parse_args()
+    folder = pathlib.Path(a.criterion)
+    if not folder.is_dir():
+        sys.exit(f"bench_table: no criterion results in {folder} (run cargo bench first)")
+    res = results(folder)
+    if not res:
+        sys.exit(f"bench_table: {folder} holds no finished benchmarks")
+    load = os.getloadavg()
+    text = [
+        "# Measured throughput",
+        "",
+        "Written by `python3 tools/bench_table.py` from the latest `cargo bench` results; do not edit by hand.",
+        "",
+        f"- Written {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%dT%H:%M:%SZ')}, "
+        f"texrast {commit()}, {os.cpu_count()} cores ({cpu_model()}); load average when written "
+        f"{load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f}.",
+        "- Medians of criterion's samples. Compare rows within one run only.",
+        "",
+        "## sampler",
+        "",
+        "Msamples/s, one thread, 512x512 RGBA8 noise texture with its mip chain, 64K samples per batch. "
+        "`f32`: `Sampler::sample_batch` (linear f32 out); `rgba8`: `Sampler::sample_batch_rgba8` "
+        "(the renderer's fixed-point, four-wide path). `magnified` / `minified`: random uvs at 0.5 / 4 "
+        "texels per pixel; `scanline`: rows of 64 samples stepping 4 texels per pixel, as a rasterized span.",
+        "",
+        *sampler_table(res),
+        "",
+        "## mips",
+        "",
+        *mips_table(res),
+        "",
+        "## raster",
+        "",
+        "Whole frames (clear + draw) of the bench's procedural scenes, 256x256 grid texture.",
+        "",
+        *raster_table(res),
+        "",
+    ]
+    pathlib.Path(a.out).write_text("\n".join(text))
+    print(f"wrote {a.out} ({len(res)} benchmarks)")
+
+
+if __name__ == "__main__":
+    main()
