@@ -57,17 +57,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
     #[inline(always)]
     fn run_wide(&self, run: &Run, out: &mut [u32]) {
-        use super::wide::{bilinear4, lambda4, nearest4};
-        use super::fixed::TexelPair;
+        use super::wide::lambda4;
         let t = &self.texels;
         let last = t.last_level();
-        let texel4 = |l: usize, u, v| -> [TexelPair; 4] {
-            if LINEAR_TEXEL {
-                bilinear4(t, t.level(l), u, v)
-            } else {
-                nearest4(t, t.level(l), u, v).map(|x| TexelPair::from_texels(x, x))
-            }
-        };
         let n = run.len().min(out.len());
         let groups = n / 4 * 4;
         for (g, o) in out[..groups].chunks_exact_mut(4).enumerate() {
@@ -78,7 +70,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
             };
             let (u, v) = (Run::four(&run.u, k), Run::four(&run.v, k));
             let vals = if lam.iter().all(|&l| l <= 0.0) {
-                Some(texel4(0, u, v))
+                Some(self.texel4(0, u, v))
             } else if lam.iter().all(|&l| l > 0.0) {
                 let lam = lam.map(|l| l.min(last as f32));
                 if LINEAR_MIP {
@@ -87,14 +79,14 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
                     if !lam.iter().all(|&l| l as usize == lvl) {
                         None
                     } else if lvl >= last {
-                        Some(texel4(last, u, v))
+                        Some(self.texel4(last, u, v))
                     } else {
-                        let (b0, b1) = (texel4(lvl, u, v), texel4(lvl + 1, u, v));
+                        let (b0, b1) = (self.texel4(lvl, u, v), self.texel4(lvl + 1, u, v));
                         Some(std::array::from_fn(|i| FixedArith::lerp(b0[i], b1[i], lam[i] - lvl as f32)))
                     }
                 } else {
                     let lvl = nearest_level(lam[0]);
-                    lam.iter().all(|&l| nearest_level(l) == lvl).then(|| texel4(lvl, u, v))
+                    lam.iter().all(|&l| nearest_level(l) == lvl).then(|| self.texel4(lvl, u, v))
                 }
             } else {
                 None
@@ -114,6 +106,19 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
         }
         for (k, o) in out.iter_mut().enumerate().take(n).skip(groups) {
             *o = self.filter::<FixedArith>(run.uv(k), &run.derivatives(k));
+        }
+    }
+
+    /// The texel filter of level `l` for four pixels, fixed point.
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[inline(always)]
+    fn texel4(&self, l: usize, u: [f32; 4], v: [f32; 4]) -> [super::fixed::TexelPair; 4] {
+        use super::wide::{bilinear4, nearest4};
+        let t = &self.texels;
+        if LINEAR_TEXEL {
+            bilinear4(t, t.level(l), u, v)
+        } else {
+            nearest4(t, t.level(l), u, v).map(|x| super::fixed::TexelPair::from_texels(x, x))
         }
     }
 
