@@ -131,8 +131,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
     #[inline(always)]
     fn filter_fixed_wide(&self, uv: Vec2, d: &UvDerivatives) -> u32 {
-        use super::wide::bilinear4;
         use super::fixed::Accum;
+        use super::wide::{bilinear4, weight_units4};
         let (p, lambda) = self.plan_for(d);
         if p.probes < 3 {
             return self.filter::<FixedArith>(uv, d);
@@ -149,8 +149,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             if lvl >= last {
                 return b0;
             }
-            let b1 = bilinear4(t, t.level(lvl + 1), u, v);
-            std::array::from_fn(|i| FixedArith::lerp(b0[i], b1[i], lam - lvl as f32))
+            b0.lerp(bilinear4(t, t.level(lvl + 1), u, v), weight_units4([lam - lvl as f32; 4]))
         };
         let mut sum = Accum::zero();
         for g in (0..p.probes).step_by(4) {
@@ -158,10 +157,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             // which are not added.
             let used = (p.probes - g).min(4);
             let at: [Vec2; 4] = std::array::from_fn(|j| Self::probe_at(&p, uv, g + (j as u32).min(used - 1)));
-            let vals = probe4(at.map(|a| a.x), at.map(|a| a.y));
-            for v in &vals[..used as usize] {
-                sum = sum.add_low(*v);
-            }
+            sum = probe4(at.map(|a| a.x), at.map(|a| a.y)).add_to(sum, used);
         }
         sum.mean_to_rgba8(p.probes)
     }

@@ -39,13 +39,13 @@ mod imp {
 
     /// Two RGBA texels, 15-bit fixed point.
     #[derive(Clone, Copy)]
-    pub struct TexelPair(__m128i);
+    pub struct TexelPair(pub(crate) __m128i);
     /// Per-lane weights for [`TexelPair::lerp`].
     #[derive(Clone, Copy)]
     pub struct Weights(__m128i);
     /// Four i32 channel sums of low texels.
     #[derive(Clone, Copy)]
-    pub struct Accum(__m128i);
+    pub struct Accum(pub(crate) __m128i);
 
     // SAFETY (every block below): SSE2 and SSSE3 are enabled at compile
     // time (cfg above); the intrinsics are pure value operations.

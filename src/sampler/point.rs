@@ -69,9 +69,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for BilinearKernel
                 for (g, o) in (&mut groups).enumerate() {
                     let level = self.0.level(0);
                     let b = super::wide::bilinear4(&self.0, level, Run::four(&run.u, 4 * g), Run::four(&run.v, 4 * g));
-                    for (o, b) in o.iter_mut().zip(b) {
-                        *o = FixedArith::finish(b);
-                    }
+                    o.copy_from_slice(&b.to_rgba8());
                 }
                 for (k, o) in out.iter_mut().enumerate().take(n).skip(n / 4 * 4) {
                     *o = FixedArith::finish(self.0.bilinear_in::<FixedArith>(0, run.uv(k)));

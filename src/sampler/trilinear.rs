@@ -57,7 +57,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
     #[inline(always)]
     fn run_wide(&self, run: &Run, out: &mut [u32]) {
-        use super::wide::lambda4;
+        use super::wide::{lambda4, weight_units4};
         let t = &self.texels;
         let last = t.last_level();
         let n = run.len().min(out.len());
@@ -82,7 +82,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
                         Some(self.texel4(last, u, v))
                     } else {
                         let (b0, b1) = (self.texel4(lvl, u, v), self.texel4(lvl + 1, u, v));
-                        Some(std::array::from_fn(|i| FixedArith::lerp(b0[i], b1[i], lam[i] - lvl as f32)))
+                        Some(b0.lerp(b1, weight_units4(lam.map(|l| l - lvl as f32))))
                     }
                 } else {
                     let lvl = nearest_level(lam[0]);
@@ -92,11 +92,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
                 None
             };
             match vals {
-                Some(vals) => {
-                    for (o, v) in o.iter_mut().zip(vals) {
-                        *o = FixedArith::finish(v);
-                    }
-                }
+                Some(vals) => o.copy_from_slice(&vals.to_rgba8()),
                 None => {
                     for (i, o) in o.iter_mut().enumerate() {
                         *o = self.filter::<FixedArith>(run.uv(k + i), &run.derivatives(k + i));
@@ -112,14 +108,10 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     /// The texel filter of level `l` for four pixels, fixed point.
     #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
     #[inline(always)]
-    fn texel4(&self, l: usize, u: [f32; 4], v: [f32; 4]) -> [super::fixed::TexelPair; 4] {
-        use super::wide::{bilinear4, nearest4};
+    fn texel4(&self, l: usize, u: [f32; 4], v: [f32; 4]) -> super::wide::Quad {
+        use super::wide::{Quad, bilinear4, nearest4};
         let t = &self.texels;
-        if LINEAR_TEXEL {
-            bilinear4(t, t.level(l), u, v)
-        } else {
-            nearest4(t, t.level(l), u, v).map(|x| super::fixed::TexelPair::from_texels(x, x))
-        }
+        if LINEAR_TEXEL { bilinear4(t, t.level(l), u, v) } else { Quad::from_texels(nearest4(t, t.level(l), u, v)) }
     }
 
     /// The filter in arithmetic `A` (GL 4.6 section 8.14.3 with the

@@ -13,7 +13,7 @@
 //! (SSE has no gather).
 
 use super::LodParams;
-use super::fixed::{TexelPair, Weights};
+use super::fixed::{Accum, BYTE_SHIFT};
 use super::lod::{LOG2_TABLE, LOG2_TABLE_BITS};
 use super::run::{RUN_LEN, Run};
 use super::texels::Texels;
@@ -51,15 +51,139 @@ pub fn nearest4<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
     }
 }
 
+/// Four pixels' fixed-point values: pixels 0 and 1 in `lo` (as a
+/// `TexelPair`'s low and high texel), 2 and 3 in `hi`. Operating on two
+/// pixels per register halves the lerps of the vertical and the mip-level
+/// blend against the one-pixel form; every lane still sees exactly the
+/// scalar `TexelPair::lerp` arithmetic.
+#[derive(Clone, Copy)]
+pub struct Quad {
+    lo: __m128i,
+    hi: __m128i,
+}
+
+/// `pshufb` masks broadcasting the low 16 bits of i32 lane `k` to all eight
+/// i16 lanes, and pairing lanes (0, 1) or (2, 3) as (low texel, high texel).
+const SPLAT: [[i8; 16]; 4] = {
+    let mut m = [[0i8; 16]; 4];
+    let mut k = 0;
+    while k < 4 {
+        let mut b = 0;
+        while b < 16 {
+            m[k][b] = (4 * k + b % 2) as i8;
+            b += 1;
+        }
+        k += 1;
+    }
+    m
+};
+const PAIR: [[i8; 16]; 2] = {
+    let mut m = [[0i8; 16]; 2];
+    let mut p = 0;
+    while p < 2 {
+        let mut b = 0;
+        while b < 16 {
+            let lane = 2 * p + b / 8;
+            m[p][b] = (4 * lane + b % 2) as i8;
+            b += 1;
+        }
+        p += 1;
+    }
+    m
+};
+
+#[inline(always)]
+fn shuffle(w: __m128i, mask: &[i8; 16]) -> __m128i {
+    // SAFETY: SSSE3 enabled at compile time; value operations.
+    unsafe { _mm_shuffle_epi8(w, _mm_loadu_si128(mask.as_ptr().cast())) }
+}
+
+/// `a + mulhrs(b - a, w)`, `TexelPair::lerp`'s lanes.
+#[inline(always)]
+fn lerp16(a: __m128i, b: __m128i, w: __m128i) -> __m128i {
+    // SAFETY: value operations.
+    unsafe { _mm_add_epi16(a, _mm_mulhrs_epi16(_mm_sub_epi16(b, a), w)) }
+}
+
+/// Four RGBA8 texels `[t0, t1, t2, t3]` as 15-bit lanes: `([t0 | t1], [t2 | t3])`.
+#[inline(always)]
+fn expand(t: __m128i) -> (__m128i, __m128i) {
+    // SAFETY: value operations.
+    unsafe {
+        let z = _mm_setzero_si128();
+        (_mm_slli_epi16(_mm_unpacklo_epi8(t, z), BYTE_SHIFT), _mm_slli_epi16(_mm_unpackhi_epi8(t, z), BYTE_SHIFT))
+    }
+}
+
+impl Quad {
+    /// Stored texels as the four pixels' values (nearest filtering).
+    #[inline(always)]
+    pub fn from_texels(t: [u32; 4]) -> Self {
+        // SAFETY: value operations.
+        let (lo, hi) = expand(unsafe { _mm_loadu_si128(t.as_ptr().cast()) });
+        Self { lo, hi }
+    }
+
+    /// Pixel `k`: `self + (other - self) * w[k]` with weights in 1/32768
+    /// units in the i32 lanes of `w`.
+    #[inline(always)]
+    pub fn lerp(self, other: Self, w: __m128i) -> Self {
+        Self { lo: lerp16(self.lo, other.lo, shuffle(w, &PAIR[0])), hi: lerp16(self.hi, other.hi, shuffle(w, &PAIR[1])) }
+    }
+
+    /// The four pixels rounded to RGBA8, as `TexelPair::low_to_rgba8`.
+    #[inline(always)]
+    pub fn to_rgba8(self) -> [u32; 4] {
+        // SAFETY: value operations.
+        unsafe {
+            let r = _mm_set1_epi16(1 << (BYTE_SHIFT - 1));
+            let lo = _mm_srai_epi16(_mm_add_epi16(self.lo, r), BYTE_SHIFT);
+            let hi = _mm_srai_epi16(_mm_add_epi16(self.hi, r), BYTE_SHIFT);
+            std::mem::transmute::<__m128i, [u32; 4]>(_mm_packus_epi16(lo, hi))
+        }
+    }
+
+    /// `acc` plus the first `used` pixels (anisotropic probes).
+    #[inline(always)]
+    pub fn add_to(self, acc: Accum, used: u32) -> Accum {
+        // SAFETY: value operations; lanes are non-negative.
+        unsafe {
+            let z = _mm_setzero_si128();
+            let parts = [
+                _mm_unpacklo_epi16(self.lo, z),
+                _mm_unpackhi_epi16(self.lo, z),
+                _mm_unpacklo_epi16(self.hi, z),
+                _mm_unpackhi_epi16(self.hi, z),
+            ];
+            let mut a = acc.0;
+            for p in &parts[..used.min(4) as usize] {
+                a = _mm_add_epi32(a, *p);
+            }
+            Accum(a)
+        }
+    }
+}
+
+/// [`weight_units`](super::fixed::weight_units) of four lanes.
+#[inline(always)]
+pub fn weight_units4(w: Lanes) -> __m128i {
+    // SAFETY: value operations.
+    unsafe {
+        let w = _mm_mul_ps(_mm_loadu_ps(w.as_ptr()), _mm_set1_ps(super::fixed::WEIGHT_ONE));
+        _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(w, _mm_setzero_ps()), _mm_set1_ps(32767.0)))
+    }
+}
+
 /// The fixed-point bilinear filter of level `level` at the four
-/// coordinates `(u[k], v[k])`: `out[k]`'s low texel is pixel `k`'s result.
+/// coordinates `(u[k], v[k])`, lane by lane
+/// [`Texels::bilinear_in::<FixedArith>`](super::Texels::bilinear_in).
 #[inline(always)]
 pub fn bilinear4<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
     t: &Texels<'_, WU, WV, D>,
     level: &Level,
     u: Lanes,
     v: Lanes,
-) -> [TexelPair; 4] {
+) -> Quad {
     // SAFETY: SSE4.1 is enabled at compile time (this module is compiled
     // only then); the intrinsics are value operations, and the texel
     // indices come from the sealed wrap traits (always in range).
@@ -77,16 +201,10 @@ pub fn bilinear4<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
             // clamps to -limit here and gives weight 0, as in the scalar path.
             let cl = _mm_min_ps(_mm_max_ps(tc, neg_limit), limit);
             let w = _mm_min_ps(_mm_max_ps(_mm_sub_ps(cl, _mm_cvtepi32_ps(i0)), _mm_setzero_ps()), _mm_set1_ps(1.0));
-            // weight_units: 1/32768 steps, truncated, within 0..=32767.
-            let wu = _mm_cvttps_epi32(_mm_min_ps(
-                _mm_max_ps(_mm_mul_ps(w, _mm_set1_ps(super::fixed::WEIGHT_ONE)), _mm_setzero_ps()),
-                _mm_set1_ps(32767.0),
-            ));
-            (i0, wu)
+            (i0, weight_units4(std::mem::transmute::<__m128, Lanes>(w)))
         };
         let (i0, wx) = axis(_mm_loadu_ps(u.as_ptr()), level.width());
         let (j0, wy) = axis(_mm_loadu_ps(v.as_ptr()), level.height());
-        let (wx, wy) = (to_i32(wx), to_i32(wy));
         let [ax, ay] = level.axes();
         let one = _mm_set1_epi32(1);
         let x0 = wrap_lanes(&t.wrap_u, i0, ax);
@@ -96,13 +214,23 @@ pub fn bilinear4<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
         let r1 = _mm_mullo_epi32(wrap_lanes(&t.wrap_v, _mm_add_epi32(j0, one), ay), w);
         let (i00, i01) = (to_u32(_mm_add_epi32(r0, x0)), to_u32(_mm_add_epi32(r1, x0)));
         let (i10, i11) = (to_u32(_mm_add_epi32(r0, x1)), to_u32(_mm_add_epi32(r1, x1)));
-        std::array::from_fn(|k| {
-            // [t00 | t01] and [t10 | t11], as FixedArith::bilinear pairs them.
-            let left = TexelPair::from_texels(level.texel_at(i00[k]), level.texel_at(i01[k]));
-            let right = TexelPair::from_texels(level.texel_at(i10[k]), level.texel_at(i11[k]));
-            let rows = left.lerp(right, Weights::splat(wx[k] as i16));
-            rows.lerp(rows.swap_halves(), Weights::splat(wy[k] as i16))
-        })
+        // Pixel k's rows: [t00 | t01] lerped with [t10 | t11] by wx[k] gives
+        // [top | bottom], as FixedArith::bilinear pairs them.
+        let rows = |k: usize| {
+            let texels = _mm_setr_epi32(
+                level.texel_at(i00[k]) as i32,
+                level.texel_at(i01[k]) as i32,
+                level.texel_at(i10[k]) as i32,
+                level.texel_at(i11[k]) as i32,
+            );
+            let (left, right) = expand(texels);
+            lerp16(left, right, shuffle(wx, &SPLAT[k]))
+        };
+        // Two pixels' tops against their bottoms, by (wy[k], wy[k + 1]).
+        let vertical = |a: __m128i, b: __m128i, p: usize| {
+            lerp16(_mm_unpacklo_epi64(a, b), _mm_unpackhi_epi64(a, b), shuffle(wy, &PAIR[p]))
+        };
+        Quad { lo: vertical(rows(0), rows(1), 0), hi: vertical(rows(2), rows(3), 1) }
     }
 }
 
