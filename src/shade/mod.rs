@@ -109,10 +109,20 @@ fn run_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, a: u32, b:
     if DERIVS && params.granularity != LodGranularity::Pixel {
         // Derivatives not from the pixel's own planes: the uv comes from
         // the planes, the derivatives from the quad or the triangle.
+        // Both pixels of a quad column share its derivatives: evaluate
+        // them once per quad.
+        let mut quad: Option<(u32, (DVec2, DVec2))> = None;
         for k in 0..n {
             let i = a + k as u32;
             let (dx, dy) = match params.granularity {
-                LodGranularity::Quad => s.quad_derivatives(params.interp, i, j),
+                LodGranularity::Quad => match quad {
+                    Some((q, d)) if q == i & !1 => d,
+                    _ => {
+                        let d = s.quad_derivatives(params.interp, i, j);
+                        quad = Some((i & !1, d));
+                        d
+                    }
+                },
                 _ => piece.triangle_derivatives.unwrap_or_default(),
             };
             let uv = s.uv_at(params.interp, i as f64 + 0.5, y);
