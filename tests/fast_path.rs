@@ -24,6 +24,9 @@ use texrast::{ColorEncoding, FilterMode, LodModel, Sampler, SamplerDesc, Texture
 #[path = "common/rng.rs"]
 mod rng;
 use rng::Rng;
+#[path = "common/derivs.rs"]
+mod derivs;
+use derivs::random_derivs;
 
 fn noise_texture(w: u32, h: u32, encoding: ColorEncoding, seed: u64) -> Texture {
     let mut rng = Rng(seed);
@@ -70,27 +73,6 @@ fn last_level(tex: &Texture) -> usize {
 
 fn pick<T: Copy>(rng: &mut Rng, values: &[T]) -> T {
     values[(rng.next_u64() % values.len() as u64) as usize]
-}
-
-/// Random derivatives whose major radius is `2^log2_major` level-0 texels
-/// per pixel and whose anisotropy is `2^[0, max_log2_ratio]`, rotated (as
-/// in tests/sampler_reference.rs).
-fn random_derivs(rng: &mut Rng, size: Vec2, log2_major: (f64, f64), max_log2_ratio: f64) -> UvDerivatives {
-    let major = rng.range(log2_major.0, log2_major.1).exp2();
-    let minor = major / rng.range(0.0, max_log2_ratio).exp2();
-    let (t, p) = (rng.range(0.0, std::f64::consts::TAU), rng.range(0.0, std::f64::consts::TAU));
-    let (ct, st, cp, sp) = (t.cos(), t.sin(), p.cos(), p.sin());
-    // J = R(t) diag(major, minor) R(p), in texels; then to uv units.
-    let j = [
-        [ct * major * cp - st * minor * sp, -ct * major * sp - st * minor * cp],
-        [st * major * cp + ct * minor * sp, -st * major * sp + ct * minor * cp],
-    ];
-    UvDerivatives::new(
-        (j[0][0] / size.x as f64) as f32,
-        (j[1][0] / size.y as f64) as f32,
-        (j[0][1] / size.x as f64) as f32,
-        (j[1][1] / size.y as f64) as f32,
-    )
 }
 
 fn random_uv(rng: &mut Rng) -> Vec2 {

@@ -23,13 +23,20 @@ fn readme_example_file_matches_the_readme_text() {
 }
 
 #[test]
-fn readme_report_table_is_the_generated_one() {
+fn readme_tables_are_the_generated_ones() {
+    // Every `<!-- begin: FILE#HEADING -->` block must be a verbatim copy of
+    // a table in FILE (tools/readme_tables.py writes them).
     let root = env!("CARGO_MANIFEST_DIR");
     let readme = std::fs::read_to_string(format!("{root}/README.md")).unwrap();
-    let report = std::fs::read_to_string(format!("{root}/docs/report/report.md")).unwrap();
-    let begin = "<!-- begin: docs/report/report.md#grazing_checker -->\n";
-    let start = readme.find(begin).unwrap() + begin.len();
-    let copied = &readme[start..start + readme[start..].find("<!-- end -->").unwrap()];
-    assert!(copied.lines().count() > 5, "table missing: run python3 tools/readme_tables.py");
-    assert!(report.contains(copied), "README table differs from docs/report/report.md: run python3 tools/readme_tables.py");
+    let mut blocks = 0;
+    for part in readme.split("<!-- begin: ").skip(1) {
+        let (target, rest) = part.split_once(" -->\n").expect("marker closes on its line");
+        let file = target.split('#').next().unwrap();
+        let copied = &rest[..rest.find("<!-- end -->").expect("block has an end marker")];
+        let source = std::fs::read_to_string(format!("{root}/{file}")).unwrap();
+        assert!(copied.lines().count() > 2, "{target}: table missing, run python3 tools/readme_tables.py");
+        assert!(source.contains(copied), "README table {target} differs from {file}: run python3 tools/readme_tables.py");
+        blocks += 1;
+    }
+    assert!(blocks >= 3, "README lost its generated tables ({blocks} found)");
 }

@@ -15,10 +15,12 @@ MARK = re.compile(r"(<!-- begin: (\S+)#(\S+) -->\n)(.*?)(<!-- end -->)", re.S)
 
 def table(path, heading):
     text = (ROOT / path).read_text()
-    at = text.find(f"## {heading}\n")
-    if at < 0:
+    # The heading's first word is the marker's name (`## tunnel (...)` is
+    # `#tunnel`).
+    m = re.search(rf"^## {re.escape(heading)}(?: .*)?$", text, re.M)
+    if not m:
         sys.exit(f"readme_tables: no heading '## {heading}' in {path}")
-    lines, out = text[at:].splitlines()[1:], []
+    lines, out = text[m.start():].splitlines()[1:], []
     for line in lines:
         if line.startswith("|"):
             out.append(line)

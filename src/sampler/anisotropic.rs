@@ -107,6 +107,12 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     #[inline(always)]
     fn filter<A: Arith>(&self, uv: Vec2, d: &UvDerivatives) -> A::Out {
         let (p, lambda) = self.plan_for(d);
+        self.filter_planned::<A>(uv, &p, lambda)
+    }
+
+    /// The mean of the probes of plan `p` at clamped LOD `lambda`.
+    #[inline(always)]
+    fn filter_planned<A: Arith>(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> A::Out {
         let t = &self.texels;
         let probe = |at: Vec2| {
             if lambda <= 0.0 {
@@ -120,7 +126,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         }
         let mut sum = A::zero();
         for i in 0..p.probes {
-            sum = A::add(sum, probe(Self::probe_at(&p, uv, i)));
+            sum = A::add(sum, probe(Self::probe_at(p, uv, i)));
         }
         A::mean(sum, p.probes)
     }
@@ -135,7 +141,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         use super::wide::{bilinear4, weight_units4};
         let (p, lambda) = self.plan_for(d);
         if p.probes < 3 {
-            return self.filter::<FixedArith>(uv, d);
+            return self.filter_planned::<FixedArith>(uv, &p, lambda);
         }
         let t = &self.texels;
         let last = t.last_level();

@@ -2,7 +2,7 @@
 
 use super::SampleKernel;
 use super::lod::UvDerivatives;
-use super::run::Run;
+use super::run::{Run, by_groups};
 use super::texels::{Arith, FixedArith, Texels};
 use crate::framebuffer::pack_unorm8;
 use super::wrap::WrapAxis;
@@ -24,23 +24,12 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for PointKernel<'_
         if D::BYTES_ARE_LINEAR {
             // A UNORM byte decodes to k/255 and quantises back to k: the
             // output is the stored texel itself.
+            let one = |k: usize| self.0.nearest_texel(0, run.uv(k));
             #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-            {
-                let n = run.len().min(out.len());
-                let mut groups = out[..n].chunks_exact_mut(4);
-                for (g, o) in (&mut groups).enumerate() {
-                    let level = self.0.level(0);
-                    let t = super::wide::nearest4(&self.0, level, Run::four(&run.u, 4 * g), Run::four(&run.v, 4 * g));
-                    o.copy_from_slice(&t);
-                }
-                for (k, o) in out.iter_mut().enumerate().take(n).skip(n / 4 * 4) {
-                    *o = self.0.nearest_texel(0, run.uv(k));
-                }
-            }
+            let four = |k| super::wide::nearest4(&self.0, self.0.level(0), Run::four(&run.u, k), Run::four(&run.v, k));
             #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
-            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
-                *o = self.0.nearest_texel(0, run.uv(k));
-            }
+            let four = |k: usize| std::array::from_fn(|i| one(k + i));
+            by_groups(run, out, four, one);
         } else {
             for (k, o) in out.iter_mut().enumerate().take(run.len()) {
                 *o = pack_unorm8(self.0.nearest(0, run.uv(k)));
@@ -62,23 +51,14 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for BilinearKernel
     #[inline(always)]
     fn shade_run(&self, run: &Run, out: &mut [u32]) {
         if D::BYTES_ARE_LINEAR {
+            let one = |k: usize| FixedArith::finish(self.0.bilinear_in::<FixedArith>(0, run.uv(k)));
             #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-            {
-                let n = run.len().min(out.len());
-                let mut groups = out[..n].chunks_exact_mut(4);
-                for (g, o) in (&mut groups).enumerate() {
-                    let level = self.0.level(0);
-                    let b = super::wide::bilinear4(&self.0, level, Run::four(&run.u, 4 * g), Run::four(&run.v, 4 * g));
-                    o.copy_from_slice(&b.to_rgba8());
-                }
-                for (k, o) in out.iter_mut().enumerate().take(n).skip(n / 4 * 4) {
-                    *o = FixedArith::finish(self.0.bilinear_in::<FixedArith>(0, run.uv(k)));
-                }
-            }
+            let four = |k| {
+                super::wide::bilinear4(&self.0, self.0.level(0), Run::four(&run.u, k), Run::four(&run.v, k)).to_rgba8()
+            };
             #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
-            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
-                *o = FixedArith::finish(self.0.bilinear_in::<FixedArith>(0, run.uv(k)));
-            }
+            let four = |k: usize| std::array::from_fn(|i| one(k + i));
+            by_groups(run, out, four, one);
         } else {
             for (k, o) in out.iter_mut().enumerate().take(run.len()) {
                 *o = pack_unorm8(self.0.bilinear(0, run.uv(k)));

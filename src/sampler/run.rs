@@ -82,3 +82,23 @@ impl Run {
         }
     }
 }
+
+/// Fills `out` (the run's pixels) four at a time with `four(k)` for pixels
+/// `k..k + 4` and the last `len % 4` one at a time with `one(k)`.
+#[inline(always)]
+pub(crate) fn by_groups(
+    run: &Run,
+    out: &mut [u32],
+    mut four: impl FnMut(usize) -> [u32; 4],
+    mut one: impl FnMut(usize) -> u32,
+) {
+    let n = run.len().min(out.len());
+    let (groups, rest) = out[..n].split_at_mut(n / 4 * 4);
+    for (g, o) in groups.chunks_exact_mut(4).enumerate() {
+        o.copy_from_slice(&four(4 * g));
+    }
+    for (i, o) in rest.iter_mut().enumerate() {
+        *o = one(n / 4 * 4 + i);
+    }
+}
+

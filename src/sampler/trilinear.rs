@@ -95,7 +95,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
                 Some(vals) => o.copy_from_slice(&vals.to_rgba8()),
                 None => {
                     for (i, o) in o.iter_mut().enumerate() {
-                        *o = self.filter::<FixedArith>(run.uv(k + i), &run.derivatives(k + i));
+                        *o = self.filter_at::<FixedArith>(run.uv(k + i), lam[i]);
                     }
                 }
             }
@@ -118,8 +118,13 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     /// magnification switch at lambda = 0).
     #[inline(always)]
     fn filter<A: Arith>(&self, uv: Vec2, d: &UvDerivatives) -> A::Out {
+        self.filter_at::<A>(uv, self.lod.lambda_texels(d.to_texels(self.size)))
+    }
+
+    /// The filter at a clamped LOD `lambda` (from [`LodParams::lambda_texels`]).
+    #[inline(always)]
+    fn filter_at<A: Arith>(&self, uv: Vec2, lambda: f32) -> A::Out {
         let t = &self.texels;
-        let lambda = self.lod.lambda_texels(d.to_texels(self.size));
         if lambda <= 0.0 {
             // Magnification filter: same texel filter, level 0.
             return A::finish(if LINEAR_TEXEL { t.bilinear_in::<A>(0, uv) } else { t.nearest_in::<A>(0, uv) });
