@@ -228,83 +228,6 @@ impl TriangleSetup {
         }
         if i0 >= i1 { (0, 0) } else { (i0 as u32, i1 as u32) }
     }
-
-    /// The spans of rows `j0, j0 + 1, ...` one after another, equal to
-    /// [`Self::span`] row by row but with three divisions in all instead of
-    /// three per row (see [`SpanWalker`]).
-    pub fn span_walker(&self, j0: u32) -> SpanWalker {
-        SpanWalker::new(self, j0)
-    }
-}
-
-/// One edge's crossing, kept as `B = q m + r` with `0 <= r < m` for
-/// `m = |A|` and stepped by the row increment `D = b * 256` (itself split
-/// once into `dq m + dr`), the exact integer DDA of a Bresenham walk.
-#[derive(Debug, Clone, Copy)]
-struct EdgeWalk {
-    /// `A > 0`: a lower bound on i; `A < 0`: an upper bound; `A = 0`: the
-    /// whole row is in or out by the sign of `B`.
-    sign: i64,
-    m: i64,
-    q: i64,
-    r: i64,
-    dq: i64,
-    dr: i64,
-    b: i64,
-    db: i64,
-}
-
-/// The row spans of a triangle walked downwards from a start row.
-#[derive(Debug, Clone)]
-pub struct SpanWalker {
-    edges: [EdgeWalk; 3],
-}
-
-impl SpanWalker {
-    fn new(t: &TriangleSetup, j0: u32) -> Self {
-        let y = j0 as i64 * SUBPIXEL + SUBPIXEL / 2;
-        let edges = t.edges.map(|e| {
-            let a = e.a * SUBPIXEL;
-            let b = e.a * (SUBPIXEL / 2) + e.b * y + e.c;
-            let db = e.b * SUBPIXEL;
-            let m = a.abs().max(1);
-            EdgeWalk {
-                sign: a.signum(),
-                m,
-                q: b.div_euclid(m),
-                r: b.rem_euclid(m),
-                dq: db.div_euclid(m),
-                dr: db.rem_euclid(m),
-                b,
-                db,
-            }
-        });
-        Self { edges }
-    }
-
-    /// The current row's span within `[lo, hi)`, then a step to the next row.
-    #[inline]
-    pub fn next_span(&mut self, lo: u32, hi: u32) -> (u32, u32) {
-        let (mut i0, mut i1) = (lo as i64, hi as i64);
-        let mut outside = false;
-        for e in &mut self.edges {
-            match e.sign {
-                // i >= ceil(-B / A) = -floor(B / A)
-                1 => i0 = i0.max(-e.q),
-                // i <= floor(B / -A)
-                -1 => i1 = i1.min(e.q + 1),
-                _ => outside |= e.b < 0,
-            }
-            e.b += e.db;
-            e.r += e.dr;
-            e.q += e.dq;
-            if e.r >= e.m {
-                e.r -= e.m;
-                e.q += 1;
-            }
-        }
-        if outside || i0 >= i1 { (0, 0) } else { (i0 as u32, i1 as u32) }
-    }
 }
 
 #[cfg(test)]
@@ -325,29 +248,6 @@ mod tests {
             }
         }
         out
-    }
-
-    #[test]
-    fn walked_spans_equal_solved_spans_on_every_row() {
-        // Steep, shallow, huge and tiny triangles; every row from the top.
-        let cases = [
-            [sv(0.3, 0.2), sv(97.7, 3.1), sv(12.5, 250.9)],
-            [sv(5.5, 5.0), sv(5.504, 300.0), sv(5.496, 150.0)],
-            [sv(-3e5, -2e5), sv(4e5, 7.5), sv(100.25, 3e5)],
-            [sv(10.4, 10.4), sv(10.7, 10.45), sv(10.5, 10.7)],
-            [sv(0.0, 0.0), sv(64.0, 0.0), sv(0.0, 64.0)],
-        ];
-        let mut walked = 0;
-        for tri in cases {
-            for t in [TriangleSetup::new(tri, 300, 320, 0), TriangleSetup::new([tri[0], tri[2], tri[1]], 300, 320, 0)].into_iter().flatten() {
-                walked += 1;
-                let mut walk = t.span_walker(0);
-                for j in 0..320 {
-                    assert_eq!(walk.next_span(0, 300), t.span(j, 0, 300), "row {j} of {tri:?}");
-                }
-            }
-        }
-        assert_eq!(walked, 10, "every case sets up in both windings");
     }
 
     fn brute(t: &TriangleSetup, w: u32, h: u32) -> Vec<(u32, u32)> {

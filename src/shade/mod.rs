@@ -45,9 +45,8 @@ pub fn shade_tile<K: SampleKernel, const DERIVS: bool>(
         // Pixel depth is a convex combination of vertex depths (error
         // ~1e-15): below this margin "z < 1" holds for every pixel.
         let always_in_front = (s.max_depth + 1e-9) < 1.0;
-        let mut walk = s.span_walker(y0);
         for j in y0..y1 {
-            let (i0, i1) = walk.next_span(x_lo, x_hi);
+            let (i0, i1) = s.span(j, x_lo, x_hi);
             if i0 >= i1 {
                 continue;
             }
@@ -69,29 +68,32 @@ pub fn shade_tile<K: SampleKernel, const DERIVS: bool>(
                 shade(i0, i1, &mut tile.color);
                 continue;
             }
-            let mut start = None;
-            for i in i0..i1 {
-                let zf = z_at(i);
-                let at = row + (i - x0) as usize;
-                let visible = match &mut tile.depth {
-                    Some(d) if zf < d[at] => {
-                        d[at] = zf;
-                        true
+            // One bit per pixel of the span (spans are at most a tile row,
+            // 64 pixels); the test and the depth write are branch-free.
+            let n = (i1 - i0) as usize;
+            let base = row + (i0 - x0) as usize;
+            let mut visible = 0u64;
+            match &mut tile.depth {
+                Some(d) => {
+                    for (k, d) in d[base..base + n].iter_mut().enumerate() {
+                        let zf = z_at(i0 + k as u32);
+                        let pass = zf < *d;
+                        *d = if pass { zf } else { *d };
+                        visible |= (pass as u64) << k;
                     }
-                    Some(_) => false,
-                    None => zf < 1.0,
-                };
-                match (visible, start) {
-                    (true, None) => start = Some(i),
-                    (false, Some(a)) => {
-                        shade(a, i, &mut tile.color);
-                        start = None;
+                }
+                None => {
+                    for k in 0..n {
+                        visible |= ((z_at(i0 + k as u32) < 1.0) as u64) << k;
                     }
-                    _ => {}
                 }
             }
-            if let Some(a) = start {
-                shade(a, i1, &mut tile.color);
+            // Each run of set bits is one run of visible pixels.
+            while visible != 0 {
+                let a = visible.trailing_zeros();
+                let len = (!(visible >> a)).trailing_zeros();
+                shade(i0 + a, i0 + a + len, &mut tile.color);
+                visible &= !(((1u128 << (a + len)) - 1) as u64);
             }
         }
     }
