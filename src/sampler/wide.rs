@@ -1,16 +1,19 @@
-//! Four pixels at a time: the fixed-point bilinear footprint of four
-//! pixels on one level with SSE4.1 (x86-64-v2, set in .cargo/config.toml).
+//! Four pixels (or four anisotropic probes) at a time with SSE4.1
+//! (x86-64-v2, set in .cargo/config.toml): the clamped LOD of four pixels
+//! ([`lambda4`]), their nearest texels ([`nearest4`]) and bilinear
+//! footprints ([`bilinear4`]) on one level, and [`Quad`], four pixels'
+//! fixed-point values two per register for the remaining lerps.
 //!
-//! Every step is the lane-wise form of the scalar
-//! [`Texels::bilinear_in::<FixedArith>`](super::Texels::bilinear_in) (the
-//! same f32 operations in the same order, `floor` as `roundps`, NaN handled
-//! by `maxps`/`minps` exactly as the scalar `max`/`min` chain handles it),
-//! so a group's result is bit-identical to four scalar calls; the tests
-//! check that over every wrap mode and extreme coordinates. What SIMD buys
-//! is the address arithmetic: scaling, floors, clamps, weights and row
-//! offsets for four pixels in one instruction each, as llvmpipe's
-//! lp_bld_sample_aos.c does eight at a time. The texel loads stay scalar
-//! (SSE has no gather).
+//! Every step is the lane-wise form of the scalar fixed-point path
+//! ([`Texels::bilinear_in::<FixedArith>`](super::Texels::bilinear_in) and
+//! friends: the same f32 operations in the same order, `floor` as
+//! `roundps`, NaN handled by `maxps`/`minps` exactly as the scalar
+//! `max`/`min` chain handles it), so a group's result is bit-identical to
+//! four scalar calls; tests/fast_path.rs checks that over every mode, wrap
+//! pair, LOD model and extreme input. What SIMD buys is the arithmetic:
+//! LOD, scaling, floors, clamps, weights, wraps and row offsets for four
+//! pixels in one instruction each, as llvmpipe's lp_bld_sample_aos.c does
+//! eight at a time. The texel loads stay scalar (SSE has no gather).
 
 use super::LodParams;
 use super::fixed::{Accum, BYTE_SHIFT};
