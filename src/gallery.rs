@@ -9,14 +9,9 @@
 use crate::error::{Error, Result};
 use crate::framebuffer::Image;
 use crate::sampler::{Wrap, WrapMode};
-use crate::scene::{Scene, Triangle, Vertex};
-use crate::scenes::{perspective, pixel_vertex, project};
+use crate::scene::{Scene, Vertex};
+use crate::scenes::{grid_quads, perspective, pixel_vertex, project, quad};
 use glam::{DMat4, DVec3};
-
-/// Two triangles `[a, b, c]`, `[a, c, d]` of the quad `a b c d`.
-fn quad(a: Vertex, b: Vertex, c: Vertex, d: Vertex) -> [Triangle; 2] {
-    [[a, b, c], [a, c, d]]
-}
 
 /// A screen-filling quad (w = 1) showing a texture magnified: `texels_per_pixel`
 /// (< 1 magnifies) texels of a `texture_size`-texel square texture per
@@ -124,13 +119,7 @@ pub fn tiled_floor(
                 .collect()
         })
         .collect();
-    let mut tris = Vec::with_capacity(2 * columns as usize * rows as usize);
-    for pair in grid.windows(2) {
-        let (near, far) = (&pair[0], &pair[1]);
-        for i in 0..columns as usize {
-            tris.extend(quad(near[i], near[i + 1], far[i + 1], far[i]));
-        }
-    }
+    let tris = grid_quads(&grid);
     Scene::new(
         "tiled_floor",
         width,

@@ -124,8 +124,21 @@ pub fn pixel_vertex(px: f64, py: f64, width: u32, height: u32, ndc_z: f64, uv: [
 }
 
 /// Two triangles `[a, b, c]`, `[a, c, d]` of the quad `a b c d`.
-fn quad(a: Vertex, b: Vertex, c: Vertex, d: Vertex) -> [Triangle; 2] {
+pub fn quad(a: Vertex, b: Vertex, c: Vertex, d: Vertex) -> [Triangle; 2] {
     [[a, b, c], [a, c, d]]
+}
+
+/// The quads between consecutive rows of a vertex grid (`rows[r][c]`, all
+/// rows of one length), two triangles each, row by row.
+pub fn grid_quads(rows: &[Vec<Vertex>]) -> Vec<Triangle> {
+    let mut tris = Vec::with_capacity(2 * rows.len().saturating_sub(1) * rows.first().map_or(0, |r| r.len().saturating_sub(1)));
+    for pair in rows.windows(2) {
+        let (near, far) = (&pair[0], &pair[1]);
+        for i in 0..near.len().min(far.len()).saturating_sub(1) {
+            tris.extend(quad(near[i], near[i + 1], far[i + 1], far[i]));
+        }
+    }
+    tris
 }
 
 /// `scene` under another name.
@@ -367,13 +380,7 @@ pub fn tunnel(width: u32, height: u32, segments: u32, rings: u32, length: f64) -
                 .collect()
         })
         .collect();
-    let mut tris = Vec::with_capacity(2 * segments as usize * rings as usize);
-    for pair in ring.windows(2) {
-        let (near, far) = (&pair[0], &pair[1]);
-        for j in 0..segments as usize {
-            tris.extend(quad(near[j], near[j + 1], far[j + 1], far[j]));
-        }
-    }
+    let tris = grid_quads(&ring);
     Scene::new(
         "tunnel",
         width,
