@@ -16,7 +16,6 @@ use super::SampleKernel;
 use super::lod::UvDerivatives;
 use super::run::Run;
 use super::texels::{Arith, FixedArith, FloatArith, Texels};
-use crate::framebuffer::pack_unorm8;
 use super::wrap::WrapAxis;
 use crate::texture::TexelDecode;
 use glam::{Vec2, Vec4};
@@ -80,9 +79,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for AnisoKernel<'_
                 }
             }
         } else {
-            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
-                *o = pack_unorm8(self.filter::<FloatArith>(run.uv(k), &run.derivatives(k)));
-            }
+            super::shade_run_f32(self, run, out);
         }
     }
 }

@@ -121,9 +121,7 @@ pub trait SampleKernel: Sync {
     /// for kernels that take no LOD.
     #[inline(always)]
     fn shade_run(&self, run: &Run, out: &mut [u32]) {
-        for (k, o) in out.iter_mut().enumerate().take(run.len()) {
-            *o = crate::framebuffer::pack_unorm8(self.sample(run.uv(k), &run.derivatives(k)));
-        }
+        shade_run_f32(self, run, out);
     }
 
     /// The texels one sample reads, for kernels that count them (EWA, so
@@ -306,3 +304,14 @@ fn batch_lengths(uvs: usize, derivs: usize, out: usize) -> Result<()> {
     }
     Ok(())
 }
+
+/// The f32 path over a run: each pixel's [`SampleKernel::sample`] quantised
+/// to RGBA8. The default [`SampleKernel::shade_run`], and what the
+/// fixed-point kernels run for encodings they cannot filter as bytes.
+#[inline(always)]
+pub(crate) fn shade_run_f32<K: SampleKernel + ?Sized>(kernel: &K, run: &Run, out: &mut [u32]) {
+    for (k, o) in out.iter_mut().enumerate().take(run.len()) {
+        *o = crate::framebuffer::pack_unorm8(kernel.sample(run.uv(k), &run.derivatives(k)));
+    }
+}
+

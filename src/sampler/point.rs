@@ -4,7 +4,6 @@ use super::SampleKernel;
 use super::lod::UvDerivatives;
 use super::run::{Run, by_groups};
 use super::texels::{Arith, FixedArith, Texels};
-use crate::framebuffer::pack_unorm8;
 use super::wrap::WrapAxis;
 use crate::texture::TexelDecode;
 use glam::{Vec2, Vec4};
@@ -31,9 +30,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for PointKernel<'_
             let four = |k: usize| std::array::from_fn(|i| one(k + i));
             by_groups(run, out, four, one);
         } else {
-            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
-                *o = pack_unorm8(self.0.nearest(0, run.uv(k)));
-            }
+            super::shade_run_f32(self, run, out);
         }
     }
 }
@@ -60,9 +57,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for BilinearKernel
             let four = |k: usize| std::array::from_fn(|i| one(k + i));
             by_groups(run, out, four, one);
         } else {
-            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
-                *o = pack_unorm8(self.0.bilinear(0, run.uv(k)));
-            }
+            super::shade_run_f32(self, run, out);
         }
     }
 }

@@ -5,7 +5,6 @@ use super::SampleKernel;
 use super::lod::UvDerivatives;
 use super::run::Run;
 use super::texels::{Arith, FixedArith, FloatArith, Texels};
-use crate::framebuffer::pack_unorm8;
 use super::wrap::WrapAxis;
 use super::LodParams;
 use crate::texture::TexelDecode;
@@ -39,9 +38,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
                 *o = self.filter::<FixedArith>(run.uv(k), &run.derivatives(k));
             }
         } else {
-            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
-                *o = pack_unorm8(self.filter::<FloatArith>(run.uv(k), &run.derivatives(k)));
-            }
+            super::shade_run_f32(self, run, out);
         }
     }
 }
