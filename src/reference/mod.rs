@@ -11,3 +11,5 @@ mod truth;
 pub use metrics::flip;
 pub use metrics::{ErrorStats, PSNR_CAP_DB, compare, difference_image, psnr, rmse, truth_rmse};
 pub use truth::{MAX_TRUTH_GRID, Truth, TruthOptions, TruthStats, render_truth};
+#[cfg(test)]
+pub(crate) use truth::mix64;

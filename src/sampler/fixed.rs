@@ -237,12 +237,10 @@ pub use portable::{Accum, TexelPair, Weights};
 mod tests {
     use super::*;
 
+    /// The truth's SplitMix64 hash over a counter.
     fn rng(seed: &mut u64) -> u64 {
-        *seed = seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = *seed;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        *seed += 1;
+        crate::reference::mix64(*seed)
     }
 
     #[test]
