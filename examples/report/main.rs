@@ -5,8 +5,14 @@
 //! ```text
 //! cargo run --release --example report -- --out report/ \
 //!     [--scenes default|SCENE.json...] [--frames N] [--threads N] [--quick] \
-//!     [--truth-max-grid N] [--flip-ppd PPD]
+//!     [--truth-max-grid N] [--flip-ppd PPD] [--peer NAME=DIR ...] [--no-images]
 //! ```
+//!
+//! With `--peer`, the peers' PNGs of the same scenes (named as
+//! ../shared/peers/render.py writes them) are scored against the same truth
+//! and report.md gains "Against the peers": every default-option mode next
+//! to the peer SCENES.md judges it against (peers.rs; `tools/peer_truth.py`
+//! renders the peers and runs this).
 //!
 //! Writes into `--out`: `report.md` (a table per scene and findings computed
 //! from the numbers), `report.csv`, `report.json`, `error_vs_time_<scene>.png`
@@ -30,13 +36,15 @@ use texrast::{AaMode, ColorEncoding, FilterMode, LodModel, RenderOptions, Render
 type Res<T> = std::result::Result<T, Box<dyn std::error::Error>>;
 
 /// The font the plots are drawn with (DejaVu Sans, see assets/fonts/).
-static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
 /// The smallest RMSE the plot's log axis shows (identical images sit here).
 const ERR_FLOOR: f64 = 1e-2;
 
 /// Gain of the difference images: a 1/255 error shows as 4/255.
 const DIFF_GAIN: f64 = 4.0;
+
+mod peers;
 
 #[derive(Parser, Debug)]
 #[command(about = "Error against run time of every texrast filter mode against the ground truth")]
@@ -59,6 +67,14 @@ struct Args {
     /// Grid side at which a truth pixel stops regardless (power of two, 8..=4096).
     #[arg(long, default_value_t = 64)]
     truth_max_grid: u32,
+    /// A peer's PNGs to score against the same truth, as NAME=DIR (repeatable;
+    /// `<scene name>__<mode>.png` as ../shared/peers/render.py writes them).
+    #[arg(long)]
+    peer: Vec<peers::PeerDir>,
+    /// Write only report.md/csv/json and the plots, no render, difference or
+    /// truth PNGs (they are large at full scene sizes).
+    #[arg(long)]
+    no_images: bool,
     /// FLIP pixels per degree (with `--features flip`).
     #[arg(long, default_value_t = 67.0)]
     flip_ppd: f32,
@@ -270,6 +286,11 @@ fn run(args: &Args) -> Res<()> {
         }
         file_scenes(&args.scenes)?
     };
+    for p in &args.peer {
+        if !p.dir.is_dir() {
+            return Err(format!("--peer {}: {} is not a folder", p.name, p.dir.display()).into());
+        }
+    }
     let frames = if args.quick { args.frames.min(2) } else { args.frames };
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
     plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, FONT)
@@ -288,16 +309,20 @@ fn run(args: &Args) -> Res<()> {
     let started = Instant::now();
     let mut rows = Vec::new();
     let mut truths = Vec::new();
+    let mut peer_scores = Vec::new();
     for rs in &scenes {
         bar.set_message(format!("{}: truth", rs.name));
         let truth = render_truth(&rs.scene, &rs.texture.reference_image(), &truth_opts)?;
-        truth.save_png(args.out.join(format!("truth_{}.png", rs.name)))?;
+        if !args.no_images {
+            truth.save_png(args.out.join(format!("truth_{}.png", rs.name)))?;
+        }
         let info = truth_info(rs, &truth);
         say(format!(
             "{}: truth {:.1} s, residual {:.3}, {:.0} samples/px, {} capped pixels",
             rs.name, info.seconds, info.residual, info.samples_per_pixel, info.capped_pixels
         ));
         truths.push(info);
+        peer_scores.extend(peers::score(&args.peer, &rs.name, rs.scene.name(), &truth)?);
         bar.inc(1);
         bar.set_message(format!("{}: rendering", rs.name));
         let timed = time_configs(&renderer, rs, &configs, frames, &bar)?;
@@ -319,10 +344,13 @@ fn run(args: &Args) -> Res<()> {
         load_before,
         load_average()
     );
-    let md = markdown(&rows, &truths, &truth_opts, renderer.threads(), frames, total, &machine);
+    let mut md = markdown(&rows, &truths, &truth_opts, renderer.threads(), frames, total, &machine);
+    if !args.peer.is_empty() {
+        md.push_str(&peer_section(&args.peer, &rows, &truths, &peer_scores));
+    }
     write(&args.out.join("report.md"), &md)?;
     write(&args.out.join("report.csv"), &csv(&rows))?;
-    write(&args.out.join("report.json"), &json(&rows, &truths, total)?)?;
+    write(&args.out.join("report.json"), &json(&rows, &truths, &peer_scores, total)?)?;
     eprintln!("report: {} rows in {:.0} s, written to {}", rows.len(), total, args.out.display());
     Ok(())
 }
@@ -403,11 +431,13 @@ fn evaluate(
     #[cfg(not(feature = "flip"))]
     let flip = None;
     let label = cfg.label();
-    image.save_png(args.out.join(format!("render_{}_{label}.png", rs.name)))?;
-    let diff_path = args.out.join(format!("diff_{}_{label}.png", rs.name));
-    difference_image(image.as_bytes(), truth, DIFF_GAIN)?
-        .save(&diff_path)
-        .map_err(|e| format!("{}: {e}", diff_path.display()))?;
+    if !args.no_images {
+        image.save_png(args.out.join(format!("render_{}_{label}.png", rs.name)))?;
+        let diff_path = args.out.join(format!("diff_{}_{label}.png", rs.name));
+        difference_image(image.as_bytes(), truth, DIFF_GAIN)?
+            .save(&diff_path)
+            .map_err(|e| format!("{}: {e}", diff_path.display()))?;
+    }
     let (w, h) = (rs.scene.width(), rs.scene.height());
     Ok(Row {
         scene: rs.name.clone(),
@@ -603,6 +633,41 @@ fn markdown(
     s
 }
 
+/// "Against the peers": per scene, our default-option modes next to every
+/// peer's image of the same mode, judged as SCENES.md says.
+fn peer_section(peer_dirs: &[peers::PeerDir], rows: &[Row], truths: &[TruthInfo], scores: &[peers::PeerScore]) -> String {
+    let mut s = String::from("## Against the peers
+
+");
+    let names: Vec<String> = peer_dirs.iter().map(|p| format!("{} ({})", p.name, p.dir.display())).collect();
+    writeln!(
+        s,
+        "The peers' images ({}) scored against the same truth. SCENES.md asks for an RMSE at most {}x the \
+         judged peer's in every mode with default options: llvmpipe's for point, bilinear, the mip modes and \
+         trilinear, softpipe's anisoN for anisoN, softpipe's aniso16 (an EWA) for ewa.\n",
+        names.join(", "),
+        peers::MAX_RATIO
+    )
+    .ok();
+    let mut all = Vec::new();
+    for t in truths {
+        let ours: Vec<(&str, f64)> = rows
+            .iter()
+            .filter(|r| r.scene == t.scene && r.aa == "none" && r.lod == LodModel::default().to_string())
+            .map(|r| (r.mode.as_str(), r.rmse))
+            .collect();
+        let sc: Vec<peers::PeerScore> = scores.iter().filter(|p| p.scene == t.scene).cloned().collect();
+        writeln!(s, "### {}\n\n{}", t.scene, peers::table(peer_dirs, &ours, &sc)).ok();
+        all.push((t.scene.clone(), ours, sc));
+    }
+    let verdicts: Vec<(String, Vec<peers::Verdict<'_>>)> = all
+        .iter()
+        .map(|(scene, ours, sc)| (scene.clone(), peers::verdicts(ours, sc)))
+        .collect();
+    writeln!(s, "{}\n", peers::summary(&verdicts)).ok();
+    s
+}
+
 /// Findings across scenes: where each mode wins and the usual orderings.
 fn overall_findings(rows: &[Row], truths: &[TruthInfo]) -> String {
     let mut s = String::new();
@@ -736,7 +801,7 @@ fn csv(rows: &[Row]) -> String {
     s
 }
 
-fn json(rows: &[Row], truths: &[TruthInfo], total_s: f64) -> Res<String> {
+fn json(rows: &[Row], truths: &[TruthInfo], peer_scores: &[peers::PeerScore], total_s: f64) -> Res<String> {
     let rows: Vec<serde_json::Value> = rows
         .iter()
         .map(|r| {
@@ -758,7 +823,18 @@ fn json(rows: &[Row], truths: &[TruthInfo], total_s: f64) -> Res<String> {
             })
         })
         .collect();
-    Ok(serde_json::to_string_pretty(&serde_json::json!({ "total_seconds": total_s, "truths": truths, "rows": rows }))?)
+    let peer_scores: Vec<serde_json::Value> = peer_scores
+        .iter()
+        .map(|p| {
+            serde_json::json!({
+                "scene": p.scene, "peer": p.peer, "mode": p.mode, "rmse": p.rmse, "psnr_db": p.psnr,
+                "max_error": p.max_err,
+            })
+        })
+        .collect();
+    Ok(serde_json::to_string_pretty(&serde_json::json!({
+        "total_seconds": total_s, "truths": truths, "rows": rows, "peers": peer_scores,
+    }))?)
 }
 
 /// RMSE against median ms (log axis), every configuration labelled, the
