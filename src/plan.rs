@@ -7,6 +7,10 @@ use crate::framebuffer::TileGrid;
 use crate::raster::Piece;
 use crate::render::RenderOptions;
 
+/// The largest bin tested pair by pair for overlapping pieces (at most
+/// 2016 pairs, each a box test and, when the boxes meet, six edge lines).
+pub const MAX_PAIRWISE: usize = 64;
+
 /// The stages and buffers one render uses.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct RenderPlan {
@@ -14,11 +18,15 @@ pub struct RenderPlan {
     pub needs_mips: bool,
     /// The filter computes a LOD: the rasterizer computes derivatives.
     pub needs_derivatives: bool,
-    /// Per tile: true when pieces of two different input triangles touch
-    /// it, so visibility depends on depth. A tile with one triangle's
-    /// pieces only (they never overlap: a clipped polygon is convex and the
-    /// fill rule counts each sample once) tests depth against the clear
-    /// value 1.0 without a buffer.
+    /// Per tile: true when pieces of two different input triangles that
+    /// can cover a common pixel centre touch it, so visibility depends on
+    /// depth. A tile whose pieces are pairwise apart (pieces of one triangle
+    /// always are: a clipped polygon is convex and the fill rule counts each
+    /// sample once; others by [`TriangleSetup::apart_from`]) covers each
+    /// centre at most once and tests depth against the clear value 1.0
+    /// without a buffer.
+    ///
+    /// [`TriangleSetup::apart_from`]: crate::raster::TriangleSetup::apart_from
     pub depth_tiles: Vec<bool>,
 }
 
@@ -35,21 +43,70 @@ impl RenderPlan {
     /// The full plan once the pieces are binned.
     pub fn new(opts: &RenderOptions, pieces: &[Piece], bins: &[Vec<u32>], grid: &TileGrid) -> Self {
         debug_assert_eq!(bins.len(), grid.count());
-        let depth_tiles = bins
-            .iter()
-            .map(|bin| {
-                let mut sources = bin.iter().map(|&k| pieces[k as usize].setup.source);
-                match sources.next() {
-                    Some(first) => sources.any(|s| s != first),
-                    None => false,
-                }
-            })
-            .collect();
+        let depth_tiles = bins.iter().map(|bin| Self::may_overlap(pieces, bin)).collect();
         Self { depth_tiles, ..Self::for_options(opts) }
+    }
+
+    /// Whether two pieces of `bin` from different input triangles can cover
+    /// one pixel centre. Bins of more than [`MAX_PAIRWISE`] pieces from
+    /// more than one triangle are assumed to (the pairwise test grows as
+    /// the square of the bin).
+    fn may_overlap(pieces: &[Piece], bin: &[u32]) -> bool {
+        let setup = |k: &u32| &pieces[*k as usize].setup;
+        let Some(first) = bin.first().map(|k| setup(k).source) else { return false };
+        if bin.iter().all(|k| setup(k).source == first) {
+            return false;
+        }
+        if bin.len() > MAX_PAIRWISE {
+            return true;
+        }
+        bin.iter().enumerate().any(|(i, a)| {
+            bin[i + 1..].iter().any(|b| {
+                let (a, b) = (setup(a), setup(b));
+                a.source != b.source && !a.apart_from(b)
+            })
+        })
     }
 
     /// Number of tiles that carry a depth buffer.
     pub fn depth_tile_count(&self) -> usize {
         self.depth_tiles.iter().filter(|&&d| d).count()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{Scene, Triangle, Vertex};
+    use crate::{FilterMode, Wrap, WrapMode};
+
+    fn plan_of(triangles: Vec<Triangle>) -> RenderPlan {
+        let scene = Scene::new("t", 128, 128, Wrap::both(WrapMode::Repeat), [0.0; 4], triangles).unwrap();
+        let opts = RenderOptions::with_mode(FilterMode::Point);
+        let grid = TileGrid::new(128, 128);
+        let pieces = crate::raster::prepare(&scene, opts.interp, opts.granularity);
+        let bins = grid.bin(&pieces);
+        RenderPlan::new(&opts, &pieces, &bins, &grid)
+    }
+
+    fn tri(p: [[f64; 2]; 3], z: f64) -> Triangle {
+        p.map(|[x, y]| Vertex { clip: [x, y, z, 1.0], uv: [x, y] })
+    }
+
+    #[test]
+    fn a_quad_of_two_triangles_needs_no_depth_buffer() {
+        let (a, b, c, d) = ([-0.9, -0.9], [0.9, -0.9], [0.9, 0.9], [-0.9, 0.9]);
+        let plan = plan_of(vec![tri([a, b, c], 0.0), tri([a, c, d], 0.0)]);
+        assert_eq!(plan.depth_tile_count(), 0);
+    }
+
+    #[test]
+    fn overlapping_triangles_get_a_depth_buffer_where_they_overlap() {
+        let (a, b, c) = ([-0.9, -0.9], [0.9, -0.9], [-0.9, 0.9]);
+        let plan = plan_of(vec![tri([a, b, c], 0.0), tri([a, b, c], 0.5)]);
+        // Each of the 2x2 tiles the triangle reaches holds both copies.
+        assert!(plan.depth_tile_count() >= 3, "{plan:?}");
+        let apart = plan_of(vec![tri([a, b, c], 0.0), tri([[0.91, 0.91], [0.95, 0.91], [0.95, 0.95]], 0.5)]);
+        assert_eq!(apart.depth_tile_count(), 0);
     }
 }

@@ -93,6 +93,18 @@ pub fn signed_area2(p: [[i64; 2]; 3]) -> i64 {
     (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0])
 }
 
+/// True when some edge line of `a` (positive area, interior where the
+/// unbiased edge function is > 0) has every vertex of `b` where it is <= 0.
+/// In i128: the products of two guard-band coordinates differences fit i64,
+/// but nothing here needs to rely on it.
+fn edge_separates(a: &[[i64; 2]; 3], b: &[[i64; 2]; 3]) -> bool {
+    (0..3).any(|k| {
+        let (p, q) = (a[k], a[(k + 1) % 3]);
+        let (dx, dy) = (i128::from(q[0] - p[0]), i128::from(q[1] - p[1]));
+        b.iter().all(|v| dx * i128::from(v[1] - p[1]) - dy * i128::from(v[0] - p[0]) <= 0)
+    })
+}
+
 /// A linear function of pixel coordinates, `f(x, y) = f0 + dx (x - x0) +
 /// dy (y - y0)`, anchored at a vertex so large coordinates do not cancel.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -150,6 +162,9 @@ pub struct TriangleSetup {
     pub v: Plane,
     /// Index of the input triangle this piece came from.
     pub source: u32,
+    /// The snapped fixed-point vertices, in positive-area order (the
+    /// edges run 0 -> 1 -> 2 -> 0).
+    pub vertices: [[i64; 2]; 3],
     /// The largest vertex depth: when it is below 1 (with margin) and the
     /// tile has no depth buffer, no pixel needs its depth computed.
     pub max_depth: f64,
@@ -202,8 +217,24 @@ impl TriangleSetup {
             u: plane([v[0].uv.x, v[1].uv.x, v[2].uv.x]),
             v: plane([v[0].uv.y, v[1].uv.y, v[2].uv.y]),
             source,
+            vertices: p,
             max_depth: v[0].depth.max(v[1].depth).max(v[2].depth),
         })
+    }
+
+    /// True when no pixel centre can be inside both `self` and `other`: a
+    /// line through an edge of one has the other on its closed outer side
+    /// (the separating axis theorem for two triangles; touching along an
+    /// edge or at a vertex counts as apart, since the top-left rule gives
+    /// each centre on a shared line to one side only), or their pixel boxes
+    /// are disjoint.
+    pub fn apart_from(&self, other: &Self) -> bool {
+        let [ax0, ay0, ax1, ay1] = self.bbox;
+        let [bx0, by0, bx1, by1] = other.bbox;
+        if ax1 <= bx0 || bx1 <= ax0 || ay1 <= by0 || by1 <= ay0 {
+            return true;
+        }
+        edge_separates(&self.vertices, &other.vertices) || edge_separates(&other.vertices, &self.vertices)
     }
 
     /// The pixel columns `[i0, i1)` of row `j` whose centres are inside,
@@ -294,6 +325,40 @@ mod tests {
                     let inside = i < 8 && j < 8;
                     assert_eq!(n, inside as u8, "pixel ({i},{j})");
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn triangles_sharing_an_edge_or_a_vertex_are_apart_and_overlapping_ones_are_not() {
+        let (a, b, c, d) = (sv(0.5, 0.5), sv(8.5, 0.5), sv(8.5, 8.5), sv(0.5, 8.5));
+        let t = |v, k| TriangleSetup::new(v, 10, 10, k).unwrap();
+        assert!(t([a, b, c], 0).apart_from(&t([a, c, d], 1)), "shared diagonal");
+        assert!(t([c, b, a], 0).apart_from(&t([d, c, a], 1)), "shared diagonal, other winding");
+        assert!(t([a, b, sv(4.5, 4.5)], 0).apart_from(&t([sv(4.5, 4.5), c, d], 1)), "one shared vertex");
+        assert!(!t([a, b, c], 0).apart_from(&t([a, b, d], 1)), "two halves over each other");
+        assert!(!t([a, b, d], 0).apart_from(&t([sv(2.0, 2.0), sv(3.0, 2.0), sv(2.0, 3.0)], 1)), "one inside the other");
+    }
+
+    proptest::proptest! {
+        /// Triangles on a half-pixel lattice (so edges and vertices often
+        /// pass through pixel centres): whenever `apart_from` says two are
+        /// apart, no pixel centre is covered by both.
+        #[test]
+        fn apart_triangles_never_cover_a_common_pixel(
+            c in proptest::collection::vec(0u8..=24, 12),
+        ) {
+            let p = |k: usize| sv(f64::from(c[2 * k]) * 0.5, f64::from(c[2 * k + 1]) * 0.5);
+            let (Some(s1), Some(s2)) = (
+                TriangleSetup::new([p(0), p(1), p(2)], 12, 12, 0),
+                TriangleSetup::new([p(3), p(4), p(5)], 12, 12, 1),
+            ) else {
+                return Ok(());
+            };
+            if s1.apart_from(&s2) {
+                let a = covered(&s1, 12, 12);
+                let common = covered(&s2, 12, 12).into_iter().filter(|q| a.contains(q)).count();
+                proptest::prop_assert_eq!(common, 0);
             }
         }
     }
