@@ -6,6 +6,8 @@
 //! the tile row. Runs keep the per-pixel loops free of branches on the
 //! depth buffer and let the kernel use its fixed-point path.
 
+mod depth;
+
 use crate::framebuffer::{TILE_SIZE, TileBuffers};
 use crate::raster::{Interpolation, LodGranularity, Piece, to_uv_derivatives};
 use crate::sampler::{RUN_LEN, Run, SampleKernel};
@@ -72,22 +74,10 @@ pub fn shade_tile<K: SampleKernel, const DERIVS: bool>(
             // 64 pixels); the test and the depth write are branch-free.
             let n = (i1 - i0) as usize;
             let base = row + (i0 - x0) as usize;
-            let mut visible = 0u64;
-            match &mut tile.depth {
-                Some(d) => {
-                    for (k, d) in d[base..base + n].iter_mut().enumerate() {
-                        let zf = z_at(i0 + k as u32);
-                        let pass = zf < *d;
-                        *d = if pass { zf } else { *d };
-                        visible |= (pass as u64) << k;
-                    }
-                }
-                None => {
-                    for k in 0..n {
-                        visible |= ((z_at(i0 + k as u32) < 1.0) as u64) << k;
-                    }
-                }
-            }
+            let mut visible = match &mut tile.depth {
+                Some(d) => depth::test_span(&mut d[base..base + n], z0, s.depth.dx),
+                None => (0..n).fold(0u64, |v, k| v | (u64::from(z_at(i0 + k as u32) < 1.0) << k)),
+            };
             // Each run of set bits is one run of visible pixels.
             while visible != 0 {
                 let a = visible.trailing_zeros();

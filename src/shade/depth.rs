@@ -1,0 +1,119 @@
+//! The depth test LESS of one span against a tile's depth buffer, as a bit
+//! mask of the visible pixels; the buffer takes the passing depths.
+//!
+//! Pixel `k`'s depth is `(z0 + k * dz) as f32` (f64 from the span start, so
+//! no drift; rounded to the f32 the buffer stores). The SSE4.1 form tests
+//! four pixels per compare and `movmskps`; [`test_span_scalar`] is the
+//! reference it is tested against bit for bit.
+
+/// Tests pixels `0..d.len()` (at most 64) of a span whose depth starts at
+/// `z0` and steps by `dz`; returns bit `k` set when pixel `k` passes
+/// (`z < d[k]`, so NaN never passes) and writes its depth into `d[k]`.
+#[inline]
+pub fn test_span(d: &mut [f32], z0: f64, dz: f64) -> u64 {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    {
+        test_span_sse(d, z0, dz)
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
+    {
+        test_span_scalar(d, z0, dz)
+    }
+}
+
+/// The scalar form of [`test_span`].
+#[cfg(any(test, not(all(target_arch = "x86_64", target_feature = "sse4.1"))))]
+#[inline]
+pub fn test_span_scalar(d: &mut [f32], z0: f64, dz: f64) -> u64 {
+    test_pixels(d, z0, dz, 0)
+}
+
+/// Pixels `first..first + d.len()` of the span (`d` holds their depths),
+/// their bits at `first + k`; `first + d.len() <= 64`.
+#[inline]
+fn test_pixels(d: &mut [f32], z0: f64, dz: f64, first: usize) -> u64 {
+    debug_assert!(first + d.len() <= 64);
+    let mut visible = 0u64;
+    for (k, d) in d.iter_mut().enumerate().take(64 - first.min(64)) {
+        let z = (z0 + (first + k) as f64 * dz) as f32;
+        let pass = z < *d;
+        *d = if pass { z } else { *d };
+        visible |= u64::from(pass) << (first + k);
+    }
+    visible
+}
+
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[inline]
+fn test_span_sse(d: &mut [f32], z0: f64, dz: f64) -> u64 {
+    use std::arch::x86_64::*;
+    let n = d.len().min(64);
+    let d = &mut d[..n];
+    let groups = d.len() / 4;
+    let mut visible = 0u64;
+    // SAFETY: SSE4.1 is enabled at compile time; loads and stores stay in
+    // `d[4g..4g + 4]` for g < groups = len / 4.
+    unsafe {
+        let (vz0, vdz) = (_mm_set1_pd(z0), _mm_set1_pd(dz));
+        for g in 0..groups {
+            let k = (4 * g) as f64;
+            // z0 + k * dz as f64 (mul then add, as the scalar form), then
+            // rounded to f32 by cvtpd2ps (round to nearest, as `as f32`).
+            let lo = _mm_add_pd(vz0, _mm_mul_pd(_mm_setr_pd(k, k + 1.0), vdz));
+            let hi = _mm_add_pd(vz0, _mm_mul_pd(_mm_setr_pd(k + 2.0, k + 3.0), vdz));
+            let z = _mm_movelh_ps(_mm_cvtpd_ps(lo), _mm_cvtpd_ps(hi));
+            let p = d.as_mut_ptr().add(4 * g);
+            let old = _mm_loadu_ps(p);
+            let pass = _mm_cmplt_ps(z, old);
+            _mm_storeu_ps(p, _mm_blendv_ps(old, z, pass));
+            visible |= (_mm_movemask_ps(pass) as u64) << (4 * g);
+        }
+    }
+    // The last len % 4 pixels, from z0 like the rest (not restarted at
+    // z0 + 4 groups dz, which could round differently).
+    visible | test_pixels(&mut d[4 * groups..], z0, dz, 4 * groups)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// SplitMix64 values in [0, 1) as f32 buffer contents.
+    fn values(seed: u64, n: usize) -> Vec<f32> {
+        (0..n as u64).map(|k| (crate::reference::mix64(seed ^ k) >> 40) as f32 / (1u64 << 24) as f32).collect()
+    }
+
+    #[test]
+    fn span_test_equals_the_scalar_form_bit_for_bit() {
+        let steps = [0.0, 1e-3, -2.5e-3, 1e-9, 0.03, f64::NAN, -0.017];
+        for len in 0..=64 {
+            for (s, &dz) in steps.iter().enumerate() {
+                let z0 = 0.5 + 0.01 * s as f64;
+                let mut a = values((len * 8 + s) as u64, len);
+                // Some equal depths: LESS must reject them.
+                for k in (0..len).step_by(5) {
+                    a[k] = (z0 + k as f64 * dz) as f32;
+                }
+                let mut b = a.clone();
+                let (va, vb) = (test_span(&mut a, z0, dz), test_span_scalar(&mut b, z0, dz));
+                assert_eq!(va, vb, "len {len} dz {dz}");
+                assert_eq!(a.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), b.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+            }
+        }
+    }
+
+    #[test]
+    fn only_nearer_pixels_pass_and_are_written() {
+        let mut d = vec![0.5f32; 10];
+        d[3] = 0.1;
+        let v = test_span(&mut d, 0.2, 0.05);
+        // z(k) = 0.2 + 0.05 k: passes while < 0.5 (k <= 5, z(6) = 0.5 fails), except k = 3 (0.35 > 0.1).
+        assert_eq!(v, 0b11_0111);
+        assert_eq!(d[0], 0.2);
+        assert_eq!(d[3], 0.1);
+        assert_eq!(d[9], 0.5);
+        let mut n = vec![1.0f32; 4];
+        assert_eq!(test_span(&mut n, f64::NAN, 0.0), 0, "NaN depth never passes");
+        assert_eq!(n, vec![1.0; 4]);
+    }
+}
