@@ -217,16 +217,31 @@ pub fn bilinear4<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
         let r1 = _mm_mullo_epi32(wrap_lanes(&t.wrap_v, _mm_add_epi32(j0, one), ay), w);
         let (i00, i01) = (to_u32(_mm_add_epi32(r0, x0)), to_u32(_mm_add_epi32(r1, x0)));
         let (i10, i11) = (to_u32(_mm_add_epi32(r0, x1)), to_u32(_mm_add_epi32(r1, x1)));
-        // Pixel k's rows: [t00 | t01] lerped with [t10 | t11] by wx[k] gives
-        // [top | bottom], as FixedArith::bilinear pairs them.
-        let rows = |k: usize| {
-            let texels = _mm_setr_epi32(
+        // Pixel k's texels as [t00, t01, t10, t11]. When no lane's x wraps
+        // between x0 and x1 (the common case), each row's two texels are
+        // adjacent in memory: one 64-bit load per row, then [t00, t10, t01,
+        // t11] -> [t00, t01, t10, t11].
+        let paired = |k: usize| {
+            let pairs = _mm_set_epi64x(level.texel_pair_at(i01[k]) as i64, level.texel_pair_at(i00[k]) as i64);
+            _mm_shuffle_epi32(pairs, 0b11_01_10_00)
+        };
+        let single = |k: usize| {
+            _mm_setr_epi32(
                 level.texel_at(i00[k]) as i32,
                 level.texel_at(i01[k]) as i32,
                 level.texel_at(i10[k]) as i32,
                 level.texel_at(i11[k]) as i32,
-            );
-            let (left, right) = expand(texels);
+            )
+        };
+        let texels = if _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(x1, _mm_add_epi32(x0, one)))) == 0b1111 {
+            [paired(0), paired(1), paired(2), paired(3)]
+        } else {
+            [single(0), single(1), single(2), single(3)]
+        };
+        // Pixel k's [t00 | t01] lerped with [t10 | t11] by wx[k] gives
+        // [top | bottom], as FixedArith::bilinear pairs them.
+        let rows = |k: usize| {
+            let (left, right) = expand(texels[k]);
             lerp16(left, right, shuffle(wx, &SPLAT[k]))
         };
         // Two pixels' tops against their bottoms, by (wy[k], wy[k + 1]).
