@@ -2,9 +2,10 @@
 //! runs `SampleKernel::shade_run` over the batch) against:
 //!
 //! 1. itself one sample at a time: a batch of length 1 always takes the
-//!    scalar path (the four-wide trilinear loop only sees whole groups of
-//!    four), so equality proves the SSE4.1 groups and the run loops are
-//!    bit-identical to the scalar fixed-point filter;
+//!    scalar path (the wide loops only see whole groups of four or eight),
+//!    so equality proves the SSE4.1 groups of four, the AVX2 groups of
+//!    eight and the run loops bit-identical to the scalar fixed-point
+//!    filter (each vector path forced in turn);
 //! 2. the f32 path (`Sampler::sample_batch`) quantised by SCENES.md's rule:
 //!    the 15-bit fixed-point arithmetic on UNORM textures stays within one
 //!    output step of it, and sRGB textures (float path) and EWA (no fixed
@@ -17,7 +18,7 @@
 
 use glam::{DVec2, Vec2, Vec4};
 use texrast::framebuffer::pack_unorm8;
-use texrast::sampler::ReferenceSampler;
+use texrast::sampler::{ReferenceSampler, WidePath, avx2_available, set_wide_path};
 use texrast::texture::LinearImage;
 use texrast::{ColorEncoding, FilterMode, LodModel, Sampler, SamplerDesc, Texture, UvDerivatives, Wrap, WrapMode};
 
@@ -117,20 +118,25 @@ const GROUPS_PER_KIND: usize = 6;
 /// Then three more samples, so the run ends in a scalar remainder.
 fn coherent_batch(rng: &mut Rng, size: Vec2, last: usize) -> (Vec<Vec2>, Vec<UvDerivatives>) {
     let (mut uvs, mut ds) = (Vec::new(), Vec::new());
-    for g in 0..4 * GROUPS_PER_KIND {
-        let group: [UvDerivatives; 4] = match g % 4 {
-            0 => [random_derivs(rng, size, (-4.0, -0.5), 2.0); 4],
-            1 => [random_derivs(rng, size, (1.0, 6f64.log2()), 0.5); 4],
+    let kind = |rng: &mut Rng, kind: usize, n: usize| -> Vec<UvDerivatives> {
+        match kind {
+            0 => vec![random_derivs(rng, size, (-4.0, -0.5), 2.0); n],
+            1 => vec![random_derivs(rng, size, (1.0, 6f64.log2()), 0.5); n],
             2 => {
                 let k = (1 + rng.next_u64() % (last as u64 - 2)) as f64;
-                std::array::from_fn(|_| random_derivs(rng, size, (k + 0.1, k + 0.9), 0.0))
+                (0..n).map(|_| random_derivs(rng, size, (k + 0.1, k + 0.9), 0.0)).collect()
             }
-            _ => [random_derivs(rng, size, (12.0, 20.0), 3.0); 4],
-        };
-        for d in group {
-            uvs.push(random_uv(rng));
-            ds.push(d);
+            _ => vec![random_derivs(rng, size, (12.0, 20.0), 3.0); n],
         }
+    };
+    // Eight pixels per kind, so groups of eight (the AVX2 path) are as
+    // uniform as the groups of four; then one eight whose two halves are
+    // each uniform but differ (magnified, then beyond the last level).
+    let mut groups: Vec<Vec<UvDerivatives>> = (0..4 * GROUPS_PER_KIND).map(|g| kind(rng, g % 4, 8)).collect();
+    groups.push([kind(rng, 0, 4), kind(rng, 3, 4)].concat());
+    for d in groups.into_iter().flatten() {
+        uvs.push(random_uv(rng));
+        ds.push(d);
     }
     for _ in 0..3 {
         uvs.push(random_uv(rng));
@@ -251,8 +257,25 @@ fn census(sampler: &Sampler, tex: &Texture, ds: &[UvDerivatives]) -> Census {
     c
 }
 
+/// Held by the tests that switch the (process-wide) vector path, so they
+/// do not switch it under each other; the other tests run on whichever
+/// path is set, which gives the same bits.
+static PATH_SWITCH: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// Both vector paths (SSE4.1 groups of four; AVX2 groups of eight where
+/// the CPU has it) against single calls.
 #[test]
-fn four_wide_groups_match_single_pixel_calls_bit_for_bit() {
+fn four_and_eight_wide_groups_match_single_pixel_calls_bit_for_bit() {
+    let _switch = PATH_SWITCH.lock().unwrap_or_else(|e| e.into_inner());
+    for path in [WidePath::Sse41, WidePath::Auto] {
+        set_wide_path(path);
+        eprintln!("path {path:?}, AVX2 groups: {}", avx2_available());
+        groups_match_single_calls(path);
+    }
+    set_wide_path(WidePath::Auto);
+}
+
+fn groups_match_single_calls(path: WidePath) {
     let mut mismatches = Vec::new();
     let mut compared = 0usize;
     let mut wide = Census::default();
@@ -271,9 +294,9 @@ fn four_wide_groups_match_single_pixel_calls_bit_for_bit() {
                             // Every group of the coherent batch takes a wide case, as built.
                             let c = census(&sampler, tex, &coherent.1);
                             let want = Census {
-                                magnified: GROUPS_PER_KIND,
-                                one_pair: 2 * GROUPS_PER_KIND,
-                                last_level: GROUPS_PER_KIND,
+                                magnified: 2 * GROUPS_PER_KIND + 1,
+                                one_pair: 4 * GROUPS_PER_KIND,
+                                last_level: 2 * GROUPS_PER_KIND + 1,
                                 mixed: 0,
                             };
                             assert_eq!(c, want, "{}", describe(&desc, tex));
@@ -293,7 +316,7 @@ fn four_wide_groups_match_single_pixel_calls_bit_for_bit() {
                                 compared += 1;
                                 if batch[i] != single {
                                     mismatches.push(format!(
-                                        "{}: sample {i} (group lane {}) uv {:?} d {:?}: batch {:08x} vs single {:08x}",
+                                        "{path:?} {}: sample {i} (group lane {}) uv {:?} d {:?}: batch {:08x} vs single {:08x}",
                                         describe(&desc, tex),
                                         i % 4,
                                         uvs[i],
@@ -534,4 +557,41 @@ fn fast_path_agrees_with_the_f64_reference() {
     }
     eprintln!("{samples} samples, {near_boundary} near a boundary, worst {worst} steps");
     assert!(near_boundary * 100 <= samples, "{near_boundary} of {samples} samples needed a perturbation");
+}
+
+/// Whole renders on the two vector paths give the same bytes, for every
+/// mode on a grazing plane (groups at every level, level pairs changing
+/// along rows) and a tunnel (depth tiles, many small triangles).
+#[test]
+fn renders_are_the_same_on_both_vector_paths() {
+    use texrast::scenes::{checker, grazing_plane, grid_texture, tunnel};
+    use texrast::{RenderOptions, Renderer};
+    let mut plane_tex = checker(256, 256, 32).unwrap();
+    plane_tex.build_mips();
+    let mut tunnel_tex = grid_texture(300, 200).unwrap();
+    tunnel_tex.build_mips();
+    let scenes = [
+        (grazing_plane(160, 120, 12.0, 3.0, Wrap::both(WrapMode::Repeat)).unwrap(), &plane_tex),
+        (tunnel(160, 120, 24, 10, 20.0).unwrap(), &tunnel_tex),
+    ];
+    let renderer = Renderer::new(1).unwrap();
+    let _switch = PATH_SWITCH.lock().unwrap_or_else(|e| e.into_inner());
+    let render_all = |path| {
+        set_wide_path(path);
+        let mut images = Vec::new();
+        for (scene, tex) in &scenes {
+            for mode in FilterMode::all() {
+                let image = renderer.render(scene, tex, &RenderOptions::with_mode(mode)).unwrap();
+                images.push((scene.name().to_string(), mode, image.as_bytes().to_vec()));
+            }
+        }
+        images
+    };
+    let sse = render_all(WidePath::Sse41);
+    let auto = render_all(WidePath::Auto);
+    set_wide_path(WidePath::Auto);
+    for ((name, mode, a), (_, _, b)) in sse.iter().zip(&auto) {
+        let differing = a.chunks(4).zip(b.chunks(4)).filter(|(p, q)| p != q).count();
+        assert_eq!(differing, 0, "{name} {mode}: {differing} pixels differ between SSE4.1 and AVX2");
+    }
 }

@@ -19,6 +19,8 @@ mod texels;
 mod trilinear;
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
 mod wide;
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+mod wide8;
 mod wrap;
 
 pub use anisotropic::{AnisoKernel, AnisoPlan, PROBE_COUNT_SLACK, plan as aniso_plan};
@@ -122,6 +124,19 @@ pub trait SampleKernel: Sync {
     #[inline(always)]
     fn shade_run(&self, run: &Run, out: &mut [u32]) {
         shade_run_f32(self, run, out);
+    }
+
+    /// [`Self::shade_run`] inlined into code compiled with AVX2 (the
+    /// renderer's and [`Sampler::sample_batch_rgba8`]'s AVX2 roots), where
+    /// kernels with an eight-lane path use it; the same bits either way.
+    ///
+    /// # Safety
+    /// Only call it from code compiled with AVX2 enabled, after
+    /// [`avx2_available`] returned true.
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[inline(always)]
+    unsafe fn shade_run_avx2(&self, run: &Run, out: &mut [u32]) {
+        self.shade_run(run, out);
     }
 
     /// The texels one sample reads, for kernels that count them (EWA, so
@@ -279,20 +294,93 @@ impl Sampler {
         impl KernelVisitor for Batch<'_> {
             type Output = ();
             fn visit<K: SampleKernel>(self, k: &K) {
-                let mut run = Run::default();
-                let chunks = self.0.chunks(RUN_LEN).zip(self.1.chunks(RUN_LEN));
-                for ((uvs, ds), out) in chunks.zip(self.2.chunks_mut(RUN_LEN)) {
-                    run.set_len(uvs.len());
-                    for (i, (uv, d)) in uvs.iter().zip(ds).enumerate() {
-                        run.set_uv(i, *uv);
-                        run.set_derivatives(i, *d);
-                    }
-                    k.shade_run(&run, out);
+                #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+                if avx2_available() {
+                    // SAFETY: AVX2 is present (checked just above).
+                    unsafe { batch_avx2(k, self.0, self.1, self.2) };
+                    return;
                 }
+                batch_body::<K, false>(k, self.0, self.1, self.2);
             }
         }
         self.dispatch(texture, Batch(uvs, derivs, out))
     }
+}
+
+/// The vector path the fixed-point kernels may take, for tests and
+/// benchmarks that compare them: `Auto` (AVX2 eight-lane groups when the
+/// CPU has AVX2, else SSE4.1 four-lane groups) or `Sse41` (four-lane
+/// only). Every path gives the same bits; this changes only speed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum WidePath {
+    /// The widest path this CPU runs.
+    #[default]
+    Auto,
+    /// Four-lane SSE4.1 groups even where AVX2 exists.
+    Sse41,
+}
+
+static FORCE_SSE41: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Sets the vector path for the whole process (see [`WidePath`]).
+pub fn set_wide_path(path: WidePath) {
+    FORCE_SSE41.store(path == WidePath::Sse41, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// The vector path set by [`set_wide_path`].
+pub fn wide_path() -> WidePath {
+    if FORCE_SSE41.load(std::sync::atomic::Ordering::Relaxed) { WidePath::Sse41 } else { WidePath::Auto }
+}
+
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+fn wide_path_allows_avx2() -> bool {
+    wide_path() == WidePath::Auto
+}
+
+/// Whether the eight-lane AVX2 path runs: the CPU has AVX2 and
+/// [`set_wide_path`] allows it.
+pub fn avx2_available() -> bool {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    {
+        wide8::avx2_available()
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
+    {
+        false
+    }
+}
+
+/// The batch as runs of [`RUN_LEN`], shaded with `shade_run_avx2` when
+/// `AVX2` (only inside [`batch_avx2`]).
+#[inline(always)]
+fn batch_body<K: SampleKernel, const AVX2: bool>(k: &K, uvs: &[Vec2], derivs: &[UvDerivatives], out: &mut [u32]) {
+    let mut run = Run::default();
+    let chunks = uvs.chunks(RUN_LEN).zip(derivs.chunks(RUN_LEN));
+    for ((uvs, ds), out) in chunks.zip(out.chunks_mut(RUN_LEN)) {
+        run.set_len(uvs.len());
+        for (i, (uv, d)) in uvs.iter().zip(ds).enumerate() {
+            run.set_uv(i, *uv);
+            run.set_derivatives(i, *d);
+        }
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+        if AVX2 {
+            // SAFETY: AVX2 is true only in batch_avx2, compiled with AVX2
+            // and entered after avx2_available().
+            unsafe { k.shade_run_avx2(&run, out) };
+            continue;
+        }
+        k.shade_run(&run, out);
+    }
+}
+
+/// [`batch_body`] compiled with AVX2.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[target_feature(enable = "avx2")]
+unsafe fn batch_avx2<K: SampleKernel>(k: &K, uvs: &[Vec2], derivs: &[UvDerivatives], out: &mut [u32]) {
+    batch_body::<K, true>(k, uvs, derivs, out);
 }
 
 /// Batch slices must have one length.

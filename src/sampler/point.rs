@@ -3,6 +3,8 @@
 use super::SampleKernel;
 use super::lod::UvDerivatives;
 use super::run::{Run, by_groups};
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+use super::run::by_groups_from;
 use super::texels::{Arith, FixedArith, Texels};
 use super::wrap::WrapAxis;
 use crate::texture::TexelDecode;
@@ -33,6 +35,20 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for PointKernel<'_
             super::shade_run_f32(self, run, out);
         }
     }
+
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[inline(always)]
+    unsafe fn shade_run_avx2(&self, run: &Run, out: &mut [u32]) {
+        if !D::BYTES_ARE_LINEAR {
+            return super::shade_run_f32(self, run, out);
+        }
+        let t = &self.0;
+        // SAFETY: the caller runs with AVX2 (the trait's contract).
+        let end = unsafe { super::wide8::nearest_run(t, run, out) };
+        let one = |k: usize| t.nearest_texel(0, run.uv(k));
+        let four = |k| super::wide::nearest4(t, t.level(0), Run::four(&run.u, k), Run::four(&run.v, k));
+        by_groups_from(run, out, end, four, one);
+    }
 }
 
 /// Bilinear of level 0, whatever the footprint (blurs when magnified,
@@ -59,5 +75,19 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for BilinearKernel
         } else {
             super::shade_run_f32(self, run, out);
         }
+    }
+
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[inline(always)]
+    unsafe fn shade_run_avx2(&self, run: &Run, out: &mut [u32]) {
+        if !D::BYTES_ARE_LINEAR {
+            return super::shade_run_f32(self, run, out);
+        }
+        let t = &self.0;
+        // SAFETY: the caller runs with AVX2 (the trait's contract).
+        let end = unsafe { super::wide8::bilinear_run(t, run, out) };
+        let one = |k: usize| FixedArith::finish(t.bilinear_in::<FixedArith>(0, run.uv(k)));
+        let four = |k| super::wide::bilinear4(t, t.level(0), Run::four(&run.u, k), Run::four(&run.v, k)).to_rgba8();
+        by_groups_from(run, out, end, four, one);
     }
 }

@@ -92,13 +92,27 @@ pub(crate) fn by_groups(
     mut four: impl FnMut(usize) -> [u32; 4],
     mut one: impl FnMut(usize) -> u32,
 ) {
+    by_groups_from(run, out, 0, &mut four, &mut one);
+}
+
+/// [`by_groups`] over pixels `start..` only (`start` a multiple of 4).
+#[inline(always)]
+pub(crate) fn by_groups_from(
+    run: &Run,
+    out: &mut [u32],
+    start: usize,
+    mut four: impl FnMut(usize) -> [u32; 4],
+    mut one: impl FnMut(usize) -> u32,
+) {
     let n = run.len().min(out.len());
-    let (groups, rest) = out[..n].split_at_mut(n / 4 * 4);
-    for (g, o) in groups.chunks_exact_mut(4).enumerate() {
-        o.copy_from_slice(&four(4 * g));
+    let start = start.min(n);
+    let end = start + (n - start) / 4 * 4;
+    for (g, o) in out[start..end].chunks_exact_mut(4).enumerate() {
+        o.copy_from_slice(&four(start + 4 * g));
     }
-    for (i, o) in rest.iter_mut().enumerate() {
-        *o = one(n / 4 * 4 + i);
+    for (k, o) in out.iter_mut().enumerate().take(n).skip(end) {
+        *o = one(k);
     }
 }
+
 

@@ -41,6 +41,17 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
             super::shade_run_f32(self, run, out);
         }
     }
+
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[inline(always)]
+    unsafe fn shade_run_avx2(&self, run: &Run, out: &mut [u32]) {
+        if D::BYTES_ARE_LINEAR {
+            // SAFETY: the caller runs with AVX2 (the trait's contract).
+            unsafe { self.run_wide8(run, out) };
+        } else {
+            super::shade_run_f32(self, run, out);
+        }
+    }
 }
 
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const LINEAR_MIP: bool>
@@ -54,51 +65,166 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
     #[inline(always)]
     fn run_wide(&self, run: &Run, out: &mut [u32]) {
-        use super::wide::{lambda4, weight_units4};
-        let t = &self.texels;
-        let last = t.last_level();
+        self.run_wide_from(run, out, 0);
+    }
+
+    /// [`Self::run_wide`] over pixels `start..` (`start` a multiple of 4).
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[inline(always)]
+    fn run_wide_from(&self, run: &Run, out: &mut [u32], start: usize) {
         let n = run.len().min(out.len());
-        let groups = n / 4 * 4;
-        for (g, o) in out[..groups].chunks_exact_mut(4).enumerate() {
-            let k = 4 * g;
-            let lam = match lambda4(&self.lod, self.size, run, k) {
-                Some(l) => l,
-                None => std::array::from_fn(|i| self.lod.lambda_texels(run.derivatives(k + i).to_texels(self.size))),
-            };
-            let (u, v) = (Run::four(&run.u, k), Run::four(&run.v, k));
-            let vals = if lam.iter().all(|&l| l <= 0.0) {
-                Some(self.texel4(0, u, v))
-            } else if lam.iter().all(|&l| l > 0.0) {
-                let lam = lam.map(|l| l.min(last as f32));
-                if LINEAR_MIP {
-                    // lam > 0, so the conversion is exact truncation.
-                    let lvl = lam[0] as usize;
-                    if !lam.iter().all(|&l| l as usize == lvl) {
-                        None
-                    } else if lvl >= last {
-                        Some(self.texel4(last, u, v))
-                    } else {
-                        let (b0, b1) = (self.texel4(lvl, u, v), self.texel4(lvl + 1, u, v));
-                        Some(b0.lerp(b1, weight_units4(lam.map(|l| l - lvl as f32))))
-                    }
-                } else {
-                    let lvl = nearest_level(lam[0]);
-                    lam.iter().all(|&l| nearest_level(l) == lvl).then(|| self.texel4(lvl, u, v))
-                }
-            } else {
-                None
-            };
-            match vals {
-                Some(vals) => o.copy_from_slice(&vals.to_rgba8()),
-                None => {
-                    for (i, o) in o.iter_mut().enumerate() {
-                        *o = self.filter_at::<FixedArith>(run.uv(k + i), lam[i]);
-                    }
-                }
-            }
+        let start = start.min(n);
+        let groups = start + (n - start) / 4 * 4;
+        for (g, o) in out[start..groups].chunks_exact_mut(4).enumerate() {
+            self.group4(run, start + 4 * g, None, o);
         }
         for (k, o) in out.iter_mut().enumerate().take(n).skip(groups) {
             *o = self.filter::<FixedArith>(run.uv(k), &run.derivatives(k));
+        }
+    }
+
+    /// Pixels `k..k + 4` into `o`, with their clamped LODs when already
+    /// known (else computed here).
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[inline(always)]
+    fn group4(&self, run: &Run, k: usize, lam: Option<[f32; 4]>, o: &mut [u32]) {
+        use super::wide::{lambda4, weight_units4};
+        let last = self.texels.last_level();
+        let lam = match lam.or_else(|| lambda4(&self.lod, self.size, run, k)) {
+            Some(l) => l,
+            None => std::array::from_fn(|i| self.lod.lambda_texels(run.derivatives(k + i).to_texels(self.size))),
+        };
+        let (u, v) = (Run::four(&run.u, k), Run::four(&run.v, k));
+        let vals = if lam.iter().all(|&l| l <= 0.0) {
+            Some(self.texel4(0, u, v))
+        } else if lam.iter().all(|&l| l > 0.0) {
+            let lam = lam.map(|l| l.min(last as f32));
+            if LINEAR_MIP {
+                // lam > 0, so the conversion is exact truncation.
+                let lvl = lam[0] as usize;
+                if !lam.iter().all(|&l| l as usize == lvl) {
+                    None
+                } else if lvl >= last {
+                    Some(self.texel4(last, u, v))
+                } else {
+                    let (b0, b1) = (self.texel4(lvl, u, v), self.texel4(lvl + 1, u, v));
+                    Some(b0.lerp(b1, weight_units4(lam.map(|l| l - lvl as f32))))
+                }
+            } else {
+                let lvl = nearest_level(lam[0]);
+                lam.iter().all(|&l| nearest_level(l) == lvl).then(|| self.texel4(lvl, u, v))
+            }
+        } else {
+            None
+        };
+        match vals {
+            Some(vals) => o.copy_from_slice(&vals.to_rgba8()),
+            None => {
+                for (i, o) in o.iter_mut().enumerate() {
+                    *o = self.filter_at::<FixedArith>(run.uv(k + i), lam[i]);
+                }
+            }
+        }
+    }
+
+    /// [`Self::run_wide`] eight pixels at a time: a group whose eight
+    /// pixels are all magnified or share a level (pair) goes through
+    /// [`wide8`](super::wide8); any other as two groups of four with the
+    /// LODs already computed. The same bits as the four-lane form.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn run_wide8(&self, run: &Run, out: &mut [u32]) {
+        use super::wide8::{lambda8, lanes, uv8};
+        let n = run.len().min(out.len());
+        let end = n / 8 * 8;
+        for (g, o) in out[..end].chunks_exact_mut(8).enumerate() {
+            let k = 8 * g;
+            // SAFETY: this function runs with AVX2.
+            let lam8 = unsafe { lambda8(&self.lod, self.size, run, k) };
+            if let Some(l8) = lam8 {
+                // SAFETY: as above.
+                let vals = unsafe {
+                    let (u, v) = uv8(run, k);
+                    self.uniform8(l8, u, v)
+                };
+                if let Some(vals) = vals {
+                    // SAFETY: as above.
+                    o.copy_from_slice(&unsafe { vals.to_rgba8() });
+                    continue;
+                }
+            }
+            let lam = lam8.map(lanes);
+            let (lo, hi) = o.split_at_mut(4);
+            self.group4(run, k, lam.map(|l| [l[0], l[1], l[2], l[3]]), lo);
+            self.group4(run, k + 4, lam.map(|l| [l[4], l[5], l[6], l[7]]), hi);
+        }
+        self.run_wide_from(run, out, end);
+    }
+
+    /// Eight pixels with clamped LODs `lam` when all are magnified or all
+    /// share the level (pair) the filter reads; else `None`.
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn uniform8(
+        &self,
+        lam: std::arch::x86_64::__m256,
+        u: std::arch::x86_64::__m256,
+        v: std::arch::x86_64::__m256,
+    ) -> Option<super::wide8::Oct> {
+        use super::wide8::{lanes, weight_units8};
+        use std::arch::x86_64::{_mm256_min_ps, _mm256_set1_ps, _mm256_sub_ps};
+        let last = self.texels.last_level();
+        let l = lanes(lam);
+        // SAFETY (all blocks below): this function runs with AVX2.
+        if l.iter().all(|&x| x <= 0.0) {
+            return Some(unsafe { self.texel8(0, u, v) });
+        }
+        if !l.iter().all(|&x| x > 0.0) {
+            return None;
+        }
+        let lam = _mm256_min_ps(lam, _mm256_set1_ps(last as f32));
+        let l = lanes(lam);
+        if LINEAR_MIP {
+            // lam > 0, so the conversion is exact truncation.
+            let lvl = l[0] as usize;
+            if !l.iter().all(|&x| x as usize == lvl) {
+                return None;
+            }
+            if lvl >= last {
+                return Some(unsafe { self.texel8(last, u, v) });
+            }
+            let (b0, b1) = unsafe { (self.texel8(lvl, u, v), self.texel8(lvl + 1, u, v)) };
+            let w = unsafe { weight_units8(_mm256_sub_ps(lam, _mm256_set1_ps(lvl as f32))) };
+            Some(unsafe { b0.lerp(b1, w) })
+        } else {
+            let lvl = nearest_level(l[0]);
+            if !l.iter().all(|&x| nearest_level(x) == lvl) {
+                return None;
+            }
+            Some(unsafe { self.texel8(lvl, u, v) })
+        }
+    }
+
+    /// The texel filter of level `l` for eight pixels.
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn texel8(
+        &self,
+        l: usize,
+        u: std::arch::x86_64::__m256,
+        v: std::arch::x86_64::__m256,
+    ) -> super::wide8::Oct {
+        use super::wide8::{Oct, bilinear8, nearest8};
+        let t = &self.texels;
+        // SAFETY: this function runs with AVX2.
+        unsafe {
+            if LINEAR_TEXEL { bilinear8(t, t.level(l), u, v) } else { Oct::from_texels(nearest8(t, t.level(l), u, v)) }
         }
     }
 

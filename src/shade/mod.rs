@@ -27,7 +27,44 @@ const _: () = assert!(TILE_SIZE as usize <= RUN_LEN);
 
 /// Shades every piece of `bin` into `tile`. `DERIVS` is false for filters
 /// without a LOD, which then skip the derivative arithmetic entirely.
+/// On CPUs with AVX2 the whole tile loop is compiled a second time with
+/// AVX2 enabled and runs the kernels' eight-lane path
+/// ([`SampleKernel::shade_run_avx2`]); the image is the same.
 pub fn shade_tile<K: SampleKernel, const DERIVS: bool>(
+    kernel: &K,
+    pieces: &[Piece],
+    bin: &[u32],
+    params: ShadeParams,
+    tile: &mut TileBuffers,
+) {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    if crate::sampler::avx2_available() {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        unsafe { shade_tile_avx2::<K, DERIVS>(kernel, pieces, bin, params, tile) };
+        return;
+    }
+    shade_tile_body::<K, DERIVS, false>(kernel, pieces, bin, params, tile);
+}
+
+/// [`shade_tile_body`] compiled with AVX2.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[target_feature(enable = "avx2")]
+unsafe fn shade_tile_avx2<K: SampleKernel, const DERIVS: bool>(
+    kernel: &K,
+    pieces: &[Piece],
+    bin: &[u32],
+    params: ShadeParams,
+    tile: &mut TileBuffers,
+) {
+    shade_tile_body::<K, DERIVS, true>(kernel, pieces, bin, params, tile);
+}
+
+/// The tile loop; `AVX2` only inside [`shade_tile_avx2`].
+#[inline(always)]
+fn shade_tile_body<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
     kernel: &K,
     pieces: &[Piece],
     bin: &[u32],
@@ -57,7 +94,15 @@ pub fn shade_tile<K: SampleKernel, const DERIVS: bool>(
             let x0 = rect.x0;
             let mut shade = |a: u32, b: u32, color: &mut [u32]| {
                 run_coords::<DERIVS>(piece, params, a, b, j, &mut run);
-                kernel.shade_run(&run, &mut color[row + (a - x0) as usize..row + (b - x0) as usize]);
+                let out = &mut color[row + (a - x0) as usize..row + (b - x0) as usize];
+                #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+                if AVX2 {
+                    // SAFETY: AVX2 is true only inside shade_tile_avx2,
+                    // entered after avx2_available().
+                    unsafe { kernel.shade_run_avx2(&run, out) };
+                    return;
+                }
+                kernel.shade_run(&run, out);
             };
             // Depth LESS against the tile's buffer (or the far plane when
             // there is none), written for visible pixels; contiguous
