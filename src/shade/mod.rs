@@ -93,6 +93,15 @@ fn shade_tile_body<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
             let row = (j - rect.y0) as usize * stride;
             let x0 = rect.x0;
             let mut shade = |a: u32, b: u32, color: &mut [u32]| {
+                #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+                if AVX2 {
+                    // SAFETY: AVX2 is true only inside shade_tile_avx2,
+                    // entered after avx2_available().
+                    unsafe { run_coords_avx2::<DERIVS>(piece, params, a, b, j, &mut run) };
+                } else {
+                    run_coords::<DERIVS>(piece, params, a, b, j, &mut run);
+                }
+                #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
                 run_coords::<DERIVS>(piece, params, a, b, j, &mut run);
                 let out = &mut color[row + (a - x0) as usize..row + (b - x0) as usize];
                 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
@@ -132,6 +141,19 @@ fn shade_tile_body<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
             }
         }
     }
+}
+
+/// [`run_coords`] compiled with AVX2 (a closure does not take its
+/// enclosing function's target features, so the tile loop's shading
+/// closure calls this explicitly): four f64 lanes per instruction.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn run_coords_avx2<const DERIVS: bool>(piece: &Piece, params: ShadeParams, a: u32, b: u32, j: u32, run: &mut Run) {
+    run_coords::<DERIVS>(piece, params, a, b, j, run);
 }
 
 /// uv (f32) and, when `DERIVS`, derivatives of the pixels `a..b` of row
