@@ -344,6 +344,79 @@ fn groups_match_single_calls(path: WidePath) {
     );
 }
 
+/// Footprints for the anisotropic probes: major radius 2^-2..2^10 texels,
+/// anisotropy up to 2^4.5 (so 1 to 16 probes, eta often fractional).
+fn anisotropic_batch(rng: &mut Rng, size: Vec2, n: usize) -> (Vec<Vec2>, Vec<UvDerivatives>) {
+    let uvs = (0..n).map(|_| random_uv(rng)).collect();
+    let ds = (0..n).map(|_| random_derivs(rng, size, (-2.0, 10.0), 4.5)).collect();
+    (uvs, ds)
+}
+
+/// Each vector path against the scalar form of the same arithmetic
+/// (`sample_batch_rgba8_scalar`): every mode (the anisotropic probes four
+/// and eight at a time included, which a batch of one does not isolate),
+/// wrap pair, LOD model and setting, texture, on coherent, random, extreme
+/// and strongly anisotropic batches.
+#[test]
+fn vector_paths_equal_the_scalar_fixed_path_bit_for_bit() {
+    let _switch = PATH_SWITCH.lock().unwrap_or_else(|e| e.into_inner());
+    let mut mismatches = Vec::new();
+    let mut compared = 0usize;
+    for path in [WidePath::Sse41, WidePath::Auto] {
+        set_wide_path(path);
+        for (ti, tex) in textures().iter().enumerate() {
+            let size = size_of(tex);
+            for mode in FilterMode::all() {
+                for (wi, wrap) in wraps().into_iter().enumerate() {
+                    for model in LodModel::all() {
+                        for &(lod_bias, min_lod, max_lod) in &LOD_SETTINGS {
+                            let desc = SamplerDesc {
+                                lod_model: model,
+                                lod_bias,
+                                min_lod,
+                                max_lod,
+                                ..SamplerDesc::new(mode, wrap)
+                            };
+                            let sampler = Sampler::new(desc).unwrap();
+                            let mut rng = Rng(7_000 * ti as u64 + 97 * wi as u64 + model as u64);
+                            let batches = [
+                                coherent_batch(&mut rng, size, last_level(tex)),
+                                random_batch(&mut rng, size, 67),
+                                extreme_batch(&mut rng, size),
+                                anisotropic_batch(&mut rng, size, 64),
+                            ];
+                            for (uvs, ds) in &batches {
+                                let fast = rgba8(&sampler, tex, uvs, ds);
+                                let mut scalar = vec![0u32; uvs.len()];
+                                sampler.sample_batch_rgba8_scalar(tex, uvs, ds, &mut scalar).unwrap();
+                                compared += uvs.len();
+                                for (i, (f, r)) in fast.iter().zip(&scalar).enumerate() {
+                                    if f != r {
+                                        mismatches.push(format!(
+                                            "{path:?} {}: sample {i} uv {:?} d {:?}: fast {f:08x} vs scalar {r:08x}",
+                                            describe(&desc, tex),
+                                            uvs[i],
+                                            ds[i]
+                                        ));
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    set_wide_path(WidePath::Auto);
+    eprintln!("{compared} samples compared with the scalar path (AVX2 present: {})", avx2_available());
+    assert!(
+        mismatches.is_empty(),
+        "{} of {compared} samples differ from the scalar path; first ones:\n{}",
+        mismatches.len(),
+        mismatches[..mismatches.len().min(20)].join("\n")
+    );
+}
+
 /// Samples of a fast-vs-float comparison.
 #[derive(Debug, Default, Clone, Copy)]
 struct Diff {

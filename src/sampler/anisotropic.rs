@@ -66,18 +66,34 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for AnisoKernel<'_
     }
 
     #[inline(always)]
-    fn shade_run(&self, run: &Run, out: &mut [u32]) {
+    fn shade_run_scalar(&self, run: &Run, out: &mut [u32]) {
         if D::BYTES_ARE_LINEAR {
             for (k, o) in out.iter_mut().enumerate().take(run.len()) {
-                #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-                {
-                    *o = self.filter_fixed_wide(run.uv(k), &run.derivatives(k));
-                }
-                #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
-                {
-                    *o = self.filter::<FixedArith>(run.uv(k), &run.derivatives(k));
-                }
+                *o = self.filter::<FixedArith>(run.uv(k), &run.derivatives(k));
             }
+        } else {
+            super::shade_run_f32(self, run, out);
+        }
+    }
+
+    #[inline(always)]
+    fn shade_run(&self, run: &Run, out: &mut [u32]) {
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+        if D::BYTES_ARE_LINEAR {
+            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
+                *o = self.filter_fixed_wide(run.uv(k), &run.derivatives(k));
+            }
+            return;
+        }
+        self.shade_run_scalar(run, out);
+    }
+
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[inline(always)]
+    unsafe fn shade_run_avx2(&self, run: &Run, out: &mut [u32]) {
+        if D::BYTES_ARE_LINEAR {
+            // SAFETY: the caller runs with AVX2 (the trait's contract).
+            unsafe { self.run_avx2(run, out) };
         } else {
             super::shade_run_f32(self, run, out);
         }
@@ -134,9 +150,17 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
     #[inline(always)]
     fn filter_fixed_wide(&self, uv: Vec2, d: &UvDerivatives) -> u32 {
+        let (p, lambda) = self.plan_for(d);
+        self.probes_fixed4(uv, &p, lambda)
+    }
+
+    /// The probes of plan `p` at clamped LOD `lambda`, four at a time.
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[inline(always)]
+    fn probes_fixed4(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
         use super::fixed::Accum;
         use super::wide::{bilinear4, weight_units4};
-        let (p, lambda) = self.plan_for(d);
+        let p = *p;
         if p.probes < 3 {
             return self.filter_planned::<FixedArith>(uv, &p, lambda);
         }
@@ -161,6 +185,70 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             let used = (p.probes - g).min(4);
             let at: [Vec2; 4] = std::array::from_fn(|j| Self::probe_at(&p, uv, g + (j as u32).min(used - 1)));
             sum = probe4(at.map(|a| a.x), at.map(|a| a.y)).add_to(sum, used);
+        }
+        sum.mean_to_rgba8(p.probes)
+    }
+}
+
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
+    /// The run with [`Self::filter_fixed_wide8`] per pixel.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn run_avx2(&self, run: &Run, out: &mut [u32]) {
+        for (k, o) in out.iter_mut().enumerate().take(run.len()) {
+            // SAFETY: this function runs with AVX2.
+            *o = unsafe { self.filter_fixed_wide8(run.uv(k), &run.derivatives(k)) };
+        }
+    }
+
+    /// [`Self::filter_fixed_wide`] with the probes eight at a time (for
+    /// more than four probes): probe positions as `probe_at` computes them,
+    /// lane by lane, the eight-lane bilinear and level lerp, and the unused
+    /// lanes of a short group masked out of the sum. Same bits.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn filter_fixed_wide8(&self, uv: Vec2, d: &UvDerivatives) -> u32 {
+        use super::fixed::Accum;
+        use super::wide8::{bilinear8, weight_units8};
+        use std::arch::x86_64::*;
+        let (p, lambda) = self.plan_for(d);
+        if p.probes <= 4 {
+            return self.probes_fixed4(uv, &p, lambda);
+        }
+        let t = &self.texels;
+        let last = t.last_level();
+        // SAFETY (every block below): this function runs with AVX2.
+        let probe8 = |u, v| unsafe {
+            if lambda <= 0.0 {
+                return bilinear8(t, t.level(0), u, v);
+            }
+            let lam = lambda.min(last as f32);
+            let lvl = lam as usize;
+            let b0 = bilinear8(t, t.level(lvl), u, v);
+            if lvl >= last {
+                return b0;
+            }
+            b0.lerp(bilinear8(t, t.level(lvl + 1), u, v), weight_units8(_mm256_set1_ps(lam - lvl as f32)))
+        };
+        // probe_at: uv + span * (i * step - 0.5), per component, same order.
+        let step = _mm256_set1_ps(1.0 / (p.probes - 1) as f32);
+        let (su, sv) = (_mm256_set1_ps(p.span.x), _mm256_set1_ps(p.span.y));
+        let (bu, bv) = (_mm256_set1_ps(uv.x), _mm256_set1_ps(uv.y));
+        let mut sum = Accum::zero();
+        for g in (0..p.probes).step_by(8) {
+            let used = (p.probes - g).min(8);
+            let i = |j: u32| (g + j.min(used - 1)) as f32;
+            let idx = _mm256_setr_ps(i(0), i(1), i(2), i(3), i(4), i(5), i(6), i(7));
+            let s = _mm256_sub_ps(_mm256_mul_ps(idx, step), _mm256_set1_ps(0.5));
+            let (u, v) = (_mm256_add_ps(bu, _mm256_mul_ps(su, s)), _mm256_add_ps(bv, _mm256_mul_ps(sv, s)));
+            sum = unsafe { probe8(u, v).add_to(sum, used) };
         }
         sum.mean_to_rgba8(p.probes)
     }

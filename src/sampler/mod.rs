@@ -126,6 +126,15 @@ pub trait SampleKernel: Sync {
         shade_run_f32(self, run, out);
     }
 
+    /// [`Self::shade_run`] without any vector code: one pixel at a time
+    /// through the scalar filter in the same arithmetic (fixed point for
+    /// UNORM textures where the kernel has it). The reference the vector
+    /// paths are tested against ([`Sampler::sample_batch_rgba8_scalar`]).
+    #[inline(always)]
+    fn shade_run_scalar(&self, run: &Run, out: &mut [u32]) {
+        shade_run_f32(self, run, out);
+    }
+
     /// [`Self::shade_run`] inlined into code compiled with AVX2 (the
     /// renderer's and [`Sampler::sample_batch_rgba8`]'s AVX2 roots), where
     /// kernels with an eight-lane path use it; the same bits either way.
@@ -277,11 +286,43 @@ impl Sampler {
         self.dispatch(texture, Batch(uvs, derivs, out))
     }
 
+    /// [`Sampler::sample_batch_rgba8`] through the scalar form of the same
+    /// arithmetic ([`SampleKernel::shade_run_scalar`]): no vector code, one
+    /// sample at a time. The fast paths must give exactly these bytes.
+    pub fn sample_batch_rgba8_scalar(
+        &self,
+        texture: &Texture,
+        uvs: &[Vec2],
+        derivs: &[UvDerivatives],
+        out: &mut [u32],
+    ) -> Result<()> {
+        batch_lengths(uvs.len(), derivs.len(), out.len())?;
+        struct Batch<'a>(&'a [Vec2], &'a [UvDerivatives], &'a mut [u32]);
+        impl KernelVisitor for Batch<'_> {
+            type Output = ();
+            fn visit<K: SampleKernel>(self, k: &K) {
+                let mut run = Run::default();
+                let chunks = self.0.chunks(RUN_LEN).zip(self.1.chunks(RUN_LEN));
+                for ((uvs, ds), out) in chunks.zip(self.2.chunks_mut(RUN_LEN)) {
+                    run.set_len(uvs.len());
+                    for (i, (uv, d)) in uvs.iter().zip(ds).enumerate() {
+                        run.set_uv(i, *uv);
+                        run.set_derivatives(i, *d);
+                    }
+                    k.shade_run_scalar(&run, out);
+                }
+            }
+        }
+        self.dispatch(texture, Batch(uvs, derivs, out))
+    }
+
     /// Samples `uvs[i]` with derivatives `derivs[i]` straight to packed
     /// RGBA8 (R in the low byte), quantised by SCENES.md's rule: the
     /// renderer's path ([`SampleKernel::shade_run`]), fixed point on UNORM
-    /// textures and four samples at a time where they share their levels.
-    /// Within 1/255 of quantising [`Sampler::sample_batch`].
+    /// textures and four or eight samples at a time (SSE4.1, AVX2) where
+    /// they share their levels. Within 1/255 of quantising
+    /// [`Sampler::sample_batch`]; bit for bit
+    /// [`Sampler::sample_batch_rgba8_scalar`].
     pub fn sample_batch_rgba8(
         &self,
         texture: &Texture,

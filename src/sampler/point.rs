@@ -21,6 +21,17 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for PointKernel<'_
     }
 
     #[inline(always)]
+    fn shade_run_scalar(&self, run: &Run, out: &mut [u32]) {
+        if D::BYTES_ARE_LINEAR {
+            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
+                *o = self.0.nearest_texel(0, run.uv(k));
+            }
+        } else {
+            super::shade_run_f32(self, run, out);
+        }
+    }
+
+    #[inline(always)]
     fn shade_run(&self, run: &Run, out: &mut [u32]) {
         if D::BYTES_ARE_LINEAR {
             // A UNORM byte decodes to k/255 and quantises back to k: the
@@ -59,6 +70,17 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for BilinearKernel
     #[inline(always)]
     fn sample(&self, uv: Vec2, _: &UvDerivatives) -> Vec4 {
         self.0.bilinear(0, uv)
+    }
+
+    #[inline(always)]
+    fn shade_run_scalar(&self, run: &Run, out: &mut [u32]) {
+        if D::BYTES_ARE_LINEAR {
+            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
+                *o = FixedArith::finish(self.0.bilinear_in::<FixedArith>(0, run.uv(k)));
+            }
+        } else {
+            super::shade_run_f32(self, run, out);
+        }
     }
 
     #[inline(always)]

@@ -29,17 +29,23 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     }
 
     #[inline(always)]
-    fn shade_run(&self, run: &Run, out: &mut [u32]) {
+    fn shade_run_scalar(&self, run: &Run, out: &mut [u32]) {
         if D::BYTES_ARE_LINEAR {
-            #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-            self.run_wide(run, out);
-            #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
             for (k, o) in out.iter_mut().enumerate().take(run.len()) {
                 *o = self.filter::<FixedArith>(run.uv(k), &run.derivatives(k));
             }
         } else {
             super::shade_run_f32(self, run, out);
         }
+    }
+
+    #[inline(always)]
+    fn shade_run(&self, run: &Run, out: &mut [u32]) {
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+        if D::BYTES_ARE_LINEAR {
+            return self.run_wide(run, out);
+        }
+        self.shade_run_scalar(run, out);
     }
 
     #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]

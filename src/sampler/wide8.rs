@@ -155,6 +155,32 @@ impl Oct {
     }
 }
 
+impl Oct {
+    /// `acc` plus the first `used` pixels (anisotropic probes); the others
+    /// are masked out. Lanes are non-negative 15-bit values, widened to i32
+    /// before any sum, so the order of the additions does not matter.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub unsafe fn add_to(self, acc: super::fixed::Accum, used: u32) -> super::fixed::Accum {
+        // Pixel index of each i16 lane: a = [0, 1 | 4, 5], b = [2, 3 | 6, 7].
+        let index = |p: [i16; 4]| {
+            _mm256_setr_epi16(
+                p[0], p[0], p[0], p[0], p[1], p[1], p[1], p[1], p[2], p[2], p[2], p[2], p[3], p[3], p[3], p[3],
+            )
+        };
+        let used = _mm256_set1_epi16(used.min(8) as i16);
+        let keep = |v: __m256i, p: [i16; 4]| _mm256_and_si256(v, _mm256_cmpgt_epi16(used, index(p)));
+        let (a, b) = (keep(self.a, [0, 1, 4, 5]), keep(self.b, [2, 3, 6, 7]));
+        let z = _mm256_setzero_si256();
+        let sum = _mm256_add_epi32(
+            _mm256_add_epi32(_mm256_unpacklo_epi16(a, z), _mm256_unpackhi_epi16(a, z)),
+            _mm256_add_epi32(_mm256_unpacklo_epi16(b, z), _mm256_unpackhi_epi16(b, z)),
+        );
+        let halves = _mm_add_epi32(_mm256_castsi256_si128(sum), _mm256_extracti128_si256::<1>(sum));
+        super::fixed::Accum(_mm_add_epi32(acc.0, halves))
+    }
+}
+
 /// Weights in 1/32768 units of eight lanes (`weight_units`).
 #[inline]
 #[target_feature(enable = "avx2")]
