@@ -3,7 +3,7 @@
 
 use crate::aa::AaMode;
 use crate::error::{Error, Result};
-use crate::framebuffer::{Image, TileBuffers, TileGrid, pack_unorm8};
+use crate::framebuffer::{Image, TILE_SIZE, TileBuffers, TileGrid, pack_unorm8};
 use crate::plan::RenderPlan;
 use crate::raster::{Interpolation, LodGranularity, Piece, prepare};
 use crate::sampler::{FilterMode, KernelVisitor, LodModel, SampleKernel, Sampler, SamplerDesc};
@@ -127,11 +127,22 @@ impl Renderer {
         let plan = RenderPlan::new(opts, &pieces, &bins, &grid);
         let clear = pack_unorm8(Vec4::from_array(scene.clear()));
         let params = ShadeParams { interp: opts.interp, granularity: opts.granularity };
-        let tiles = sampler.dispatch(
+        let mut image = Image::zeroed(scene.width(), scene.height());
+        sampler.dispatch(
             texture,
-            DrawTiles { renderer: self, pieces: &pieces, bins: &bins, grid, plan: &plan, clear, params },
+            DrawTiles {
+                renderer: self,
+                pieces: &pieces,
+                bins: &bins,
+                grid,
+                plan: &plan,
+                clear,
+                params,
+                image: image.as_bytes_mut(),
+                width: scene.width(),
+            },
         )?;
-        Ok(resolve(scene.width(), scene.height(), &tiles))
+        Ok(image)
     }
 
     /// Runs `f` over `items` on the pool (or serially); the work per item
@@ -155,42 +166,37 @@ struct DrawTiles<'a> {
     plan: &'a RenderPlan,
     clear: u32,
     params: ShadeParams,
+    /// The target's RGBA8 rows and its width in pixels.
+    image: &'a mut [u8],
+    width: u32,
 }
 
 impl KernelVisitor for DrawTiles<'_> {
-    type Output = Vec<TileBuffers>;
-    fn visit<K: SampleKernel>(self, kernel: &K) -> Vec<TileBuffers> {
-        let mut tiles: Vec<(usize, Option<TileBuffers>)> = (0..self.grid.count()).map(|t| (t, None)).collect();
+    type Output = ();
+    /// One task per band of tile rows: the band's tiles are shaded in turn
+    /// into one reused set of tile buffers, each copied into the band's
+    /// image rows as soon as it is done (the resolve, in parallel, with no
+    /// per-tile allocation).
+    fn visit<K: SampleKernel>(self, kernel: &K) {
+        let width = self.width;
+        let band_bytes = (TILE_SIZE * width * 4) as usize;
+        let mut bands: Vec<(usize, &mut [u8])> = self.image.chunks_mut(band_bytes.max(1)).enumerate().collect();
         let derivs = self.plan.needs_derivatives;
-        self.renderer.for_each(&mut tiles, |(t, out)| {
-            let mut buf = TileBuffers::cleared(self.grid.rect(*t), self.clear, self.plan.depth_tiles[*t]);
-            let bin = &self.bins[*t];
-            if derivs {
-                shade_tile::<K, true>(kernel, self.pieces, bin, self.params, &mut buf);
-            } else {
-                shade_tile::<K, false>(kernel, self.pieces, bin, self.params, &mut buf);
+        let cols = self.grid.columns();
+        self.renderer.for_each(&mut bands, |(r, band)| {
+            let mut buf = TileBuffers::cleared(self.grid.rect(*r * cols), self.clear, false);
+            for t in *r * cols..(*r + 1) * cols {
+                buf.reset(self.grid.rect(t), self.clear, self.plan.depth_tiles[t]);
+                let bin = &self.bins[t];
+                if derivs {
+                    shade_tile::<K, true>(kernel, self.pieces, bin, self.params, &mut buf);
+                } else {
+                    shade_tile::<K, false>(kernel, self.pieces, bin, self.params, &mut buf);
+                }
+                buf.copy_into(band, width, *r as u32 * TILE_SIZE);
             }
-            *out = Some(buf);
         });
-        tiles.into_iter().filter_map(|(_, b)| b).collect()
     }
-}
-
-/// Copies tiles into one image (the resolve of a single-sample target).
-fn resolve(width: u32, height: u32, tiles: &[TileBuffers]) -> Image {
-    let mut image = Image::zeroed(width, height);
-    let bytes = image.as_bytes_mut();
-    for t in tiles {
-        let w = t.rect.width() as usize;
-        for (r, y) in (t.rect.y0..t.rect.y1).enumerate() {
-            let start = (y as usize * width as usize + t.rect.x0 as usize) * 4;
-            let dst = &mut bytes[start..start + w * 4];
-            for (d, &c) in dst.chunks_exact_mut(4).zip(&t.color[r * w..(r + 1) * w]) {
-                d.copy_from_slice(&c.to_le_bytes());
-            }
-        }
-    }
-    image
 }
 
 /// Renders with a one-off renderer of `threads` workers (0 = all cores).

@@ -46,6 +46,16 @@ impl TileGrid {
         Self { width, height, cols: width.div_ceil(TILE_SIZE), rows: height.div_ceil(TILE_SIZE) }
     }
 
+    /// Number of tile columns.
+    pub fn columns(&self) -> usize {
+        self.cols as usize
+    }
+
+    /// Number of tile rows.
+    pub fn rows(&self) -> usize {
+        self.rows as usize
+    }
+
     /// Number of tiles.
     pub fn count(&self) -> usize {
         self.cols as usize * self.rows as usize
@@ -90,6 +100,36 @@ impl TileBuffers {
     pub fn cleared(rect: TileRect, clear: u32, with_depth: bool) -> Self {
         let n = (rect.width() * rect.height()) as usize;
         Self { rect, color: vec![clear; n], depth: with_depth.then(|| vec![1.0; n]) }
+    }
+
+    /// Re-clears these buffers for `rect`, keeping their allocations (a
+    /// worker reuses one set for every tile it shades).
+    pub fn reset(&mut self, rect: TileRect, clear: u32, with_depth: bool) {
+        let n = (rect.width() * rect.height()) as usize;
+        self.rect = rect;
+        self.color.clear();
+        self.color.resize(n, clear);
+        if with_depth {
+            let d = self.depth.get_or_insert_with(Vec::new);
+            d.clear();
+            d.resize(n, 1.0);
+        } else {
+            self.depth = None;
+        }
+    }
+
+    /// Copies the colours into `band`, the RGBA8 rows of a `width`-pixel
+    /// image that start at image row `band_y0` (the tile's rows must lie in
+    /// the band).
+    pub fn copy_into(&self, band: &mut [u8], width: u32, band_y0: u32) {
+        let w = self.rect.width() as usize;
+        for (r, y) in (self.rect.y0..self.rect.y1).enumerate() {
+            let start = ((y - band_y0) as usize * width as usize + self.rect.x0 as usize) * 4;
+            let dst = &mut band[start..start + w * 4];
+            for (d, &c) in dst.chunks_exact_mut(4).zip(&self.color[r * w..(r + 1) * w]) {
+                d.copy_from_slice(&c.to_le_bytes());
+            }
+        }
     }
 }
 
