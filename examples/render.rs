@@ -113,12 +113,13 @@ fn run(args: &Args) -> texrast::Result<String> {
     let mip_ms = if plan.needs_mips { texture.build_mips().as_secs_f64() * 1e3 } else { 0.0 };
     let renderer = Renderer::new(args.threads.unwrap_or(0) as usize)?;
     let scene = &file.scene;
-    // Warm-up frame, then the timed ones; the last image is written.
+    // Warm-up frame, then the timed ones into the same image (as a GPU
+    // redraws its framebuffer); the last image is written.
     let mut image = renderer.render(scene, &texture, &opts)?;
     let mut times = Vec::with_capacity(args.frames as usize);
     for _ in 0..args.frames {
         let start = Instant::now();
-        image = renderer.render(scene, &texture, &opts)?;
+        renderer.render_into(scene, &texture, &opts, &mut image)?;
         times.push(start.elapsed().as_secs_f64() * 1e3);
     }
     image.save_png(&args.out)?;

@@ -111,6 +111,17 @@ impl Renderer {
     /// Renders `scene` with `texture` (whose mip chain must exist if the
     /// mode uses mips) into a new image.
     pub fn render(&self, scene: &Scene, texture: &Texture, opts: &RenderOptions) -> Result<Image> {
+        let mut image = Image::zeroed(scene.width(), scene.height());
+        self.render_into(scene, texture, opts, &mut image)?;
+        Ok(image)
+    }
+
+    /// [`Self::render`] into an existing image, as a GPU draws into its
+    /// framebuffer: every pixel is cleared and written, and a frame loop
+    /// that reuses one image pays no allocation or page faults per frame.
+    /// `image` is resized to the scene when it differs; on error nothing
+    /// has been drawn into it (errors come before the first tile).
+    pub fn render_into(&self, scene: &Scene, texture: &Texture, opts: &RenderOptions, image: &mut Image) -> Result<()> {
         if !opts.aa.is_supported() {
             return Err(Error::Unsupported(format!("--aa {}", opts.aa)));
         }
@@ -127,7 +138,9 @@ impl Renderer {
         let plan = RenderPlan::new(opts, &pieces, &bins, &grid);
         let clear = pack_unorm8(Vec4::from_array(scene.clear()));
         let params = ShadeParams { interp: opts.interp, granularity: opts.granularity };
-        let mut image = Image::zeroed(scene.width(), scene.height());
+        if (image.width(), image.height()) != (scene.width(), scene.height()) {
+            *image = Image::zeroed(scene.width(), scene.height());
+        }
         sampler.dispatch(
             texture,
             DrawTiles {
@@ -142,19 +155,29 @@ impl Renderer {
                 width: scene.width(),
             },
         )?;
-        Ok(image)
+        Ok(())
     }
 
-    /// Runs `f` over `items` on the pool (or serially); the work per item
-    /// is independent, so the result does not depend on the thread count.
-    fn for_each<T: Send>(&self, items: &mut [T], f: impl Fn(&mut T) + Sync + Send) {
+    /// Runs `f` over `items` on the pool (or serially) with scratch state
+    /// from `init` (one per worker job, reused across its items); the work
+    /// per item is independent of the scratch's history, so the result does
+    /// not depend on the thread count.
+    fn for_each_init<T: Send, S>(
+        &self,
+        items: &mut [T],
+        init: impl Fn() -> S + Sync + Send,
+        f: impl Fn(&mut S, &mut T) + Sync + Send,
+    ) {
         #[cfg(feature = "parallel")]
         if let Some(pool) = &self.pool {
             use rayon::prelude::*;
-            pool.install(|| items.par_iter_mut().for_each(&f));
+            pool.install(|| items.par_iter_mut().for_each_init(&init, |s, item| f(s, item)));
             return;
         }
-        items.iter_mut().for_each(f);
+        let mut s = init();
+        for item in items {
+            f(&mut s, item);
+        }
     }
 }
 
@@ -173,28 +196,35 @@ struct DrawTiles<'a> {
 
 impl KernelVisitor for DrawTiles<'_> {
     type Output = ();
-    /// One task per band of tile rows: the band's tiles are shaded in turn
-    /// into one reused set of tile buffers, each copied into the band's
-    /// image rows as soon as it is done (the resolve, in parallel, with no
-    /// per-tile allocation).
+    /// One task per tile, each handed the tile's own row segments of the
+    /// image (disjoint `&mut` slices cut from its rows): the tile is shaded
+    /// into a worker's reused tile buffers and copied into them at once, so
+    /// the resolve runs in parallel with no per-tile allocation, and the
+    /// small tasks balance the load across workers.
     fn visit<K: SampleKernel>(self, kernel: &K) {
-        let width = self.width;
-        let band_bytes = (TILE_SIZE * width * 4) as usize;
-        let mut bands: Vec<(usize, &mut [u8])> = self.image.chunks_mut(band_bytes.max(1)).enumerate().collect();
-        let derivs = self.plan.needs_derivatives;
-        let cols = self.grid.columns();
-        self.renderer.for_each(&mut bands, |(r, band)| {
-            let mut buf = TileBuffers::cleared(self.grid.rect(*r * cols), self.clear, false);
-            for t in *r * cols..(*r + 1) * cols {
-                buf.reset(self.grid.rect(t), self.clear, self.plan.depth_tiles[t]);
-                let bin = &self.bins[t];
-                if derivs {
-                    shade_tile::<K, true>(kernel, self.pieces, bin, self.params, &mut buf);
-                } else {
-                    shade_tile::<K, false>(kernel, self.pieces, bin, self.params, &mut buf);
-                }
-                buf.copy_into(band, width, *r as u32 * TILE_SIZE);
+        let (grid, width) = (self.grid, self.width as usize);
+        let cols = grid.columns();
+        let mut tiles: Vec<(usize, Vec<&mut [u8]>)> =
+            (0..grid.count()).map(|t| (t, Vec::with_capacity(TILE_SIZE as usize))).collect();
+        for (y, row) in self.image.chunks_exact_mut(width * 4).enumerate() {
+            let first = y / TILE_SIZE as usize * cols;
+            let mut rest = row;
+            for (t, tile) in tiles[first..first + cols].iter_mut() {
+                let (segment, tail) = std::mem::take(&mut rest).split_at_mut(grid.rect(*t).width() as usize * 4);
+                tile.push(segment);
+                rest = tail;
             }
+        }
+        let derivs = self.plan.needs_derivatives;
+        self.renderer.for_each_init(&mut tiles, TileBuffers::default, |buf, (t, rows)| {
+            buf.reset(grid.rect(*t), self.clear, self.plan.depth_tiles[*t]);
+            let bin = &self.bins[*t];
+            if derivs {
+                shade_tile::<K, true>(kernel, self.pieces, bin, self.params, buf);
+            } else {
+                shade_tile::<K, false>(kernel, self.pieces, bin, self.params, buf);
+            }
+            buf.copy_to_rows(rows);
         });
     }
 }

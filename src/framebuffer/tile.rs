@@ -8,7 +8,7 @@ use crate::raster::Piece;
 pub const TILE_SIZE: u32 = 64;
 
 /// A tile's pixel rectangle `[x0, x1) x [y0, y1)`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct TileRect {
     /// Left column.
     pub x0: u32,
@@ -85,7 +85,7 @@ impl TileGrid {
 }
 
 /// The colour and optional depth store of one tile, row-major within it.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct TileBuffers {
     /// The rectangle.
     pub rect: TileRect,
@@ -96,14 +96,9 @@ pub struct TileBuffers {
 }
 
 impl TileBuffers {
-    /// Buffers cleared to `clear` (and depth 1.0 when `with_depth`).
-    pub fn cleared(rect: TileRect, clear: u32, with_depth: bool) -> Self {
-        let n = (rect.width() * rect.height()) as usize;
-        Self { rect, color: vec![clear; n], depth: with_depth.then(|| vec![1.0; n]) }
-    }
-
-    /// Re-clears these buffers for `rect`, keeping their allocations (a
-    /// worker reuses one set for every tile it shades).
+    /// Clears the buffers for `rect` to `clear` (and depth 1.0 when
+    /// `with_depth`), keeping their allocations: a worker reuses one set
+    /// for every tile it shades.
     pub fn reset(&mut self, rect: TileRect, clear: u32, with_depth: bool) {
         let n = (rect.width() * rect.height()) as usize;
         self.rect = rect;
@@ -118,15 +113,12 @@ impl TileBuffers {
         }
     }
 
-    /// Copies the colours into `band`, the RGBA8 rows of a `width`-pixel
-    /// image that start at image row `band_y0` (the tile's rows must lie in
-    /// the band).
-    pub fn copy_into(&self, band: &mut [u8], width: u32, band_y0: u32) {
+    /// Copies the colours into the tile's rows of the image (RGBA8, one
+    /// slice per tile row, each exactly the tile's width).
+    pub fn copy_to_rows(&self, rows: &mut [&mut [u8]]) {
         let w = self.rect.width() as usize;
-        for (r, y) in (self.rect.y0..self.rect.y1).enumerate() {
-            let start = ((y - band_y0) as usize * width as usize + self.rect.x0 as usize) * 4;
-            let dst = &mut band[start..start + w * 4];
-            for (d, &c) in dst.chunks_exact_mut(4).zip(&self.color[r * w..(r + 1) * w]) {
+        for (dst, src) in rows.iter_mut().zip(self.color.chunks_exact(w.max(1))) {
+            for (d, &c) in dst.chunks_exact_mut(4).zip(src) {
                 d.copy_from_slice(&c.to_le_bytes());
             }
         }
