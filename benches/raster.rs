@@ -37,10 +37,13 @@ fn raster(c: &mut Criterion) {
         for &mode in &modes {
             let opts = RenderOptions::with_mode(mode);
             for r in &renderers {
+                // Frames redraw one image, as the render command's do.
+                let mut image = r.render(&scene, &texture, &opts).expect("render");
                 g.bench_function(BenchmarkId::new(mode.to_string(), format!("{}t", r.threads())), |b| {
                     b.iter(|| {
-                        let img = r.render(black_box(&scene), black_box(&texture), black_box(&opts)).expect("render");
-                        black_box(img)
+                        r.render_into(black_box(&scene), black_box(&texture), black_box(&opts), &mut image)
+                            .expect("render");
+                        black_box(image.as_bytes()[0])
                     })
                 });
             }

@@ -233,3 +233,36 @@ impl KernelVisitor for DrawTiles<'_> {
 pub fn render(scene: &Scene, texture: &Texture, opts: &RenderOptions, threads: usize) -> Result<Image> {
     Renderer::new(threads)?.render(scene, texture, opts)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenes::{checker, grazing_plane, tunnel};
+    use crate::{FilterMode, Wrap, WrapMode};
+
+    #[test]
+    fn render_into_redraws_a_used_image_to_the_same_bytes_as_a_fresh_render() {
+        let mut tex = checker(64, 64, 8).unwrap();
+        tex.build_mips();
+        let plane = grazing_plane(96, 64, 15.0, 2.0, Wrap::both(WrapMode::Repeat)).unwrap();
+        let tube = tunnel(80, 40, 12, 4, 10.0).unwrap();
+        let opts = RenderOptions::with_mode(FilterMode::Trilinear);
+        for threads in [1, 2] {
+            let r = Renderer::new(threads).unwrap();
+            let fresh_plane = r.render(&plane, &tex, &opts).unwrap();
+            let fresh_tube = r.render(&tube, &tex, &opts).unwrap();
+            // A used image of another size, then of the same size.
+            let mut image = fresh_tube.clone();
+            r.render_into(&plane, &tex, &opts, &mut image).unwrap();
+            assert_eq!((image.width(), image.height()), (96, 64));
+            assert_eq!(image.as_bytes(), fresh_plane.as_bytes());
+            r.render_into(&tube, &tex, &opts, &mut image).unwrap();
+            assert_eq!(image.as_bytes(), fresh_tube.as_bytes());
+            // Same size, other contents (every pixel must be redrawn).
+            let mut used = r.render(&plane, &tex, &RenderOptions::with_mode(FilterMode::Point)).unwrap();
+            assert_ne!(used.as_bytes(), fresh_plane.as_bytes());
+            r.render_into(&plane, &tex, &opts, &mut used).unwrap();
+            assert_eq!(used.as_bytes(), fresh_plane.as_bytes());
+        }
+    }
+}
