@@ -80,8 +80,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for AnisoKernel<'_
     fn shade_run(&self, run: &Run, out: &mut [u32]) {
         #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
         if D::BYTES_ARE_LINEAR {
-            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
-                *o = self.filter_fixed_wide(run.uv(k), &run.derivatives(k));
+            let ds = run.derivatives_all();
+            for (k, (o, d)) in out.iter_mut().zip(&ds).enumerate().take(run.len()) {
+                *o = self.filter_fixed_wide(run.uv(k), d);
             }
             return;
         }
@@ -199,9 +200,10 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     #[inline]
     #[target_feature(enable = "avx2")]
     unsafe fn run_avx2(&self, run: &Run, out: &mut [u32]) {
-        for (k, o) in out.iter_mut().enumerate().take(run.len()) {
+        let ds = run.derivatives_all();
+        for (k, (o, d)) in out.iter_mut().zip(&ds).enumerate().take(run.len()) {
             // SAFETY: this function runs with AVX2.
-            *o = unsafe { self.filter_fixed_wide8(run.uv(k), &run.derivatives(k)) };
+            *o = unsafe { self.filter_fixed_wide8(run.uv(k), d) };
         }
     }
 

@@ -439,8 +439,9 @@ fn batch_lengths(uvs: usize, derivs: usize, out: usize) -> Result<()> {
 /// fixed-point kernels run for encodings they cannot filter as bytes.
 #[inline(always)]
 pub(crate) fn shade_run_f32<K: SampleKernel + ?Sized>(kernel: &K, run: &Run, out: &mut [u32]) {
-    for (k, o) in out.iter_mut().enumerate().take(run.len()) {
-        *o = crate::framebuffer::pack_unorm8(kernel.sample(run.uv(k), &run.derivatives(k)));
+    let ds = run.derivatives_all();
+    for (k, (o, d)) in out.iter_mut().zip(&ds).enumerate().take(run.len()) {
+        *o = crate::framebuffer::pack_unorm8(kernel.sample(run.uv(k), d));
     }
 }
 

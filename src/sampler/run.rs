@@ -57,6 +57,17 @@ impl Run {
         UvDerivatives::new(self.dudx[k], self.dvdx[k], self.dudy[k], self.dvdy[k])
     }
 
+    /// Every pixel's derivatives as structs, written in one pass before
+    /// they are used. Kernels that take `&UvDerivatives` per pixel read
+    /// them from here: a struct built from the four arrays just before the
+    /// call is four 4-byte stores that the callee reloads as 8-byte pairs,
+    /// which store-to-load forwarding cannot serve (a stall per pixel that
+    /// made EWA 1.5x slower through this path than from a slice).
+    #[inline(always)]
+    pub fn derivatives_all(&self) -> [UvDerivatives; RUN_LEN] {
+        std::array::from_fn(|k| self.derivatives(k))
+    }
+
     /// Sets pixel `k`'s uv.
     #[inline(always)]
     pub fn set_uv(&mut self, k: usize, uv: Vec2) {
