@@ -14,7 +14,7 @@
 use super::LodParams;
 use super::SampleKernel;
 use super::lod::UvDerivatives;
-use super::run::Run;
+use super::run::{Run, each_pixel};
 use super::texels::{Arith, FixedArith, FloatArith, Texels};
 use super::wrap::WrapAxis;
 use crate::texture::TexelDecode;
@@ -68,9 +68,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for AnisoKernel<'_
     #[inline(always)]
     fn shade_run_scalar(&self, run: &Run, out: &mut [u32]) {
         if D::BYTES_ARE_LINEAR {
-            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
-                *o = self.filter::<FixedArith>(run.uv(k), &run.derivatives(k));
-            }
+            each_pixel(run, out, |uv, d| self.filter::<FixedArith>(uv, d));
         } else {
             super::shade_run_f32(self, run, out);
         }
@@ -80,11 +78,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for AnisoKernel<'_
     fn shade_run(&self, run: &Run, out: &mut [u32]) {
         #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
         if D::BYTES_ARE_LINEAR {
-            let ds = run.derivatives_all();
-            for (k, (o, d)) in out.iter_mut().zip(&ds).enumerate().take(run.len()) {
-                *o = self.filter_fixed_wide(run.uv(k), d);
-            }
-            return;
+            return each_pixel(run, out, |uv, d| self.filter_fixed_wide(uv, d));
         }
         self.shade_run_scalar(run, out);
     }
@@ -200,11 +194,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     #[inline]
     #[target_feature(enable = "avx2")]
     unsafe fn run_avx2(&self, run: &Run, out: &mut [u32]) {
-        let ds = run.derivatives_all();
-        for (k, (o, d)) in out.iter_mut().zip(&ds).enumerate().take(run.len()) {
-            // SAFETY: this function runs with AVX2.
-            *o = unsafe { self.filter_fixed_wide8(run.uv(k), d) };
-        }
+        // SAFETY: this function runs with AVX2.
+        each_pixel(run, out, |uv, d| unsafe { self.filter_fixed_wide8(uv, d) });
     }
 
     /// [`Self::filter_fixed_wide`] with the probes eight at a time (for

@@ -297,23 +297,7 @@ impl Sampler {
         out: &mut [u32],
     ) -> Result<()> {
         batch_lengths(uvs.len(), derivs.len(), out.len())?;
-        struct Batch<'a>(&'a [Vec2], &'a [UvDerivatives], &'a mut [u32]);
-        impl KernelVisitor for Batch<'_> {
-            type Output = ();
-            fn visit<K: SampleKernel>(self, k: &K) {
-                let mut run = Run::default();
-                let chunks = self.0.chunks(RUN_LEN).zip(self.1.chunks(RUN_LEN));
-                for ((uvs, ds), out) in chunks.zip(self.2.chunks_mut(RUN_LEN)) {
-                    run.set_len(uvs.len());
-                    for (i, (uv, d)) in uvs.iter().zip(ds).enumerate() {
-                        run.set_uv(i, *uv);
-                        run.set_derivatives(i, *d);
-                    }
-                    k.shade_run_scalar(&run, out);
-                }
-            }
-        }
-        self.dispatch(texture, Batch(uvs, derivs, out))
+        self.dispatch(texture, Rgba8Batch { uvs, derivs, out, scalar: true })
     }
 
     /// Samples `uvs[i]` with derivatives `derivs[i]` straight to packed
@@ -331,20 +315,7 @@ impl Sampler {
         out: &mut [u32],
     ) -> Result<()> {
         batch_lengths(uvs.len(), derivs.len(), out.len())?;
-        struct Batch<'a>(&'a [Vec2], &'a [UvDerivatives], &'a mut [u32]);
-        impl KernelVisitor for Batch<'_> {
-            type Output = ();
-            fn visit<K: SampleKernel>(self, k: &K) {
-                #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-                if avx2_available() {
-                    // SAFETY: AVX2 is present (checked just above).
-                    unsafe { batch_avx2(k, self.0, self.1, self.2) };
-                    return;
-                }
-                batch_body::<K, false>(k, self.0, self.1, self.2);
-            }
-        }
-        self.dispatch(texture, Batch(uvs, derivs, out))
+        self.dispatch(texture, Rgba8Batch { uvs, derivs, out, scalar: false })
     }
 }
 
@@ -391,10 +362,46 @@ pub fn avx2_available() -> bool {
     }
 }
 
-/// The batch as runs of [`RUN_LEN`], shaded with `shade_run_avx2` when
-/// `AVX2` (only inside [`batch_avx2`]).
+/// An RGBA8 batch: the fast path, or with `scalar` the scalar reference.
+struct Rgba8Batch<'a> {
+    uvs: &'a [Vec2],
+    derivs: &'a [UvDerivatives],
+    out: &'a mut [u32],
+    scalar: bool,
+}
+
+impl KernelVisitor for Rgba8Batch<'_> {
+    type Output = ();
+    fn visit<K: SampleKernel>(self, k: &K) {
+        if self.scalar {
+            return batch_body::<K, { BatchPath::Scalar as u8 }>(k, self.uvs, self.derivs, self.out);
+        }
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+        if avx2_available() {
+            // SAFETY: AVX2 is present (checked just above).
+            unsafe { batch_avx2(k, self.uvs, self.derivs, self.out) };
+            return;
+        }
+        batch_body::<K, { BatchPath::Fast as u8 }>(k, self.uvs, self.derivs, self.out);
+    }
+}
+
+/// How [`batch_body`] shades each run.
+#[derive(Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+enum BatchPath {
+    /// `shade_run` (SSE4.1 groups where compiled in).
+    Fast,
+    /// `shade_run_avx2` (only inside [`batch_avx2`]).
+    #[cfg_attr(not(all(target_arch = "x86_64", target_feature = "sse4.1")), allow(dead_code))]
+    Avx2,
+    /// `shade_run_scalar`.
+    Scalar,
+}
+
+/// The batch as runs of [`RUN_LEN`], shaded as `PATH` (a [`BatchPath`]) says.
 #[inline(always)]
-fn batch_body<K: SampleKernel, const AVX2: bool>(k: &K, uvs: &[Vec2], derivs: &[UvDerivatives], out: &mut [u32]) {
+fn batch_body<K: SampleKernel, const PATH: u8>(k: &K, uvs: &[Vec2], derivs: &[UvDerivatives], out: &mut [u32]) {
     let mut run = Run::default();
     let chunks = uvs.chunks(RUN_LEN).zip(derivs.chunks(RUN_LEN));
     for ((uvs, ds), out) in chunks.zip(out.chunks_mut(RUN_LEN)) {
@@ -404,13 +411,17 @@ fn batch_body<K: SampleKernel, const AVX2: bool>(k: &K, uvs: &[Vec2], derivs: &[
             run.set_derivatives(i, *d);
         }
         #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-        if AVX2 {
-            // SAFETY: AVX2 is true only in batch_avx2, compiled with AVX2
-            // and entered after avx2_available().
+        if PATH == BatchPath::Avx2 as u8 {
+            // SAFETY: this path is taken only in batch_avx2, compiled with
+            // AVX2 and entered after avx2_available().
             unsafe { k.shade_run_avx2(&run, out) };
             continue;
         }
-        k.shade_run(&run, out);
+        if PATH == BatchPath::Scalar as u8 {
+            k.shade_run_scalar(&run, out);
+        } else {
+            k.shade_run(&run, out);
+        }
     }
 }
 
@@ -421,7 +432,7 @@ fn batch_body<K: SampleKernel, const AVX2: bool>(k: &K, uvs: &[Vec2], derivs: &[
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
 #[target_feature(enable = "avx2")]
 unsafe fn batch_avx2<K: SampleKernel>(k: &K, uvs: &[Vec2], derivs: &[UvDerivatives], out: &mut [u32]) {
-    batch_body::<K, true>(k, uvs, derivs, out);
+    batch_body::<K, { BatchPath::Avx2 as u8 }>(k, uvs, derivs, out);
 }
 
 /// Batch slices must have one length.
@@ -439,9 +450,6 @@ fn batch_lengths(uvs: usize, derivs: usize, out: usize) -> Result<()> {
 /// fixed-point kernels run for encodings they cannot filter as bytes.
 #[inline(always)]
 pub(crate) fn shade_run_f32<K: SampleKernel + ?Sized>(kernel: &K, run: &Run, out: &mut [u32]) {
-    let ds = run.derivatives_all();
-    for (k, (o, d)) in out.iter_mut().zip(&ds).enumerate().take(run.len()) {
-        *o = crate::framebuffer::pack_unorm8(kernel.sample(run.uv(k), d));
-    }
+    run::each_pixel(run, out, |uv, d| crate::framebuffer::pack_unorm8(kernel.sample(uv, d)));
 }
 

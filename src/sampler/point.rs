@@ -2,7 +2,7 @@
 
 use super::SampleKernel;
 use super::lod::UvDerivatives;
-use super::run::{Run, by_groups};
+use super::run::{Run, by_groups, each_pixel};
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
 use super::run::by_groups_from;
 use super::texels::{Arith, FixedArith, Texels};
@@ -23,9 +23,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for PointKernel<'_
     #[inline(always)]
     fn shade_run_scalar(&self, run: &Run, out: &mut [u32]) {
         if D::BYTES_ARE_LINEAR {
-            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
-                *o = self.0.nearest_texel(0, run.uv(k));
-            }
+            each_pixel(run, out, |uv, _| self.0.nearest_texel(0, uv));
         } else {
             super::shade_run_f32(self, run, out);
         }
@@ -55,7 +53,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for PointKernel<'_
         }
         let t = &self.0;
         // SAFETY: the caller runs with AVX2 (the trait's contract).
-        let end = unsafe { super::wide8::nearest_run(t, run, out) };
+        let end = unsafe { super::wide8::level0_run::<false, _, _, _>(t, run, out) };
         let one = |k: usize| t.nearest_texel(0, run.uv(k));
         let four = |k| super::wide::nearest4(t, t.level(0), Run::four(&run.u, k), Run::four(&run.v, k));
         by_groups_from(run, out, end, four, one);
@@ -75,9 +73,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for BilinearKernel
     #[inline(always)]
     fn shade_run_scalar(&self, run: &Run, out: &mut [u32]) {
         if D::BYTES_ARE_LINEAR {
-            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
-                *o = FixedArith::finish(self.0.bilinear_in::<FixedArith>(0, run.uv(k)));
-            }
+            each_pixel(run, out, |uv, _| FixedArith::finish(self.0.bilinear_in::<FixedArith>(0, uv)));
         } else {
             super::shade_run_f32(self, run, out);
         }
@@ -107,7 +103,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for BilinearKernel
         }
         let t = &self.0;
         // SAFETY: the caller runs with AVX2 (the trait's contract).
-        let end = unsafe { super::wide8::bilinear_run(t, run, out) };
+        let end = unsafe { super::wide8::level0_run::<true, _, _, _>(t, run, out) };
         let one = |k: usize| FixedArith::finish(t.bilinear_in::<FixedArith>(0, run.uv(k)));
         let four = |k| super::wide::bilinear4(t, t.level(0), Run::four(&run.u, k), Run::four(&run.v, k)).to_rgba8();
         by_groups_from(run, out, end, four, one);

@@ -126,4 +126,12 @@ pub(crate) fn by_groups_from(
     }
 }
 
-
+/// `out[k] = f(uv, derivatives)` for each pixel of the run, the derivatives
+/// read from [`Run::derivatives_all`].
+#[inline(always)]
+pub(crate) fn each_pixel(run: &Run, out: &mut [u32], mut f: impl FnMut(Vec2, &UvDerivatives) -> u32) {
+    let ds = run.derivatives_all();
+    for (k, (o, d)) in out.iter_mut().zip(&ds).enumerate().take(run.len()) {
+        *o = f(run.uv(k), d);
+    }
+}

@@ -3,7 +3,7 @@
 
 use super::SampleKernel;
 use super::lod::UvDerivatives;
-use super::run::Run;
+use super::run::{Run, each_pixel};
 use super::texels::{Arith, FixedArith, FloatArith, Texels};
 use super::wrap::WrapAxis;
 use super::LodParams;
@@ -31,9 +31,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     #[inline(always)]
     fn shade_run_scalar(&self, run: &Run, out: &mut [u32]) {
         if D::BYTES_ARE_LINEAR {
-            for (k, o) in out.iter_mut().enumerate().take(run.len()) {
-                *o = self.filter::<FixedArith>(run.uv(k), &run.derivatives(k));
-            }
+            each_pixel(run, out, |uv, d| self.filter::<FixedArith>(uv, d));
         } else {
             super::shade_run_f32(self, run, out);
         }

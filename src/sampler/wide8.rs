@@ -410,11 +410,12 @@ pub fn lanes(v: __m256) -> Lanes8 {
     unsafe { std::mem::transmute::<__m256, Lanes8>(v) }
 }
 
-/// Level-0 nearest texels of the run's eight-pixel groups into `out`;
-/// returns where the groups end (the caller does the rest four-wide).
+/// Level 0 of the run's eight-pixel groups into `out`, bilinear when
+/// `LINEAR` (else the nearest texels themselves); returns where the groups
+/// end (the caller does the rest four-wide).
 #[inline]
 #[target_feature(enable = "avx2")]
-pub unsafe fn nearest_run<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+pub unsafe fn level0_run<const LINEAR: bool, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
     t: &Texels<'_, WU, WV, D>,
     run: &Run,
     out: &mut [u32],
@@ -424,27 +425,11 @@ pub unsafe fn nearest_run<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
     for (g, o) in out[..end].chunks_exact_mut(8).enumerate() {
         unsafe {
             let (u, v) = uv8(run, 8 * g);
-            _mm256_storeu_si256(o.as_mut_ptr().cast(), nearest8(t, t.level(0), u, v));
-        }
-    }
-    end
-}
-
-/// Level-0 bilinear of the run's eight-pixel groups into `out`; returns
-/// where the groups end.
-#[inline]
-#[target_feature(enable = "avx2")]
-pub unsafe fn bilinear_run<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
-    t: &Texels<'_, WU, WV, D>,
-    run: &Run,
-    out: &mut [u32],
-) -> usize {
-    let n = run.len().min(out.len());
-    let end = n / 8 * 8;
-    for (g, o) in out[..end].chunks_exact_mut(8).enumerate() {
-        unsafe {
-            let (u, v) = uv8(run, 8 * g);
-            o.copy_from_slice(&bilinear8(t, t.level(0), u, v).to_rgba8());
+            if LINEAR {
+                o.copy_from_slice(&bilinear8(t, t.level(0), u, v).to_rgba8());
+            } else {
+                _mm256_storeu_si256(o.as_mut_ptr().cast(), nearest8(t, t.level(0), u, v));
+            }
         }
     }
     end
