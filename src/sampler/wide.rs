@@ -269,11 +269,35 @@ fn wrap_lanes<W: WrapAxis>(w: &W, i: __m128i, a: &AxisSize) -> __m128i {
                 _mm_min_epi32(m, _mm_sub_epi32(top, m))
             }
             Some(WrapMode::Clamp) => _mm_min_epi32(_mm_max_epi32(i, _mm_setzero_si128()), _mm_set1_epi32(n - 1)),
+            Some(WrapMode::Repeat) => rem_lanes(i, n, a.inverse(false)),
+            Some(WrapMode::Mirror) => {
+                let top = _mm_set1_epi32(2 * n - 1);
+                let m = rem_lanes(i, 2 * n, a.inverse(true));
+                _mm_min_epi32(m, _mm_sub_epi32(top, m))
+            }
             _ => {
                 let r = w.wrap4(to_i32(i), a);
                 _mm_loadu_si128(r.as_ptr().cast())
             }
         }
+    }
+}
+
+/// `i mod d` in `0..d` of four lanes with `|i| <= 2^30 + 1`, `d <= 2^15`,
+/// `inv = 1 / d` (see [`AxisSize::inverse`]): exact, the same integers as
+/// the scalar remainder.
+#[inline(always)]
+fn rem_lanes(i: __m128i, d: i32, inv: f64) -> __m128i {
+    // SAFETY: value operations (SSE4.1 enabled at compile time).
+    unsafe {
+        let (dd, inv) = (_mm_set1_pd(f64::from(d)), _mm_set1_pd(inv));
+        let half = |x: __m128d| _mm_cvttpd_epi32(_mm_sub_pd(x, _mm_mul_pd(_mm_floor_pd(_mm_mul_pd(x, inv)), dd)));
+        let lo = half(_mm_cvtepi32_pd(i));
+        let hi = half(_mm_cvtepi32_pd(_mm_unpackhi_epi64(i, i)));
+        let r = _mm_unpacklo_epi64(lo, hi);
+        // The floor was one short only where r came out as d or more.
+        let over = _mm_cmpgt_epi32(r, _mm_set1_epi32(d - 1));
+        _mm_sub_epi32(r, _mm_and_si128(over, _mm_set1_epi32(d)))
     }
 }
 
@@ -351,5 +375,48 @@ fn log2_4(x: __m128) -> Option<__m128> {
         let base = _mm_set_ps(t3[0], t2[0], t1[0], t0[0]);
         let step = _mm_set_ps(t3[1], t2[1], t1[1], t0[1]);
         Some(_mm_add_ps(_mm_add_ps(e, base), _mm_mul_ps(step, frac)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The f64 remainder equals the scalar one for every size class and
+    /// the whole index range, including both ends and multiples of d.
+    #[test]
+    fn vector_remainder_equals_the_scalar_wrap() {
+        let mut sizes: Vec<u32> = (1..=70).collect();
+        sizes.extend([200, 300, 1023, 1025, 4097, 12345, 16383, 16384]);
+        let edge = (1i32 << 30) + 1;
+        for n in sizes {
+            let a = AxisSize::new(n);
+            let mut idx: Vec<i32> = vec![-edge, edge, 0, -1, 1, edge - 1, -edge + 1];
+            for k in -3i32..=3 {
+                let m = k * n as i32;
+                idx.extend([m - 1, m, m + 1]);
+                let big = (edge / n as i32) * n as i32 * k.signum();
+                idx.extend([big - 1, big, big + 1]);
+            }
+            let mut x = 0x9e37_79b9u32;
+            for _ in 0..400 {
+                x ^= x << 13;
+                x ^= x >> 17;
+                x ^= x << 5;
+                idx.push((x as i64 % (2 * edge as i64 + 1) - edge as i64) as i32);
+            }
+            for c in idx.chunks(4) {
+                let mut l = [0i32; 4];
+                l[..c.len()].copy_from_slice(c);
+                // SAFETY: value operations.
+                let v = unsafe { _mm_loadu_si128(l.as_ptr().cast()) };
+                let rep = to_u32(wrap_lanes(&super::super::RepeatWrap, v, &a));
+                let mir = to_u32(wrap_lanes(&super::super::MirrorWrap, v, &a));
+                for (k, &i) in l.iter().enumerate() {
+                    assert_eq!(rep[k], super::super::RepeatWrap.wrap(i, &a), "repeat n {n} i {i}");
+                    assert_eq!(mir[k], super::super::MirrorWrap.wrap(i, &a), "mirror n {n} i {i}");
+                }
+            }
+        }
     }
 }

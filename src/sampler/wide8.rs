@@ -312,6 +312,12 @@ unsafe fn wrap_lanes<W: WrapAxis>(w: &W, i: __m256i, a: &AxisSize) -> __m256i {
             Some(WrapMode::Clamp) => {
                 _mm256_min_epi32(_mm256_max_epi32(i, _mm256_setzero_si256()), _mm256_set1_epi32(n - 1))
             }
+            Some(WrapMode::Repeat) => rem_lanes(i, n, a.inverse(false)),
+            Some(WrapMode::Mirror) => {
+                let top = _mm256_set1_epi32(2 * n - 1);
+                let m = rem_lanes(i, 2 * n, a.inverse(true));
+                _mm256_min_epi32(m, _mm256_sub_epi32(top, m))
+            }
             _ => {
                 let l = to_i32(i);
                 let (lo, hi) = (w.wrap4([l[0], l[1], l[2], l[3]], a), w.wrap4([l[4], l[5], l[6], l[7]], a));
@@ -320,6 +326,22 @@ unsafe fn wrap_lanes<W: WrapAxis>(w: &W, i: __m256i, a: &AxisSize) -> __m256i {
             }
         }
     }
+}
+
+/// `i mod d` of eight lanes, as the four-lane `rem_lanes` (f64 floor and
+/// one correction step; exact).
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn rem_lanes(i: __m256i, d: i32, inv: f64) -> __m256i {
+    let (dd, inv) = (_mm256_set1_pd(f64::from(d)), _mm256_set1_pd(inv));
+    let half = |x: __m256d| {
+        _mm256_cvttpd_epi32(_mm256_sub_pd(x, _mm256_mul_pd(_mm256_floor_pd(_mm256_mul_pd(x, inv)), dd)))
+    };
+    let lo = half(_mm256_cvtepi32_pd(_mm256_castsi256_si128(i)));
+    let hi = half(_mm256_cvtepi32_pd(_mm256_extracti128_si256::<1>(i)));
+    let r = _mm256_set_m128i(hi, lo);
+    let over = _mm256_cmpgt_epi32(r, _mm256_set1_epi32(d - 1));
+    _mm256_sub_epi32(r, _mm256_and_si256(over, _mm256_set1_epi32(d)))
 }
 
 #[inline(always)]

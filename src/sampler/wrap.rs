@@ -55,6 +55,10 @@ pub struct AxisSize {
     magic2: u64,
     offset: u32,
     offset2: u32,
+    /// The bits of `1 / n` and `1 / (2 n)` in f64, for the vector
+    /// remainders (bits, so the struct stays `Eq`).
+    inv: u64,
+    inv2: u64,
 }
 
 /// Indices reaching the wrap lie within +-(2^30 + 1) (see [`INDEX_LIMIT`]);
@@ -75,7 +79,20 @@ impl AxisSize {
             magic2: magic(2 * n as u64),
             offset: offset(n as u64),
             offset2: offset(2 * n as u64),
+            inv: (1.0 / f64::from(n)).to_bits(),
+            inv2: (1.0 / f64::from(2 * n)).to_bits(),
         }
+    }
+
+    /// `1 / n` in f64 (`1 / (2 n)` when `double`): vector code takes
+    /// `i mod n` as `i - n floor(i / n)` in f64, where every term is an
+    /// integer below 2^53 and so exact, and the floor of `i * (1 / n)` is
+    /// `floor(i / n)` or one less (the product's error is below 2^-22, the
+    /// fraction's distance from 1 at least 1/n >= 2^-15), which one
+    /// correction step fixes.
+    #[inline(always)]
+    pub fn inverse(&self, double: bool) -> f64 {
+        f64::from_bits(if double { self.inv2 } else { self.inv })
     }
 
     /// The number of texels.
