@@ -211,10 +211,11 @@ pub fn bilinear4<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
         let [ax, ay] = level.axes();
         let one = _mm_set1_epi32(1);
         let x0 = wrap_lanes(&t.wrap_u, i0, ax);
-        let x1 = wrap_lanes(&t.wrap_u, _mm_add_epi32(i0, one), ax);
+        let x1 = wrap_next(&t.wrap_u, x0, i0, ax);
         let w = _mm_set1_epi32(level.width() as i32);
-        let r0 = _mm_mullo_epi32(wrap_lanes(&t.wrap_v, j0, ay), w);
-        let r1 = _mm_mullo_epi32(wrap_lanes(&t.wrap_v, _mm_add_epi32(j0, one), ay), w);
+        let y0 = wrap_lanes(&t.wrap_v, j0, ay);
+        let r0 = _mm_mullo_epi32(y0, w);
+        let r1 = _mm_mullo_epi32(wrap_next(&t.wrap_v, y0, j0, ay), w);
         let (i00, i01) = (to_u32(_mm_add_epi32(r0, x0)), to_u32(_mm_add_epi32(r1, x0)));
         let (i10, i11) = (to_u32(_mm_add_epi32(r0, x1)), to_u32(_mm_add_epi32(r1, x1)));
         // Pixel k's texels as [t00, t01, t10, t11]. When no lane's x wraps
@@ -280,6 +281,21 @@ fn wrap_lanes<W: WrapAxis>(w: &W, i: __m128i, a: &AxisSize) -> __m128i {
                 _mm_loadu_si128(r.as_ptr().cast())
             }
         }
+    }
+}
+
+/// The wrapped `i + 1` given the wrapped `i` (`x = wrap(i)`): on a
+/// non-power-of-two repeat axis that is `x + 1`, or 0 past the last texel,
+/// which saves a second remainder; otherwise the plain wrap of `i + 1`.
+#[inline(always)]
+fn wrap_next<W: WrapAxis>(w: &W, x: __m128i, i: __m128i, a: &AxisSize) -> __m128i {
+    // SAFETY: value operations (SSE4.1 enabled at compile time).
+    unsafe {
+        if W::MODE == Some(WrapMode::Repeat) && !a.len().is_power_of_two() {
+            let next = _mm_add_epi32(x, _mm_set1_epi32(1));
+            return _mm_andnot_si128(_mm_cmpeq_epi32(next, _mm_set1_epi32(a.len() as i32)), next);
+        }
+        wrap_lanes(w, _mm_add_epi32(i, _mm_set1_epi32(1)), a)
     }
 }
 

@@ -243,10 +243,11 @@ pub unsafe fn bilinear8<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
         let [ax, ay] = level.axes();
         let one = _mm256_set1_epi32(1);
         let x0 = wrap_lanes(&t.wrap_u, i0, ax);
-        let x1 = wrap_lanes(&t.wrap_u, _mm256_add_epi32(i0, one), ax);
+        let x1 = wrap_next(&t.wrap_u, x0, i0, ax);
         let w = _mm256_set1_epi32(level.width() as i32);
-        let r0 = _mm256_mullo_epi32(wrap_lanes(&t.wrap_v, j0, ay), w);
-        let r1 = _mm256_mullo_epi32(wrap_lanes(&t.wrap_v, _mm256_add_epi32(j0, one), ay), w);
+        let y0 = wrap_lanes(&t.wrap_v, j0, ay);
+        let r0 = _mm256_mullo_epi32(y0, w);
+        let r1 = _mm256_mullo_epi32(wrap_next(&t.wrap_v, y0, j0, ay), w);
         let (i00, i01) = (_mm256_add_epi32(r0, x0), _mm256_add_epi32(r1, x0));
         let adjacent = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(x1, _mm256_add_epi32(x0, one)))) == 0xff;
         if adjacent {
@@ -326,6 +327,17 @@ unsafe fn wrap_lanes<W: WrapAxis>(w: &W, i: __m256i, a: &AxisSize) -> __m256i {
             }
         }
     }
+}
+
+/// The wrapped `i + 1` given `x = wrap(i)`, as the four-lane `wrap_next`.
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn wrap_next<W: WrapAxis>(w: &W, x: __m256i, i: __m256i, a: &AxisSize) -> __m256i {
+    if W::MODE == Some(WrapMode::Repeat) && !a.len().is_power_of_two() {
+        let next = _mm256_add_epi32(x, _mm256_set1_epi32(1));
+        return _mm256_andnot_si256(_mm256_cmpeq_epi32(next, _mm256_set1_epi32(a.len() as i32)), next);
+    }
+    unsafe { wrap_lanes(w, _mm256_add_epi32(i, _mm256_set1_epi32(1)), a) }
 }
 
 /// `i mod d` of eight lanes, as the four-lane `rem_lanes` (f64 floor and
