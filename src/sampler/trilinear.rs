@@ -99,28 +99,13 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
             None => std::array::from_fn(|i| self.lod.lambda_texels(run.derivatives(k + i).to_texels(self.size))),
         };
         let (u, v) = (Run::four(&run.u, k), Run::four(&run.v, k));
-        let vals = if lam.iter().all(|&l| l <= 0.0) {
-            Some(self.texel4(0, u, v))
-        } else if lam.iter().all(|&l| l > 0.0) {
-            let lam = lam.map(|l| l.min(last as f32));
-            if LINEAR_MIP {
-                // lam > 0, so the conversion is exact truncation.
-                let lvl = lam[0] as usize;
-                if !lam.iter().all(|&l| l as usize == lvl) {
-                    None
-                } else if lvl >= last {
-                    Some(self.texel4(last, u, v))
-                } else {
-                    let (b0, b1) = (self.texel4(lvl, u, v), self.texel4(lvl + 1, u, v));
-                    Some(b0.lerp(b1, weight_units4(lam.map(|l| l - lvl as f32))))
-                }
-            } else {
-                let lvl = nearest_level(lam[0]);
-                lam.iter().all(|&l| nearest_level(l) == lvl).then(|| self.texel4(lvl, u, v))
+        let vals = group_levels::<LINEAR_MIP>(&lam, last).map(|g| match g {
+            GroupLevels::One(l) => self.texel4(l, u, v),
+            GroupLevels::Pair(l) => {
+                let w = weight_units4(lam.map(|x| x.min(last as f32) - l as f32));
+                self.texel4(l, u, v).lerp(self.texel4(l + 1, u, v), w)
             }
-        } else {
-            None
-        };
+        });
         match vals {
             Some(vals) => o.copy_from_slice(&vals.to_rgba8()),
             None => {
@@ -183,35 +168,15 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
         use super::wide8::{lanes, weight_units8};
         use std::arch::x86_64::{_mm256_min_ps, _mm256_set1_ps, _mm256_sub_ps};
         let last = self.texels.last_level();
-        let l = lanes(lam);
-        // SAFETY (all blocks below): this function runs with AVX2.
-        if l.iter().all(|&x| x <= 0.0) {
-            return Some(unsafe { self.texel8(0, u, v) });
-        }
-        if !l.iter().all(|&x| x > 0.0) {
-            return None;
-        }
-        let lam = _mm256_min_ps(lam, _mm256_set1_ps(last as f32));
-        let l = lanes(lam);
-        if LINEAR_MIP {
-            // lam > 0, so the conversion is exact truncation.
-            let lvl = l[0] as usize;
-            if !l.iter().all(|&x| x as usize == lvl) {
-                return None;
-            }
-            if lvl >= last {
-                return Some(unsafe { self.texel8(last, u, v) });
-            }
-            let (b0, b1) = unsafe { (self.texel8(lvl, u, v), self.texel8(lvl + 1, u, v)) };
-            let w = unsafe { weight_units8(_mm256_sub_ps(lam, _mm256_set1_ps(lvl as f32))) };
-            Some(unsafe { b0.lerp(b1, w) })
-        } else {
-            let lvl = nearest_level(l[0]);
-            if !l.iter().all(|&x| nearest_level(x) == lvl) {
-                return None;
-            }
-            Some(unsafe { self.texel8(lvl, u, v) })
-        }
+        // SAFETY (both blocks): this function runs with AVX2.
+        Some(match group_levels::<LINEAR_MIP>(&lanes(lam), last)? {
+            GroupLevels::One(l) => unsafe { self.texel8(l, u, v) },
+            GroupLevels::Pair(l) => unsafe {
+                let lam = _mm256_min_ps(lam, _mm256_set1_ps(last as f32));
+                let w = weight_units8(_mm256_sub_ps(lam, _mm256_set1_ps(l as f32)));
+                self.texel8(l, u, v).lerp(self.texel8(l + 1, u, v), w)
+            },
+        })
     }
 
     /// The texel filter of level `l` for eight pixels.
@@ -264,6 +229,44 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
             let level = nearest_level(lambda);
             if LINEAR_TEXEL { t.bilinear_in::<A>(level, uv) } else { t.nearest_in::<A>(level, uv) }
         })
+    }
+}
+
+/// The level(s) a group of pixels reads together.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum GroupLevels {
+    /// One level for every pixel (magnified: level 0; beyond the chain:
+    /// the last level; nearest-level filters: the shared nearest level).
+    One(usize),
+    /// Levels `l` and `l + 1`, lerped by each pixel's LOD fraction.
+    Pair(usize),
+}
+
+/// What a group with clamped LODs `lam` (from `LodParams`) reads, when all
+/// its pixels read the same levels (GL 4.6 section 8.14.3 with the
+/// magnification switch at 0, `lam` capped at the last level); `None` when
+/// they differ and the group takes the per-pixel filter. The one rule for
+/// the four- and eight-lane groups.
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[inline(always)]
+fn group_levels<const LINEAR_MIP: bool>(lam: &[f32], last: usize) -> Option<GroupLevels> {
+    if lam.iter().all(|&l| l <= 0.0) {
+        return Some(GroupLevels::One(0));
+    }
+    if !lam.iter().all(|&l| l > 0.0) {
+        return None;
+    }
+    let capped = |l: f32| l.min(last as f32);
+    if LINEAR_MIP {
+        // lam > 0, so the conversion is exact truncation.
+        let lvl = capped(lam[0]) as usize;
+        if !lam.iter().all(|&l| capped(l) as usize == lvl) {
+            return None;
+        }
+        Some(if lvl >= last { GroupLevels::One(last) } else { GroupLevels::Pair(lvl) })
+    } else {
+        let lvl = nearest_level(capped(lam[0]));
+        lam.iter().all(|&l| nearest_level(capped(l)) == lvl).then_some(GroupLevels::One(lvl))
     }
 }
 
