@@ -67,7 +67,7 @@ pub struct Quad {
 
 /// `pshufb` masks broadcasting the low 16 bits of i32 lane `k` to all eight
 /// i16 lanes, and pairing lanes (0, 1) or (2, 3) as (low texel, high texel).
-const SPLAT: [[i8; 16]; 4] = {
+pub(super) const SPLAT: [[i8; 16]; 4] = {
     let mut m = [[0i8; 16]; 4];
     let mut k = 0;
     while k < 4 {
@@ -80,7 +80,7 @@ const SPLAT: [[i8; 16]; 4] = {
     }
     m
 };
-const PAIR: [[i8; 16]; 2] = {
+pub(super) const PAIR: [[i8; 16]; 2] = {
     let mut m = [[0i8; 16]; 2];
     let mut p = 0;
     while p < 2 {

@@ -47,36 +47,27 @@ pub struct Oct {
     b: __m256i,
 }
 
-/// `pshufb` masks (per 128-bit half) broadcasting i32 lane `k` of the half
-/// to all its i16 lanes; and pairing lanes (0, 1) or (2, 3) as (low pixel,
-/// high pixel). The same bytes as the four-lane masks, in both halves.
-const SPLAT: [[i8; 32]; 4] = {
-    let mut m = [[0i8; 32]; 4];
-    let mut k = 0;
-    while k < 4 {
-        let mut b = 0;
-        while b < 32 {
-            m[k][b] = (4 * k + b % 2) as i8;
-            b += 1;
-        }
-        k += 1;
+/// The four-lane `pshufb` masks (`wide::SPLAT`, `wide::PAIR`) in both
+/// 128-bit halves: `vpshufb` shuffles within each half, so the same bytes
+/// broadcast i32 lane `k` of each half, or pair its lanes (0, 1) / (2, 3).
+const SPLAT: [[i8; 32]; 4] = [
+    both_halves(super::wide::SPLAT[0]),
+    both_halves(super::wide::SPLAT[1]),
+    both_halves(super::wide::SPLAT[2]),
+    both_halves(super::wide::SPLAT[3]),
+];
+const PAIR: [[i8; 32]; 2] = [both_halves(super::wide::PAIR[0]), both_halves(super::wide::PAIR[1])];
+
+/// A 16-byte mask repeated in both halves of a 32-byte one.
+const fn both_halves(m: [i8; 16]) -> [i8; 32] {
+    let mut out = [0i8; 32];
+    let mut b = 0;
+    while b < 32 {
+        out[b] = m[b % 16];
+        b += 1;
     }
-    m
-};
-const PAIR: [[i8; 32]; 2] = {
-    let mut m = [[0i8; 32]; 2];
-    let mut p = 0;
-    while p < 2 {
-        let mut b = 0;
-        while b < 32 {
-            let lane = 2 * p + (b % 16) / 8;
-            m[p][b] = (4 * lane + b % 2) as i8;
-            b += 1;
-        }
-        p += 1;
-    }
-    m
-};
+    out
+}
 
 #[inline]
 #[target_feature(enable = "avx2")]
