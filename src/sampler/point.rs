@@ -2,9 +2,7 @@
 
 use super::SampleKernel;
 use super::lod::UvDerivatives;
-use super::run::{Run, by_groups, each_pixel};
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-use super::run::by_groups_from;
+use super::run::{Run, by_groups_from, each_pixel};
 use super::texels::{Arith, FixedArith, Texels};
 use super::wrap::WrapAxis;
 use crate::texture::TexelDecode;
@@ -23,7 +21,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for PointKernel<'_
     #[inline(always)]
     fn shade_run_scalar(&self, run: &Run, out: &mut [u32]) {
         if D::BYTES_ARE_LINEAR {
-            each_pixel(run, out, |uv, _| self.0.nearest_texel(0, uv));
+            each_pixel(run, out, |uv, _| self.fixed(uv));
         } else {
             super::shade_run_f32(self, run, out);
         }
@@ -32,14 +30,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for PointKernel<'_
     #[inline(always)]
     fn shade_run(&self, run: &Run, out: &mut [u32]) {
         if D::BYTES_ARE_LINEAR {
-            // A UNORM byte decodes to k/255 and quantises back to k: the
-            // output is the stored texel itself.
-            let one = |k: usize| self.0.nearest_texel(0, run.uv(k));
-            #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-            let four = |k| super::wide::nearest4(&self.0, self.0.level(0), Run::four(&run.u, k), Run::four(&run.v, k));
-            #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
-            let four = |k: usize| std::array::from_fn(|i| one(k + i));
-            by_groups(run, out, four, one);
+            self.fixed_from(run, out, 0);
         } else {
             super::shade_run_f32(self, run, out);
         }
@@ -51,12 +42,29 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for PointKernel<'_
         if !D::BYTES_ARE_LINEAR {
             return super::shade_run_f32(self, run, out);
         }
-        let t = &self.0;
         // SAFETY: the caller runs with AVX2 (the trait's contract).
-        let end = unsafe { super::wide8::level0_run::<false, _, _, _>(t, run, out) };
-        let one = |k: usize| t.nearest_texel(0, run.uv(k));
-        let four = |k| super::wide::nearest4(t, t.level(0), Run::four(&run.u, k), Run::four(&run.v, k));
-        by_groups_from(run, out, end, four, one);
+        let end = unsafe { super::wide8::level0_run::<false, _, _, _>(&self.0, run, out) };
+        self.fixed_from(run, out, end);
+    }
+}
+
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> PointKernel<'_, WU, WV, D> {
+    /// One pixel on a UNORM texture: a byte decodes to k/255 and quantises
+    /// back to k, so the output is the stored texel itself.
+    #[inline(always)]
+    fn fixed(&self, uv: Vec2) -> u32 {
+        self.0.nearest_texel(0, uv)
+    }
+
+    /// Pixels `start..` of the run on a UNORM texture, four at a time.
+    #[inline(always)]
+    fn fixed_from(&self, run: &Run, out: &mut [u32], start: usize) {
+        let one = |k: usize| self.fixed(run.uv(k));
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+        let four = |k| super::wide::nearest4(&self.0, self.0.level(0), Run::four(&run.u, k), Run::four(&run.v, k));
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
+        let four = |k: usize| std::array::from_fn(|i| one(k + i));
+        by_groups_from(run, out, start, four, one);
     }
 }
 
@@ -73,7 +81,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for BilinearKernel
     #[inline(always)]
     fn shade_run_scalar(&self, run: &Run, out: &mut [u32]) {
         if D::BYTES_ARE_LINEAR {
-            each_pixel(run, out, |uv, _| FixedArith::finish(self.0.bilinear_in::<FixedArith>(0, uv)));
+            each_pixel(run, out, |uv, _| self.fixed(uv));
         } else {
             super::shade_run_f32(self, run, out);
         }
@@ -82,14 +90,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for BilinearKernel
     #[inline(always)]
     fn shade_run(&self, run: &Run, out: &mut [u32]) {
         if D::BYTES_ARE_LINEAR {
-            let one = |k: usize| FixedArith::finish(self.0.bilinear_in::<FixedArith>(0, run.uv(k)));
-            #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-            let four = |k| {
-                super::wide::bilinear4(&self.0, self.0.level(0), Run::four(&run.u, k), Run::four(&run.v, k)).to_rgba8()
-            };
-            #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
-            let four = |k: usize| std::array::from_fn(|i| one(k + i));
-            by_groups(run, out, four, one);
+            self.fixed_from(run, out, 0);
         } else {
             super::shade_run_f32(self, run, out);
         }
@@ -101,11 +102,29 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for BilinearKernel
         if !D::BYTES_ARE_LINEAR {
             return super::shade_run_f32(self, run, out);
         }
-        let t = &self.0;
         // SAFETY: the caller runs with AVX2 (the trait's contract).
-        let end = unsafe { super::wide8::level0_run::<true, _, _, _>(t, run, out) };
-        let one = |k: usize| FixedArith::finish(t.bilinear_in::<FixedArith>(0, run.uv(k)));
-        let four = |k| super::wide::bilinear4(t, t.level(0), Run::four(&run.u, k), Run::four(&run.v, k)).to_rgba8();
-        by_groups_from(run, out, end, four, one);
+        let end = unsafe { super::wide8::level0_run::<true, _, _, _>(&self.0, run, out) };
+        self.fixed_from(run, out, end);
+    }
+}
+
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> BilinearKernel<'_, WU, WV, D> {
+    /// One pixel on a UNORM texture, in fixed point.
+    #[inline(always)]
+    fn fixed(&self, uv: Vec2) -> u32 {
+        FixedArith::finish(self.0.bilinear_in::<FixedArith>(0, uv))
+    }
+
+    /// Pixels `start..` of the run on a UNORM texture, four at a time.
+    #[inline(always)]
+    fn fixed_from(&self, run: &Run, out: &mut [u32], start: usize) {
+        let one = |k: usize| self.fixed(run.uv(k));
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+        let four = |k| {
+            super::wide::bilinear4(&self.0, self.0.level(0), Run::four(&run.u, k), Run::four(&run.v, k)).to_rgba8()
+        };
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
+        let four = |k: usize| std::array::from_fn(|i| one(k + i));
+        by_groups_from(run, out, start, four, one);
     }
 }

@@ -94,19 +94,9 @@ impl Run {
     }
 }
 
-/// Fills `out` (the run's pixels) four at a time with `four(k)` for pixels
-/// `k..k + 4` and the last `len % 4` one at a time with `one(k)`.
-#[inline(always)]
-pub(crate) fn by_groups(
-    run: &Run,
-    out: &mut [u32],
-    mut four: impl FnMut(usize) -> [u32; 4],
-    mut one: impl FnMut(usize) -> u32,
-) {
-    by_groups_from(run, out, 0, &mut four, &mut one);
-}
-
-/// [`by_groups`] over pixels `start..` only (`start` a multiple of 4).
+/// Fills `out` (the run's pixels) from pixel `start` (a multiple of 4)
+/// four at a time with `four(k)` for pixels `k..k + 4`, and the last
+/// `(len - start) % 4` one at a time with `one(k)`.
 #[inline(always)]
 pub(crate) fn by_groups_from(
     run: &Run,
