@@ -152,7 +152,6 @@ impl Renderer {
                 clear,
                 params,
                 image: image.as_bytes_mut(),
-                width: scene.width(),
             },
         )?;
         Ok(())
@@ -189,9 +188,8 @@ struct DrawTiles<'a> {
     plan: &'a RenderPlan,
     clear: u32,
     params: ShadeParams,
-    /// The target's RGBA8 rows and its width in pixels.
+    /// The target's RGBA8 rows (`grid.width()` pixels each).
     image: &'a mut [u8],
-    width: u32,
 }
 
 impl KernelVisitor for DrawTiles<'_> {
@@ -202,7 +200,7 @@ impl KernelVisitor for DrawTiles<'_> {
     /// the resolve runs in parallel with no per-tile allocation, and the
     /// small tasks balance the load across workers.
     fn visit<K: SampleKernel>(self, kernel: &K) {
-        let (grid, width) = (self.grid, self.width as usize);
+        let (grid, width) = (self.grid, self.grid.width() as usize);
         let cols = grid.columns();
         let mut tiles: Vec<(usize, Vec<&mut [u8]>)> =
             (0..grid.count()).map(|t| (t, Vec::with_capacity(TILE_SIZE as usize))).collect();

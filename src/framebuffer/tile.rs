@@ -51,9 +51,9 @@ impl TileGrid {
         self.cols as usize
     }
 
-    /// Number of tile rows.
-    pub fn rows(&self) -> usize {
-        self.rows as usize
+    /// The target's width in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
     }
 
     /// Number of tiles.
