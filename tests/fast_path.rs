@@ -18,7 +18,7 @@
 
 use glam::{DVec2, Vec2, Vec4};
 use texrast::framebuffer::pack_unorm8;
-use texrast::sampler::{ReferenceSampler, WidePath, avx2_available, set_wide_path};
+use texrast::sampler::{ReferenceSampler, WidePath, avx2_available, avx512_available, set_wide_path};
 use texrast::texture::LinearImage;
 use texrast::{ColorEncoding, FilterMode, LodModel, Sampler, SamplerDesc, Texture, UvDerivatives, Wrap, WrapMode};
 
@@ -262,14 +262,15 @@ fn census(sampler: &Sampler, tex: &Texture, ds: &[UvDerivatives]) -> Census {
 /// path is set, which gives the same bits.
 static PATH_SWITCH: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
-/// Both vector paths (SSE4.1 groups of four; AVX2 groups of eight where
-/// the CPU has it) against single calls.
+/// Every vector path (SSE4.1 groups of four; AVX2 groups of eight and
+/// AVX-512 probe groups of sixteen where the CPU has them) against single
+/// calls.
 #[test]
-fn four_and_eight_wide_groups_match_single_pixel_calls_bit_for_bit() {
+fn four_eight_and_sixteen_wide_groups_match_single_pixel_calls_bit_for_bit() {
     let _switch = PATH_SWITCH.lock().unwrap_or_else(|e| e.into_inner());
-    for path in [WidePath::Sse41, WidePath::Auto] {
+    for path in [WidePath::Sse41, WidePath::Avx2, WidePath::Auto] {
         set_wide_path(path);
-        eprintln!("path {path:?}, AVX2 groups: {}", avx2_available());
+        eprintln!("path {path:?}, AVX2 groups: {}, AVX-512 groups: {}", avx2_available(), avx512_available());
         groups_match_single_calls(path);
     }
     set_wide_path(WidePath::Auto);
@@ -362,7 +363,7 @@ fn vector_paths_equal_the_scalar_fixed_path_bit_for_bit() {
     let _switch = PATH_SWITCH.lock().unwrap_or_else(|e| e.into_inner());
     let mut mismatches = Vec::new();
     let mut compared = 0usize;
-    for path in [WidePath::Sse41, WidePath::Auto] {
+    for path in [WidePath::Sse41, WidePath::Avx2, WidePath::Auto] {
         set_wide_path(path);
         for (ti, tex) in textures().iter().enumerate() {
             let size = size_of(tex);
@@ -408,7 +409,11 @@ fn vector_paths_equal_the_scalar_fixed_path_bit_for_bit() {
         }
     }
     set_wide_path(WidePath::Auto);
-    eprintln!("{compared} samples compared with the scalar path (AVX2 present: {})", avx2_available());
+    eprintln!(
+        "{compared} samples compared with the scalar path (AVX2 present: {}, AVX-512: {})",
+        avx2_available(),
+        avx512_available()
+    );
     assert!(
         mismatches.is_empty(),
         "{} of {compared} samples differ from the scalar path; first ones:\n{}",
@@ -632,11 +637,11 @@ fn fast_path_agrees_with_the_f64_reference() {
     assert!(near_boundary * 100 <= samples, "{near_boundary} of {samples} samples needed a perturbation");
 }
 
-/// Whole renders on the two vector paths give the same bytes, for every
+/// Whole renders on every vector path give the same bytes, for every
 /// mode on a grazing plane (groups at every level, level pairs changing
 /// along rows) and a tunnel (depth tiles, many small triangles).
 #[test]
-fn renders_are_the_same_on_both_vector_paths() {
+fn renders_are_the_same_on_every_vector_path() {
     use texrast::scenes::{checker, grazing_plane, grid_texture, tunnel};
     use texrast::{RenderOptions, Renderer};
     let mut plane_tex = checker(256, 256, 32).unwrap();
@@ -661,10 +666,11 @@ fn renders_are_the_same_on_both_vector_paths() {
         images
     };
     let sse = render_all(WidePath::Sse41);
-    let auto = render_all(WidePath::Auto);
-    set_wide_path(WidePath::Auto);
-    for ((name, mode, a), (_, _, b)) in sse.iter().zip(&auto) {
-        let differing = a.chunks(4).zip(b.chunks(4)).filter(|(p, q)| p != q).count();
-        assert_eq!(differing, 0, "{name} {mode}: {differing} pixels differ between SSE4.1 and AVX2");
+    for path in [WidePath::Avx2, WidePath::Auto] {
+        for ((name, mode, a), (_, _, b)) in sse.iter().zip(&render_all(path)) {
+            let differing = a.chunks(4).zip(b.chunks(4)).filter(|(p, q)| p != q).count();
+            assert_eq!(differing, 0, "{name} {mode}: {differing} pixels differ between SSE4.1 and {path:?}");
+        }
     }
+    set_wide_path(WidePath::Auto);
 }

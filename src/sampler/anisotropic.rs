@@ -20,11 +20,16 @@ use super::wrap::WrapAxis;
 use crate::texture::TexelDecode;
 use glam::{Vec2, Vec4};
 
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+mod wide16;
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+mod wide8;
+
 /// How far `eta` may sit above an integer and still count as it (SCENES.md).
 pub const PROBE_COUNT_SLACK: f32 = 1e-3;
 
 /// The anisotropic plan of one sample: probe count, level and probe spacing.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct AnisoPlan {
     /// The anisotropy `eta` in `[1, max_aniso]`.
     pub eta: f32,
@@ -180,68 +185,6 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             let used = (p.probes - g).min(4);
             let at: [Vec2; 4] = std::array::from_fn(|j| Self::probe_at(&p, uv, g + (j as u32).min(used - 1)));
             sum = probe4(at.map(|a| a.x), at.map(|a| a.y)).add_to(sum, used);
-        }
-        sum.mean_to_rgba8(p.probes)
-    }
-}
-
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
-    /// The run with [`Self::filter_fixed_wide8`] per pixel.
-    ///
-    /// # Safety
-    /// The CPU must have AVX2.
-    #[inline]
-    #[target_feature(enable = "avx2")]
-    unsafe fn run_avx2(&self, run: &Run, out: &mut [u32]) {
-        // SAFETY: this function runs with AVX2.
-        each_pixel(run, out, |uv, d| unsafe { self.filter_fixed_wide8(uv, d) });
-    }
-
-    /// [`Self::filter_fixed_wide`] with the probes eight at a time (for
-    /// more than four probes): probe positions as `probe_at` computes them,
-    /// lane by lane, the eight-lane bilinear and level lerp, and the unused
-    /// lanes of a short group masked out of the sum. Same bits.
-    ///
-    /// # Safety
-    /// The CPU must have AVX2.
-    #[inline]
-    #[target_feature(enable = "avx2")]
-    unsafe fn filter_fixed_wide8(&self, uv: Vec2, d: &UvDerivatives) -> u32 {
-        use super::fixed::Accum;
-        use super::wide8::{bilinear8, weight_units8};
-        use std::arch::x86_64::*;
-        let (p, lambda) = self.plan_for(d);
-        if p.probes <= 4 {
-            return self.probes_fixed4(uv, &p, lambda);
-        }
-        let t = &self.texels;
-        let last = t.last_level();
-        // SAFETY (every block below): this function runs with AVX2.
-        let probe8 = |u, v| unsafe {
-            if lambda <= 0.0 {
-                return bilinear8(t, t.level(0), u, v);
-            }
-            let lam = lambda.min(last as f32);
-            let lvl = lam as usize;
-            let b0 = bilinear8(t, t.level(lvl), u, v);
-            if lvl >= last {
-                return b0;
-            }
-            b0.lerp(bilinear8(t, t.level(lvl + 1), u, v), weight_units8(_mm256_set1_ps(lam - lvl as f32)))
-        };
-        // probe_at: uv + span * (i * step - 0.5), per component, same order.
-        let step = _mm256_set1_ps(1.0 / (p.probes - 1) as f32);
-        let (su, sv) = (_mm256_set1_ps(p.span.x), _mm256_set1_ps(p.span.y));
-        let (bu, bv) = (_mm256_set1_ps(uv.x), _mm256_set1_ps(uv.y));
-        let mut sum = Accum::zero();
-        for g in (0..p.probes).step_by(8) {
-            let used = (p.probes - g).min(8);
-            let i = |j: u32| (g + j.min(used - 1)) as f32;
-            let idx = _mm256_setr_ps(i(0), i(1), i(2), i(3), i(4), i(5), i(6), i(7));
-            let s = _mm256_sub_ps(_mm256_mul_ps(idx, step), _mm256_set1_ps(0.5));
-            let (u, v) = (_mm256_add_ps(bu, _mm256_mul_ps(su, s)), _mm256_add_ps(bv, _mm256_mul_ps(sv, s)));
-            sum = unsafe { probe8(u, v).add_to(sum, used) };
         }
         sum.mean_to_rgba8(p.probes)
     }

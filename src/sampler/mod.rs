@@ -20,6 +20,8 @@ mod trilinear;
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
 mod wide;
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+mod wide16;
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
 mod wide8;
 mod wrap;
 
@@ -320,33 +322,41 @@ impl Sampler {
 }
 
 /// The vector path the fixed-point kernels may take, for tests and
-/// benchmarks that compare them: `Auto` (AVX2 eight-lane groups when the
-/// CPU has AVX2, else SSE4.1 four-lane groups) or `Sse41` (four-lane
-/// only). Every path gives the same bits; this changes only speed.
+/// benchmarks that compare them: `Auto` (the widest the CPU has: AVX-512
+/// sixteen-lane probe groups where the anisotropic filter can use them,
+/// AVX2 eight-lane groups, else SSE4.1 four-lane groups), `Avx2` (no
+/// sixteen-lane groups) or `Sse41` (four-lane only). Every path gives the
+/// same bits; this changes only speed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum WidePath {
     /// The widest path this CPU runs.
     #[default]
     Auto,
+    /// Eight-lane AVX2 groups at most, even where AVX-512 exists.
+    Avx2,
     /// Four-lane SSE4.1 groups even where AVX2 exists.
     Sse41,
 }
 
-static FORCE_SSE41: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+static WIDE_PATH: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(0);
 
 /// Sets the vector path for the whole process (see [`WidePath`]).
 pub fn set_wide_path(path: WidePath) {
-    FORCE_SSE41.store(path == WidePath::Sse41, std::sync::atomic::Ordering::Relaxed);
+    WIDE_PATH.store(path as u8, std::sync::atomic::Ordering::Relaxed);
 }
 
 /// The vector path set by [`set_wide_path`].
 pub fn wide_path() -> WidePath {
-    if FORCE_SSE41.load(std::sync::atomic::Ordering::Relaxed) { WidePath::Sse41 } else { WidePath::Auto }
+    match WIDE_PATH.load(std::sync::atomic::Ordering::Relaxed) {
+        1 => WidePath::Avx2,
+        2 => WidePath::Sse41,
+        _ => WidePath::Auto,
+    }
 }
 
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
 fn wide_path_allows_avx2() -> bool {
-    wide_path() == WidePath::Auto
+    wide_path() != WidePath::Sse41
 }
 
 /// Whether the eight-lane AVX2 path runs: the CPU has AVX2 and
@@ -355,6 +365,19 @@ pub fn avx2_available() -> bool {
     #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
     {
         wide8::avx2_available()
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
+    {
+        false
+    }
+}
+
+/// Whether the sixteen-lane AVX-512 path runs: the CPU has AVX-512 F
+/// and BW and [`set_wide_path`] allows it.
+pub fn avx512_available() -> bool {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    {
+        wide16::avx512_available()
     }
     #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
     {

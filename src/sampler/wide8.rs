@@ -110,6 +110,12 @@ fn eight(c: &[f32; RUN_LEN], k: usize) -> Lanes8 {
 }
 
 impl Oct {
+    /// The two registers `[a, b]` (the sixteen-lane path joins two Octs).
+    #[inline(always)]
+    pub(super) fn halves(self) -> [__m256i; 2] {
+        [self.a, self.b]
+    }
+
     /// Stored texels as the eight pixels' values (nearest filtering).
     #[inline]
     #[target_feature(enable = "avx2")]
@@ -394,7 +400,7 @@ pub unsafe fn lambda8(lod: &LodParams, size: Vec2, run: &Run, k: usize) -> Optio
 /// lane is zero, subnormal, infinite, NaN or negative.
 #[inline]
 #[target_feature(enable = "avx2")]
-unsafe fn log2_8(x: __m256) -> Option<__m256> {
+pub(crate) unsafe fn log2_8(x: __m256) -> Option<__m256> {
     unsafe {
         let bits = _mm256_castps_si256(x);
         let exp = _mm256_srli_epi32(bits, 23);

@@ -1,0 +1,201 @@
+//! The anisotropic filter eight lanes at a time with AVX2 (run-time
+//! chosen, see [`super::super::wide8`]).
+//!
+//! Two kinds of eight: the plans of eight pixels at once ([`plans8`]),
+//! and each pixel's probes eight at a time. Planning a pixel alone is a
+//! chain of dependent square roots, divisions and a logarithm about as
+//! long as its probes; done for eight pixels before any probe, the chains
+//! overlap and cost an eighth of the instructions. Every lane does the
+//! operations of [`plan`](super::plan) and [`AnisoKernel::plan_for`] in
+//! the same order, so the plans, and the pixels, are bit-identical to the
+//! scalar path's (tests/fast_path.rs).
+
+use super::super::fixed::Accum;
+use super::super::lod::UvDerivatives;
+use super::super::mode::LodModel;
+use super::super::run::{RUN_LEN, Run};
+use super::super::wide8::{bilinear8, log2_8, weight_units8};
+use super::super::wide16::avx512_available;
+use super::super::wrap::WrapAxis;
+use super::{AnisoKernel, AnisoPlan, PROBE_COUNT_SLACK};
+use crate::texture::TexelDecode;
+use glam::Vec2;
+use std::arch::x86_64::*;
+
+/// The plans of eight pixels and their clamped LODs.
+#[derive(Default)]
+pub(super) struct Plans8 {
+    pub(super) plan: [AnisoPlan; 8],
+    pub(super) lambda: [f32; 8],
+}
+
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
+    /// The run: each group of eight pixels planned at once, then each
+    /// pixel's probes; a group with a lane that needs a special case (and
+    /// the last `len % 8` pixels) planned pixel by pixel. With AVX-512 the
+    /// probes of the planned groups go sixteen lanes at a time instead
+    /// ([`Self::run_avx512`]).
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn run_avx2(&self, run: &Run, out: &mut [u32]) {
+        let wide16 = avx512_available();
+        let mut p = Plans8::default();
+        let n = run.len().min(out.len());
+        let end = n / 8 * 8;
+        for (g, o) in out[..end].chunks_exact_mut(8).enumerate() {
+            let k = 8 * g;
+            // SAFETY (every block): this function runs with AVX2, and
+            // with AVX-512 F and BW when wide16 is true.
+            match unsafe { self.plans8(run, k, &mut p) } {
+                true if wide16 => unsafe { self.run_avx512(run, k, &p, o) },
+                true => {
+                    for (j, o) in o.iter_mut().enumerate() {
+                        *o = unsafe { self.probes_wide8(run.uv(k + j), &p.plan[j], p.lambda[j]) };
+                    }
+                }
+                false => {
+                    for (j, o) in o.iter_mut().enumerate() {
+                        *o = unsafe { self.filter_fixed_wide8(run.uv(k + j), &run.derivatives(k + j)) };
+                    }
+                }
+            }
+        }
+        for (k, o) in out.iter_mut().enumerate().take(n).skip(end) {
+            // SAFETY: this function runs with AVX2.
+            *o = unsafe { self.filter_fixed_wide8(run.uv(k), &run.derivatives(k)) };
+        }
+    }
+
+    /// Writes the plans of pixels `k..k + 8` as [`Self::plan_for`] makes
+    /// them into `out`, or returns false when a lane is not the common case: the Exact model (an
+    /// SVD per pixel), a NaN or infinite entry or column length, or a
+    /// `rho_max / eta` whose logarithm leaves the table (zero, subnormal).
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn plans8(&self, run: &Run, k: usize, out: &mut Plans8) -> bool {
+        if self.lod.model == LodModel::Exact || k + 8 > RUN_LEN {
+            return false;
+        }
+        let load = |c: &[f32; RUN_LEN]| unsafe { _mm256_loadu_ps(c[k..k + 8].as_ptr()) };
+        let splat = |x: f32| _mm256_set1_ps(x);
+        // to_texels: the Jacobian in level-0 texels.
+        let dudx = _mm256_mul_ps(load(&run.dudx), splat(self.size.x));
+        let dvdx = _mm256_mul_ps(load(&run.dvdx), splat(self.size.y));
+        let dudy = _mm256_mul_ps(load(&run.dudy), splat(self.size.x));
+        let dvdy = _mm256_mul_ps(load(&run.dvdy), splat(self.size.y));
+        // footprint: the column lengths (glam's dot order); finite lengths
+        // mean finite entries, so `sanitized` would change nothing.
+        let length = |x: __m256, y: __m256| _mm256_sqrt_ps(_mm256_add_ps(_mm256_mul_ps(x, x), _mm256_mul_ps(y, y)));
+        let (lx, ly) = (length(dudx, dvdx), length(dudy, dvdy));
+        let finite = |x: __m256| _mm256_cmp_ps::<_CMP_LT_OQ>(x, splat(f32::INFINITY));
+        if _mm256_movemask_ps(_mm256_and_ps(finite(lx), finite(ly))) != 0xff {
+            return false;
+        }
+        // lx >= ly picks column x as the major axis.
+        let x_major = _mm256_cmp_ps::<_CMP_GE_OQ>(lx, ly);
+        let pick = |a: __m256, b: __m256| _mm256_blendv_ps(b, a, x_major);
+        let (rho_max, rho_min) = (pick(lx, ly), pick(ly, lx));
+        let (major_u, major_v) = (pick(dudx, dudy), pick(dvdx, dvdy));
+        // plan: no operand below is NaN (finite lengths, rho_min > 0 for
+        // the division), so min/max are IEEE's and the lanes equal f32's.
+        let positive = _mm256_cmp_ps::<_CMP_GT_OQ>(rho_min, _mm256_setzero_ps());
+        let ratio = _mm256_blendv_ps(splat(f32::INFINITY), _mm256_div_ps(rho_max, rho_min), positive);
+        let one = splat(1.0);
+        let eta = _mm256_min_ps(
+            _mm256_max_ps(_mm256_min_ps(ratio, splat(self.max_aniso)), one),
+            _mm256_max_ps(rho_max, one),
+        );
+        // ceil_positive(eta - slack).clamp(1, 16); eta is in [1, 16].
+        let x = _mm256_sub_ps(eta, splat(PROBE_COUNT_SLACK));
+        let t = _mm256_cvttps_epi32(x);
+        let up = _mm256_castps_si256(_mm256_cmp_ps::<_CMP_LT_OQ>(_mm256_cvtepi32_ps(t), x));
+        let probes = _mm256_sub_epi32(t, up);
+        let probes = _mm256_min_epi32(_mm256_max_epi32(probes, _mm256_set1_epi32(1)), _mm256_set1_epi32(16));
+        let Some(log) = (unsafe { log2_8(_mm256_div_ps(rho_max, eta)) }) else {
+            return false;
+        };
+        let lambda = _mm256_add_ps(log, splat(self.lod.bias));
+        // span = major * (1 - 1 / eta) / size when there are probes to
+        // spread, else zero.
+        let keep = _mm256_sub_ps(one, _mm256_div_ps(one, eta));
+        let several = _mm256_castsi256_ps(_mm256_cmpgt_epi32(probes, _mm256_set1_epi32(1)));
+        let span = |m: __m256, s: f32| _mm256_and_ps(_mm256_div_ps(_mm256_mul_ps(m, keep), splat(s)), several);
+        let (span_u, span_v) = (span(major_u, self.size.x), span(major_v, self.size.y));
+        // LodParams::clamp, the operands in the order the scalar code
+        // compiles to (a tie returns lambda).
+        let clamped =
+            _mm256_min_ps(splat(self.lod.max_lod), _mm256_max_ps(splat(self.lod.min_lod), lambda));
+        let lanes = |v: __m256| super::super::wide8::lanes(v);
+        let (eta, lambda, span_u, span_v) = (lanes(eta), lanes(lambda), lanes(span_u), lanes(span_v));
+        let probes: [u32; 8] = unsafe { std::mem::transmute::<__m256i, [u32; 8]>(probes) };
+        for (j, plan) in out.plan.iter_mut().enumerate() {
+            *plan = AnisoPlan { eta: eta[j], probes: probes[j], lambda: lambda[j], span: Vec2::new(span_u[j], span_v[j]) };
+        }
+        out.lambda = lanes(clamped);
+        true
+    }
+
+    /// [`Self::filter_fixed_wide`] with the probes eight at a time.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn filter_fixed_wide8(&self, uv: Vec2, d: &UvDerivatives) -> u32 {
+        let (p, lambda) = self.plan_for(d);
+        // SAFETY: this function runs with AVX2.
+        unsafe { self.probes_wide8(uv, &p, lambda) }
+    }
+
+    /// The probes of plan `p` at clamped LOD `lambda` (more than four of
+    /// them eight at a time): probe positions as `probe_at` computes them,
+    /// lane by lane, the eight-lane bilinear and level lerp, and the unused
+    /// lanes of a short group masked out of the sum. Same bits as the
+    /// scalar fixed path.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn probes_wide8(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
+        if p.probes <= 4 {
+            return self.probes_fixed4(uv, p, lambda);
+        }
+        let t = &self.texels;
+        let last = t.last_level();
+        // SAFETY (every block below): this function runs with AVX2.
+        let probe8 = |u, v| unsafe {
+            if lambda <= 0.0 {
+                return bilinear8(t, t.level(0), u, v);
+            }
+            let lam = lambda.min(last as f32);
+            let lvl = lam as usize;
+            let b0 = bilinear8(t, t.level(lvl), u, v);
+            if lvl >= last {
+                return b0;
+            }
+            b0.lerp(bilinear8(t, t.level(lvl + 1), u, v), weight_units8(_mm256_set1_ps(lam - lvl as f32)))
+        };
+        // probe_at: uv + span * (i * step - 0.5), per component, same
+        // order; lane j of group g is probe min(g + j, last probe).
+        let step = _mm256_set1_ps(1.0 / (p.probes - 1) as f32);
+        let (su, sv) = (_mm256_set1_ps(p.span.x), _mm256_set1_ps(p.span.y));
+        let (bu, bv) = (_mm256_set1_ps(uv.x), _mm256_set1_ps(uv.y));
+        let iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        let last_probe = _mm256_set1_epi32(p.probes as i32 - 1);
+        let mut sum = Accum::zero();
+        for g in (0..p.probes).step_by(8) {
+            let i = _mm256_min_epi32(_mm256_add_epi32(iota, _mm256_set1_epi32(g as i32)), last_probe);
+            let s = _mm256_sub_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(i), step), _mm256_set1_ps(0.5));
+            let (u, v) = (_mm256_add_ps(bu, _mm256_mul_ps(su, s)), _mm256_add_ps(bv, _mm256_mul_ps(sv, s)));
+            sum = unsafe { probe8(u, v).add_to(sum, p.probes - g) };
+        }
+        sum.mean_to_rgba8(p.probes)
+    }
+}

@@ -1,0 +1,279 @@
+//! Sixteen lanes at a time with AVX-512 (F and BW), chosen at run time
+//! ([`avx512_available`]): the sixteen-lane bilinear filter that the
+//! anisotropic probes use, so up to sixteen probes of one pixel (its whole
+//! probe line at the default `aniso16`) are one group.
+//!
+//! Every lane does the operations of [`super::wide8::bilinear8`] (and so
+//! of the scalar fixed-point path) in the same order, so the result is
+//! bit-identical; tests/fast_path.rs checks it with each path forced
+//! ([`super::set_wide_path`]). The layout extends [`Oct`]'s to four
+//! 128-bit lanes: `a` holds pixels 0, 1 | 4, 5 | 8, 9 | 12, 13 and `b`
+//! pixels 2, 3 | 6, 7 | 10, 11 | 14, 15, so the in-lane shuffles of the
+//! four-lane code work unchanged.
+//!
+//! Safety: every function here is `unsafe` and may only be called from
+//! code compiled with AVX-512 F and BW enabled (a `#[target_feature]` root
+//! entered after [`avx512_available`] returned true).
+
+use super::fixed::{BYTE_SHIFT, WEIGHT_ONE};
+use super::mode::WrapMode;
+use super::texels::Texels;
+use super::wide8::{Oct, bilinear8};
+use super::wrap::{AxisSize, INDEX_LIMIT, WrapAxis};
+use crate::texture::{Level, TexelDecode};
+use std::arch::x86_64::*;
+
+/// Whether this CPU runs AVX-512 F and BW (and the sixteen-lane path is
+/// allowed, see [`super::set_wide_path`]).
+#[inline]
+pub fn avx512_available() -> bool {
+    super::wide_path() == super::WidePath::Auto
+        && std::arch::is_x86_feature_detected!("avx512f")
+        && std::arch::is_x86_feature_detected!("avx512bw")
+}
+
+/// Sixteen pixels' fixed-point values in [`Oct`]'s layout, four 128-bit
+/// lanes wide (module docs).
+#[derive(Clone, Copy)]
+pub struct Hex {
+    a: __m512i,
+    b: __m512i,
+}
+
+/// `wide::PAIR`'s masks in all four 128-bit lanes: `vpshufb` shuffles
+/// within each lane, so the same bytes pair i32 lanes (0, 1) / (2, 3) of
+/// every lane.
+const PAIR: [[i8; 64]; 2] = [four_lanes(super::wide::PAIR[0]), four_lanes(super::wide::PAIR[1])];
+
+/// A 16-byte mask repeated in the four lanes of a 64-byte one.
+const fn four_lanes(m: [i8; 16]) -> [i8; 64] {
+    let mut out = [0i8; 64];
+    let mut b = 0;
+    while b < 64 {
+        out[b] = m[b % 16];
+        b += 1;
+    }
+    out
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512bw")]
+unsafe fn shuffle(w: __m512i, mask: &[i8; 64]) -> __m512i {
+    unsafe { _mm512_shuffle_epi8(w, _mm512_loadu_si512(mask.as_ptr().cast())) }
+}
+
+/// `a + mulhrs(b - a, w)` on 32 i16 lanes.
+#[inline]
+#[target_feature(enable = "avx512f,avx512bw")]
+unsafe fn lerp16(a: __m512i, b: __m512i, w: __m512i) -> __m512i {
+    _mm512_add_epi16(a, _mm512_mulhrs_epi16(_mm512_sub_epi16(b, a), w))
+}
+
+/// Texels as 15-bit lanes, per 128-bit lane `[t0 t1 t2 t3]` ->
+/// (`[t0 | t1]`, `[t2 | t3]`), as `wide8::expand`.
+#[inline]
+#[target_feature(enable = "avx512f,avx512bw")]
+unsafe fn expand(t: __m512i) -> (__m512i, __m512i) {
+    let z = _mm512_setzero_si512();
+    (_mm512_slli_epi16::<{ BYTE_SHIFT as u32 }>(_mm512_unpacklo_epi8(t, z)),
+        _mm512_slli_epi16::<{ BYTE_SHIFT as u32 }>(_mm512_unpackhi_epi8(t, z)),
+    )
+}
+
+impl Hex {
+    /// Two [`Oct`]s, pixels 0..8 and 8..16, as one group.
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512bw")]
+    unsafe fn join(lo: Oct, hi: Oct) -> Self {
+        let join = |l: __m256i, h: __m256i| _mm512_inserti64x4::<1>(_mm512_castsi256_si512(l), h);
+        let ([la, lb], [ha, hb]) = (lo.halves(), hi.halves());
+        Self { a: join(la, ha), b: join(lb, hb) }
+    }
+
+    /// Pixel `k`: `self + (other - self) * w[k]`, weights in 1/32768 units
+    /// in the sixteen i32 lanes of `w`.
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512bw")]
+    pub unsafe fn lerp(self, other: Self, w: __m512i) -> Self {
+        unsafe {
+            Self {
+                a: lerp16(self.a, other.a, shuffle(w, &PAIR[0])),
+                b: lerp16(self.b, other.b, shuffle(w, &PAIR[1])),
+            }
+        }
+    }
+
+    /// The sums of each block of four pixels (`4b..4b + 4`, 128-bit lane
+    /// `b`) as RGBA i32 lanes, counting pixel `q` only where bit `q` of
+    /// `keep` is set. Lanes are non-negative 15-bit values, widened to i32
+    /// before any sum, so the order of the additions does not matter.
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512bw")]
+    pub unsafe fn block_sums(self, keep: u16) -> __m512i {
+        // Per lane b, the low four i16 of `a` are pixel 4b, the high four
+        // pixel 4b + 1; of `b`, pixels 4b + 2 and 4b + 3. A pixel's kept
+        // bit becomes the four channel bits of its i32 lane b.
+        let channels = |first: u16| ((keep >> first) & 0x1111).wrapping_mul(0xF);
+        let z = _mm512_setzero_si512();
+        let part = |v: __m512i, first: u16, high: bool| {
+            let wide = if high { _mm512_unpackhi_epi16(v, z) } else { _mm512_unpacklo_epi16(v, z) };
+            _mm512_maskz_mov_epi32(channels(first), wide)
+        };
+        _mm512_add_epi32(
+            _mm512_add_epi32(part(self.a, 0, false), part(self.a, 1, true)),
+            _mm512_add_epi32(part(self.b, 2, false), part(self.b, 3, true)),
+        )
+    }
+
+    /// Block `b` (0..4) of [`Self::block_sums`].
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512bw")]
+    pub unsafe fn block(sums: __m512i, b: usize) -> __m128i {
+        match b {
+            0 => _mm512_extracti32x4_epi32::<0>(sums),
+            1 => _mm512_extracti32x4_epi32::<1>(sums),
+            2 => _mm512_extracti32x4_epi32::<2>(sums),
+            _ => _mm512_extracti32x4_epi32::<3>(sums),
+        }
+    }
+}
+
+/// Weights in 1/32768 units of sixteen lanes (`weight_units`).
+#[inline]
+#[target_feature(enable = "avx512f,avx512bw")]
+pub unsafe fn weight_units16(w: __m512) -> __m512i {
+    let w = _mm512_mul_ps(w, _mm512_set1_ps(WEIGHT_ONE));
+    _mm512_cvttps_epi32(_mm512_min_ps(_mm512_max_ps(w, _mm512_setzero_ps()), _mm512_set1_ps(32767.0)))
+}
+
+/// The fixed-point bilinear filter of `level` at sixteen coordinates, lane
+/// by lane [`bilinear8`]. A wrap without a vector form is two
+/// [`bilinear8`] calls.
+#[inline]
+#[target_feature(enable = "avx2,avx512f,avx512bw")]
+pub unsafe fn bilinear16<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+    t: &Texels<'_, WU, WV, D>,
+    level: &Level,
+    u: __m512,
+    v: __m512,
+) -> Hex {
+    unsafe {
+        let split_calls = || {
+            let lo = |x: __m512| _mm512_castps512_ps256(x);
+            let hi = |x: __m512| _mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(x)));
+            Hex::join(bilinear8(t, level, lo(u), lo(v)), bilinear8(t, level, hi(u), hi(v)))
+        };
+        if WU::MODE.is_none() || WV::MODE.is_none() {
+            return split_calls();
+        }
+        let limit = _mm512_set1_ps(INDEX_LIMIT);
+        let neg_limit = _mm512_set1_ps(-INDEX_LIMIT);
+        let axis = |c: __m512, n: u32| {
+            let tc = _mm512_sub_ps(_mm512_mul_ps(c, _mm512_set1_ps(n as f32)), _mm512_set1_ps(0.5));
+            let fl = _mm512_min_ps(_mm512_max_ps(_mm512_roundscale_ps::<0x09>(tc), neg_limit), limit);
+            let i0 = _mm512_cvttps_epi32(fl);
+            let cl = _mm512_min_ps(_mm512_max_ps(tc, neg_limit), limit);
+            let w = _mm512_min_ps(
+                _mm512_max_ps(_mm512_sub_ps(cl, _mm512_cvtepi32_ps(i0)), _mm512_setzero_ps()),
+                _mm512_set1_ps(1.0),
+            );
+            (i0, weight_units16(w))
+        };
+        let (i0, wx) = axis(u, level.width());
+        let (j0, wy) = axis(v, level.height());
+        let [ax, ay] = level.axes();
+        let x0 = wrap_lanes::<WU>(i0, ax);
+        let x1 = wrap_next::<WU>(x0, i0, ax);
+        let w = _mm512_set1_epi32(level.width() as i32);
+        let y0 = wrap_lanes::<WV>(j0, ay);
+        let r0 = _mm512_mullo_epi32(y0, w);
+        let r1 = _mm512_mullo_epi32(wrap_next::<WV>(y0, j0, ay), w);
+        let (i00, i01) = (_mm512_add_epi32(r0, x0), _mm512_add_epi32(r1, x0));
+        // Each footprint row as u64 texel pairs (left | right << 32) in
+        // Hex's order: 128-bit lane b of the `a` rows holds pixels 4b and
+        // 4b + 1, of the `b` rows pixels 4b + 2 and 4b + 3.
+        let texels = level.texels().as_ptr();
+        let (top, bottom) = if _mm512_cmpeq_epi32_mask(x1, _mm512_add_epi32(x0, _mm512_set1_epi32(1))) == 0xffff {
+            // Both texels of each row are adjacent: one u64 gather per
+            // eight pixels, as bilinear8. Every index is y * width + x0
+            // with wrapped y and x0 + 1 = x1 < width (checked just above),
+            // so both texels of each u64 are inside the level.
+            let order = _mm512_setr_epi32(0, 1, 4, 5, 8, 9, 12, 13, 2, 3, 6, 7, 10, 11, 14, 15);
+            let rows = |i: __m512i| {
+                let i = _mm512_permutexvar_epi32(order, i);
+                let gather = |i: __m256i| _mm512_i32gather_epi64::<4>(i, texels.cast::<i64>());
+                [gather(_mm512_castsi512_si256(i)), gather(_mm512_extracti64x4_epi64::<1>(i))]
+            };
+            (rows(i00), rows(i01))
+        } else {
+            // A row wraps between its texels: gather the four corners one
+            // texel per lane (every index a wrapped y * width + wrapped x,
+            // inside the level) and interleave left and right into pairs.
+            let rows = |left: __m512i, right: __m512i| {
+                let gather = |i: __m512i| _mm512_i32gather_epi32::<4>(i, texels.cast::<i32>());
+                let (l, r) = (gather(left), gather(right));
+                [_mm512_unpacklo_epi32(l, r), _mm512_unpackhi_epi32(l, r)]
+            };
+            (rows(i00, _mm512_add_epi32(r0, x1)), rows(i01, _mm512_add_epi32(r1, x1)))
+        };
+        // A row of pixels (p, q) per lane as (left texels, right texels):
+        // [p.t0 p.t1 q.t0 q.t1] -> ([p.t0 | q.t0], [p.t1 | q.t1]).
+        let split = |g: __m512i| expand(_mm512_shuffle_epi32::<0b11_01_10_00>(g));
+        let half = |h: usize| {
+            let (tl, tr) = split(top[h]);
+            let (bl, br) = split(bottom[h]);
+            let (wxp, wyp) = (shuffle(wx, &PAIR[h]), shuffle(wy, &PAIR[h]));
+            lerp16(lerp16(tl, tr, wxp), lerp16(bl, br, wxp), wyp)
+        };
+        Hex { a: half(0), b: half(1) }
+    }
+}
+
+/// [`WrapAxis::wrap`] on sixteen lanes, for the modes with a vector form
+/// (the caller handles `MODE == None`).
+#[inline]
+#[target_feature(enable = "avx512f,avx512bw")]
+unsafe fn wrap_lanes<W: WrapAxis>(i: __m512i, a: &AxisSize) -> __m512i {
+    let n = a.len() as i32;
+    let pot = a.len().is_power_of_two();
+    let mirror = |m: __m512i| _mm512_min_epi32(m, _mm512_sub_epi32(_mm512_set1_epi32(2 * n - 1), m));
+    unsafe {
+        match W::MODE {
+            Some(WrapMode::Repeat) if pot => _mm512_and_si512(i, _mm512_set1_epi32(n - 1)),
+            Some(WrapMode::Mirror) if pot => mirror(_mm512_and_si512(i, _mm512_set1_epi32(2 * n - 1))),
+            Some(WrapMode::Repeat) => rem_lanes(i, n, a.inverse(false)),
+            Some(WrapMode::Mirror) => mirror(rem_lanes(i, 2 * n, a.inverse(true))),
+            // Clamp (MODE None never gets here: bilinear16 splits first).
+            Some(WrapMode::Clamp) | None => _mm512_min_epi32(_mm512_max_epi32(i, _mm512_setzero_si512()), _mm512_set1_epi32(n - 1)),
+        }
+    }
+}
+
+/// The wrapped `i + 1` given `x = wrap(i)`, as `wide8::wrap_next`.
+#[inline]
+#[target_feature(enable = "avx512f,avx512bw")]
+unsafe fn wrap_next<W: WrapAxis>(x: __m512i, i: __m512i, a: &AxisSize) -> __m512i {
+    let one = _mm512_set1_epi32(1);
+    if W::MODE == Some(WrapMode::Repeat) && !a.len().is_power_of_two() {
+        let next = _mm512_add_epi32(x, one);
+        return _mm512_maskz_mov_epi32(_mm512_cmpneq_epi32_mask(next, _mm512_set1_epi32(a.len() as i32)), next);
+    }
+    unsafe { wrap_lanes::<W>(_mm512_add_epi32(i, one), a) }
+}
+
+/// `i mod d` of sixteen lanes, as `wide8::rem_lanes` (f64 floor and one
+/// correction step; exact).
+#[inline]
+#[target_feature(enable = "avx512f,avx512bw")]
+unsafe fn rem_lanes(i: __m512i, d: i32, inv: f64) -> __m512i {
+    let (dd, inv) = (_mm512_set1_pd(f64::from(d)), _mm512_set1_pd(inv));
+    let half = |x: __m512d| {
+        let q = _mm512_roundscale_pd::<0x09>(_mm512_mul_pd(x, inv));
+        _mm512_cvttpd_epi32(_mm512_sub_pd(x, _mm512_mul_pd(q, dd)))
+    };
+    let lo = half(_mm512_cvtepi32_pd(_mm512_castsi512_si256(i)));
+    let hi = half(_mm512_cvtepi32_pd(_mm512_extracti64x4_epi64::<1>(i)));
+    let r = _mm512_inserti64x4::<1>(_mm512_castsi256_si512(lo), hi);
+    let over = _mm512_cmpgt_epi32_mask(r, _mm512_set1_epi32(d - 1));
+    _mm512_mask_sub_epi32(r, over, r, _mm512_set1_epi32(d))
+}
