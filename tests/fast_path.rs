@@ -129,10 +129,12 @@ fn coherent_batch(rng: &mut Rng, size: Vec2, last: usize) -> (Vec<Vec2>, Vec<UvD
             _ => vec![random_derivs(rng, size, (12.0, 20.0), 3.0); n],
         }
     };
-    // Eight pixels per kind, so groups of eight (the AVX2 path) are as
-    // uniform as the groups of four; then one eight whose two halves are
-    // each uniform but differ (magnified, then beyond the last level).
-    let mut groups: Vec<Vec<UvDerivatives>> = (0..4 * GROUPS_PER_KIND).map(|g| kind(rng, g % 4, 8)).collect();
+    // Sixteen pixels per kind, so groups of sixteen (the AVX-512 path) and
+    // of eight (AVX2) are as uniform as the groups of four; then one
+    // sixteen and one eight whose halves are each uniform but differ
+    // (magnified, then beyond the last level).
+    let mut groups: Vec<Vec<UvDerivatives>> = (0..4 * GROUPS_PER_KIND).map(|g| kind(rng, g % 4, 16)).collect();
+    groups.push([kind(rng, 0, 8), kind(rng, 3, 8)].concat());
     groups.push([kind(rng, 0, 4), kind(rng, 3, 4)].concat());
     for d in groups.into_iter().flatten() {
         uvs.push(random_uv(rng));
@@ -295,9 +297,9 @@ fn groups_match_single_calls(path: WidePath) {
                             // Every group of the coherent batch takes a wide case, as built.
                             let c = census(&sampler, tex, &coherent.1);
                             let want = Census {
-                                magnified: 2 * GROUPS_PER_KIND + 1,
-                                one_pair: 4 * GROUPS_PER_KIND,
-                                last_level: 2 * GROUPS_PER_KIND + 1,
+                                magnified: 4 * GROUPS_PER_KIND + 3,
+                                one_pair: 8 * GROUPS_PER_KIND,
+                                last_level: 4 * GROUPS_PER_KIND + 3,
                                 mixed: 0,
                             };
                             assert_eq!(c, want, "{}", describe(&desc, tex));

@@ -10,6 +10,9 @@ use super::LodParams;
 use crate::texture::TexelDecode;
 use glam::{Vec2, Vec4};
 
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+mod wide16;
+
 /// A mip filter. `LINEAR_TEXEL`: bilinear texels (else nearest);
 /// `LINEAR_MIP`: lerp two levels (else the nearest level). So
 /// `<false, false>` is mip_point, `<true, false>` mip_bilinear,
@@ -119,7 +122,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     /// [`Self::run_wide`] eight pixels at a time: a group whose eight
     /// pixels are all magnified or share a level (pair) goes through
     /// [`wide8`](super::wide8); any other as two groups of four with the
-    /// LODs already computed. The same bits as the four-lane form.
+    /// LODs already computed. With AVX-512, bilinear texels go sixteen
+    /// pixels at a time instead ([`Self::run_wide16`]). The same bits as the
+    /// four-lane form.
     ///
     /// # Safety
     /// The CPU must have AVX2.
@@ -127,31 +132,60 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     #[inline]
     #[target_feature(enable = "avx2")]
     unsafe fn run_wide8(&self, run: &Run, out: &mut [u32]) {
-        use super::wide8::{lambda8, lanes, uv8};
+        if LINEAR_TEXEL && super::wide16::avx512_available() {
+            // SAFETY: the CPU has AVX-512 F and BW (checked just above).
+            return unsafe { self.run_wide16(run, out) };
+        }
+        // SAFETY: this function runs with AVX2.
+        unsafe { self.run_wide8_from(run, out, 0) };
+    }
+
+    /// [`Self::run_wide8`] over pixels `start..` (`start` a multiple of 8).
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn run_wide8_from(&self, run: &Run, out: &mut [u32], start: usize) {
         let n = run.len().min(out.len());
-        let end = n / 8 * 8;
-        for (g, o) in out[..end].chunks_exact_mut(8).enumerate() {
-            let k = 8 * g;
+        let start = start.min(n);
+        let end = start + (n - start) / 8 * 8;
+        for (g, o) in out[start..end].chunks_exact_mut(8).enumerate() {
+            let k = start + 8 * g;
             // SAFETY: this function runs with AVX2.
-            let lam8 = unsafe { lambda8(&self.lod, self.size, run, k) };
-            if let Some(l8) = lam8 {
-                // SAFETY: as above.
-                let vals = unsafe {
-                    let (u, v) = uv8(run, k);
-                    self.uniform8(l8, u, v)
-                };
-                if let Some(vals) = vals {
-                    // SAFETY: as above.
-                    o.copy_from_slice(&unsafe { vals.to_rgba8() });
-                    continue;
-                }
-            }
-            let lam = lam8.map(lanes);
-            let (lo, hi) = o.split_at_mut(4);
-            self.group4(run, k, lam.map(|l| [l[0], l[1], l[2], l[3]]), lo);
-            self.group4(run, k + 4, lam.map(|l| [l[4], l[5], l[6], l[7]]), hi);
+            unsafe { self.group8(run, k, super::wide8::lambda8(&self.lod, self.size, run, k), o) };
         }
         self.run_wide_from(run, out, end);
+    }
+
+    /// Pixels `k..k + 8` into `o` with their clamped LODs `lam8` (`None`
+    /// when a lane needs a special case): through `wide8` when they all
+    /// read the same levels, else as two groups of four.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn group8(&self, run: &Run, k: usize, lam8: Option<std::arch::x86_64::__m256>, o: &mut [u32]) {
+        use super::wide8::{lanes, uv8};
+        if let Some(l8) = lam8 {
+            // SAFETY: this function runs with AVX2.
+            let vals = unsafe {
+                let (u, v) = uv8(run, k);
+                self.uniform8(l8, u, v)
+            };
+            if let Some(vals) = vals {
+                // SAFETY: as above.
+                o.copy_from_slice(&unsafe { vals.to_rgba8() });
+                return;
+            }
+        }
+        let lam = lam8.map(lanes);
+        let (lo, hi) = o.split_at_mut(4);
+        self.group4(run, k, lam.map(|l| [l[0], l[1], l[2], l[3]]), lo);
+        self.group4(run, k + 4, lam.map(|l| [l[4], l[5], l[6], l[7]]), hi);
     }
 
     /// Eight pixels with clamped LODs `lam` when all are magnified or all

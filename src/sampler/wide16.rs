@@ -90,6 +90,18 @@ impl Hex {
         Self { a: join(la, ha), b: join(lb, hb) }
     }
 
+    /// The sixteen pixels rounded to RGBA8, in pixel order.
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512bw")]
+    pub unsafe fn to_rgba8(self) -> [u32; 16] {
+        let r = _mm512_set1_epi16(1 << (BYTE_SHIFT - 1));
+        let a = _mm512_srai_epi16::<{ BYTE_SHIFT as u32 }>(_mm512_add_epi16(self.a, r));
+        let b = _mm512_srai_epi16::<{ BYTE_SHIFT as u32 }>(_mm512_add_epi16(self.b, r));
+        // Per 128-bit lane: [a (2 px), b (2 px)] = pixels 4k..4k + 4.
+        // SAFETY: same size; every bit pattern is valid.
+        unsafe { std::mem::transmute::<__m512i, [u32; 16]>(_mm512_packus_epi16(a, b)) }
+    }
+
     /// Pixel `k`: `self + (other - self) * w[k]`, weights in 1/32768 units
     /// in the sixteen i32 lanes of `w`.
     #[inline]

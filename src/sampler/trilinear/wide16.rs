@@ -1,0 +1,81 @@
+//! The bilinear mip filters (mip_bilinear, trilinear) sixteen pixels at a
+//! time with AVX-512 (run-time chosen, see [`super::super::wide16`]).
+//!
+//! A group of sixteen pixels that all read the same levels (the rule of
+//! [`group_levels`]) is one [`bilinear16`] per level and one lerp; any
+//! other group is two groups of eight, as the AVX2 path takes them. The
+//! LODs are the eight-lane [`lambda8`]'s, so every lane does the scalar
+//! fixed path's operations in the same order (tests/fast_path.rs).
+
+use super::super::run::{RUN_LEN, Run};
+use super::super::wide8::{lambda8, lanes};
+use super::super::wide16::{bilinear16, weight_units16};
+use super::super::wrap::WrapAxis;
+use super::{GroupLevels, MipKernel, group_levels};
+use crate::texture::TexelDecode;
+use std::arch::x86_64::*;
+
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const LINEAR_MIP: bool>
+    MipKernel<'_, WU, WV, D, LINEAR_TEXEL, LINEAR_MIP>
+{
+    /// The run in groups of sixteen pixels (module docs); the last
+    /// `len % 16` pixels as the AVX2 path takes them.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
+    #[inline]
+    #[target_feature(enable = "avx2,avx512f,avx512bw")]
+    pub(super) unsafe fn run_wide16(&self, run: &Run, out: &mut [u32]) {
+        let n = run.len().min(out.len());
+        let end = n / 16 * 16;
+        for (g, o) in out[..end].chunks_exact_mut(16).enumerate() {
+            let k = 16 * g;
+            // SAFETY (every block): this function runs with AVX2 and AVX-512.
+            let (lo, hi) = unsafe { (lambda8(&self.lod, self.size, run, k), lambda8(&self.lod, self.size, run, k + 8)) };
+            if let (Some(lo), Some(hi)) = (lo, hi)
+                && let Some(rgba) = unsafe { self.uniform16(run, k, lo, hi) }
+            {
+                o.copy_from_slice(&rgba);
+                continue;
+            }
+            let (first, second) = o.split_at_mut(8);
+            unsafe {
+                self.group8(run, k, lo, first);
+                self.group8(run, k + 8, hi, second);
+            }
+        }
+        // SAFETY: this function runs with AVX2.
+        unsafe { self.run_wide8_from(run, out, end) };
+    }
+
+    /// Pixels `k..k + 16` with clamped LODs `lo` (the first eight) and `hi`
+    /// when all read the same levels; else `None`.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
+    #[inline]
+    #[target_feature(enable = "avx2,avx512f,avx512bw")]
+    unsafe fn uniform16(&self, run: &Run, k: usize, lo: __m256, hi: __m256) -> Option<[u32; 16]> {
+        if !LINEAR_TEXEL {
+            return None;
+        }
+        let (l, h) = (lanes(lo), lanes(hi));
+        let lam: [f32; 16] = std::array::from_fn(|i| if i < 8 { l[i] } else { h[i - 8] });
+        let last = self.texels.last_level();
+        let levels = group_levels::<LINEAR_MIP>(&lam, last)?;
+        let sixteen = |c: &[f32; RUN_LEN]| c.get(k..k + 16).map(|s| unsafe { _mm512_loadu_ps(s.as_ptr()) });
+        let (u, v) = (sixteen(&run.u)?, sixteen(&run.v)?);
+        let t = &self.texels;
+        // SAFETY (every block): this function runs with AVX-512 F and BW.
+        let texels = match levels {
+            GroupLevels::One(l) => unsafe { bilinear16(t, t.level(l), u, v) },
+            GroupLevels::Pair(l) => unsafe {
+                let lam = _mm512_loadu_ps(lam.as_ptr());
+                let lam = _mm512_min_ps(lam, _mm512_set1_ps(last as f32));
+                let w = weight_units16(_mm512_sub_ps(lam, _mm512_set1_ps(l as f32)));
+                bilinear16(t, t.level(l), u, v).lerp(bilinear16(t, t.level(l + 1), u, v), w)
+            },
+        };
+        Some(unsafe { texels.to_rgba8() })
+    }
+}
