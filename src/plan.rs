@@ -44,6 +44,12 @@ impl RenderPlan {
     pub fn new(opts: &RenderOptions, pieces: &[Piece], bins: &[Vec<u32>], grid: &TileGrid) -> Self {
         debug_assert_eq!(bins.len(), grid.count());
         let depth_tiles = bins.iter().map(|bin| Self::may_overlap(pieces, bin)).collect();
+        Self::with_depth_tiles(opts, depth_tiles)
+    }
+
+    /// The plan with `depth_tiles[t]` = [`Self::may_overlap`] of bin `t`
+    /// (computed by the caller, for example in parallel).
+    pub fn with_depth_tiles(opts: &RenderOptions, depth_tiles: Vec<bool>) -> Self {
         Self { depth_tiles, ..Self::for_options(opts) }
     }
 
@@ -51,7 +57,7 @@ impl RenderPlan {
     /// one pixel centre. Bins of more than [`MAX_PAIRWISE`] pieces from
     /// more than one triangle are assumed to (the pairwise test grows as
     /// the square of the bin).
-    fn may_overlap(pieces: &[Piece], bin: &[u32]) -> bool {
+    pub fn may_overlap(pieces: &[Piece], bin: &[u32]) -> bool {
         let setup = |k: &u32| &pieces[*k as usize].setup;
         let Some(first) = bin.first().map(|k| setup(k).source) else { return false };
         if bin.iter().all(|k| setup(k).source == first) {

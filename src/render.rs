@@ -5,12 +5,17 @@ use crate::aa::AaMode;
 use crate::error::{Error, Result};
 use crate::framebuffer::{Image, TILE_SIZE, TileBuffers, TileGrid, pack_unorm8};
 use crate::plan::RenderPlan;
-use crate::raster::{Interpolation, LodGranularity, Piece, prepare};
+use crate::raster::{Interpolation, LodGranularity, Piece, prepare_range};
 use crate::sampler::{FilterMode, KernelVisitor, LodModel, SampleKernel, Sampler, SamplerDesc};
 use crate::scene::Scene;
 use crate::shade::{ShadeParams, shade_tile};
 use crate::texture::Texture;
 use glam::Vec4;
+
+/// Triangles per setup task: small enough to spread a few thousand
+/// triangles over the workers, large enough that a task outweighs its
+/// scheduling.
+const PREPARE_CHUNK: usize = 256;
 
 /// How to render: filter, LOD, anti-aliasing and interpolation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -132,10 +137,16 @@ impl Renderer {
             lod_bias: opts.lod_bias,
             ..SamplerDesc::default()
         })?;
-        let pieces = prepare(scene, opts.interp, opts.granularity);
+        // Setup and the depth plan run on the workers too (in order-keeping
+        // chunks, so the pieces and the plan are the serial ones): on a
+        // scene of thousands of small triangles they were the serial part
+        // that kept two threads from halving the frame.
+        let n = scene.triangles().len();
+        let chunks: Vec<_> = (0..n.div_ceil(PREPARE_CHUNK)).map(|c| c * PREPARE_CHUNK..n.min((c + 1) * PREPARE_CHUNK)).collect();
+        let pieces = self.map(&chunks, |r| prepare_range(scene, r.clone(), opts.interp, opts.granularity)).concat();
         let grid = TileGrid::new(scene.width(), scene.height());
         let bins = grid.bin(&pieces);
-        let plan = RenderPlan::new(opts, &pieces, &bins, &grid);
+        let plan = RenderPlan::with_depth_tiles(opts, self.map(&bins, |bin| RenderPlan::may_overlap(&pieces, bin)));
         let clear = pack_unorm8(Vec4::from_array(scene.clear()));
         let params = ShadeParams { interp: opts.interp, granularity: opts.granularity };
         if (image.width(), image.height()) != (scene.width(), scene.height()) {
@@ -155,6 +166,16 @@ impl Renderer {
             },
         )?;
         Ok(())
+    }
+
+    /// `f` of every item, in order, computed on the pool (or serially).
+    fn map<T: Sync, R: Send>(&self, items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
+        #[cfg(feature = "parallel")]
+        if let Some(pool) = &self.pool {
+            use rayon::prelude::*;
+            return pool.install(|| items.par_iter().map(f).collect());
+        }
+        items.iter().map(f).collect()
     }
 
     /// Runs `f` over `items` on the pool (or serially) with scratch state

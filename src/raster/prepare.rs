@@ -1,7 +1,7 @@
 //! From scene triangles to set-up pieces: per-triangle uv rebasing,
 //! clipping, projection, fan triangulation and setup.
 
-use super::clip::{ClipVertex, MAX_PIXEL_COORD, clip_triangle, guard_band};
+use super::clip::{ClipVertex, MAX_CLIPPED, MAX_PIXEL_COORD, clip_triangle, guard_band};
 use super::interpolate::{Interpolation, LodGranularity};
 use super::setup::{ScreenVertex, TriangleSetup};
 use crate::sampler::{Wrap, WrapMode};
@@ -64,10 +64,24 @@ pub fn normalize_clip(p: [DVec4; 3]) -> [DVec4; 3] {
 
 /// Clips and sets up every triangle of `scene`, in drawing order.
 pub fn prepare(scene: &Scene, interp: Interpolation, granularity: LodGranularity) -> Vec<Piece> {
+    prepare_range(scene, 0..scene.triangles().len(), interp, granularity)
+}
+
+/// [`prepare`] for the triangles `range` of `scene` (their indices in
+/// the scene kept as the pieces' sources): ranges prepared apart and
+/// concatenated in order give exactly `prepare`'s pieces, which is how the
+/// renderer splits the work across its workers.
+pub fn prepare_range(
+    scene: &Scene,
+    range: std::ops::Range<usize>,
+    interp: Interpolation,
+    granularity: LodGranularity,
+) -> Vec<Piece> {
     let (w, h) = (scene.width(), scene.height());
     let g = guard_band(w, h);
-    let mut out = Vec::with_capacity(scene.triangles().len());
-    for (index, t) in scene.triangles().iter().enumerate() {
+    let triangles = scene.triangles().get(range.clone()).unwrap_or_default();
+    let mut out = Vec::with_capacity(triangles.len());
+    for (index, t) in range.zip(triangles) {
         let uv = rebased_uv(t, scene.wrap());
         let pos = normalize_clip([0, 1, 2].map(|k| DVec4::from_array(t[k].clip)));
         let cv: [ClipVertex; 3] = [0, 1, 2].map(|k| ClipVertex { pos: pos[k], uv: uv[k] });
@@ -76,7 +90,11 @@ pub fn prepare(scene: &Scene, interp: Interpolation, granularity: LodGranularity
         if verts.len() < 3 {
             continue;
         }
-        let screen: Vec<ScreenVertex> = verts.iter().map(|v| ScreenVertex::project(v, w, h)).collect();
+        let mut projected = [ScreenVertex::default(); MAX_CLIPPED + 1];
+        for (s, v) in projected.iter_mut().zip(verts) {
+            *s = ScreenVertex::project(v, w, h);
+        }
+        let screen = &projected[..verts.len()];
         // A clipped vertex arbitrarily close to the eye point (w -> 0 with
         // x, y, z -> 0) can still project to a non-finite or out-of-band
         // position; such a polygon has no usable extent, and letting it through
@@ -142,6 +160,24 @@ mod tests {
                 assert!((ua - ub).abs().max_element() < 1e-12, "scale {s}: {ua} {ub}");
             }
         }
+    }
+
+    #[test]
+    fn ranges_prepared_apart_concatenate_to_the_whole_scene() {
+        let scene = crate::scenes::tunnel(64, 48, 12, 5, 10.0).unwrap();
+        let n = scene.triangles().len();
+        let whole = prepare(&scene, Interpolation::Perspective, LodGranularity::Triangle);
+        assert!(whole.len() > 10);
+        for chunk in [1, 7, 64, n] {
+            let parts: Vec<Piece> = (0..n.div_ceil(chunk))
+                .flat_map(|c| {
+                    let r = c * chunk..n.min((c + 1) * chunk);
+                    prepare_range(&scene, r, Interpolation::Perspective, LodGranularity::Triangle)
+                })
+                .collect();
+            assert_eq!(parts, whole, "chunks of {chunk}");
+        }
+        assert!(prepare_range(&scene, n..n + 5, Interpolation::Perspective, LodGranularity::Pixel).is_empty());
     }
 
     #[test]

@@ -19,7 +19,7 @@ pub fn ndc_to_pixel(ndc: DVec2, width: u32, height: u32) -> DVec2 {
 }
 
 /// A vertex in window space.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ScreenVertex {
     /// Snapped position in fixed point (1/256 pixel), for coverage.
     pub fixed: [i64; 2],
