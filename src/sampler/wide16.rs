@@ -136,18 +136,6 @@ impl Hex {
             _mm512_add_epi32(part(self.b, 2, false), part(self.b, 3, true)),
         )
     }
-
-    /// Block `b` (0..4) of [`Self::block_sums`].
-    #[inline]
-    #[target_feature(enable = "avx512f,avx512bw")]
-    pub unsafe fn block(sums: __m512i, b: usize) -> __m128i {
-        match b {
-            0 => _mm512_extracti32x4_epi32::<0>(sums),
-            1 => _mm512_extracti32x4_epi32::<1>(sums),
-            2 => _mm512_extracti32x4_epi32::<2>(sums),
-            _ => _mm512_extracti32x4_epi32::<3>(sums),
-        }
-    }
 }
 
 /// Weights in 1/32768 units of sixteen lanes (`weight_units`).

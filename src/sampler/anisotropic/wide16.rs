@@ -10,8 +10,6 @@
 //! same order, and each slot's sum and mean are the scalar fixed path's,
 //! so every pixel is bit-identical to it (tests/fast_path.rs).
 
-use super::super::fixed::Accum;
-use super::super::run::Run;
 use super::super::wide16::{Hex, bilinear16, weight_units16};
 use super::super::wrap::WrapAxis;
 use super::wide8::Plans8;
@@ -19,54 +17,30 @@ use super::AnisoKernel;
 use crate::texture::TexelDecode;
 use std::arch::x86_64::*;
 
-/// The levels a pixel's probes read, from its clamped LOD (as the scalar
-/// probe decides): level 0 bilinear when magnified, one level at the end
-/// of the chain, else levels `l` and `l + 1` lerped by `weight`.
-#[derive(Clone, Copy, PartialEq)]
-enum Levels {
-    Base,
-    Last(usize),
-    Pair(usize),
-}
-
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
-    /// The levels and level weight of clamped LOD `lambda`.
-    #[inline(always)]
-    fn levels(&self, lambda: f32) -> (Levels, f32) {
-        if lambda <= 0.0 {
-            return (Levels::Base, 0.0);
-        }
-        let last = self.texels.last_level();
-        let lam = lambda.min(last as f32);
-        let lvl = lam as usize;
-        if lvl >= last { (Levels::Last(lvl), 0.0) } else { (Levels::Pair(lvl), lam - lvl as f32) }
-    }
-
-    /// Pixels `k..k + 8` of the run with plans `p` into `out`, in packed
-    /// sixteen-lane groups (module docs).
+    /// The pixels of plans `p` (eight from run pixel `k`) into `out`, in
+    /// packed sixteen-lane groups (module docs).
     ///
     /// # Safety
     /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    pub(super) unsafe fn run_avx512(&self, run: &Run, k: usize, p: &Plans8, out: &mut [u32]) {
+    pub(super) unsafe fn run_avx512(&self, p: &Plans8, out: &mut [u32]) {
         let slot_width = |probes: u32| if probes <= 4 { 4 } else if probes <= 8 { 8 } else { 16 };
+        let n = out.len().min(8);
         let mut j = 0;
-        while j < out.len().min(8) {
-            let (levels, _) = self.levels(p.lambda[j]);
+        while j < n {
             let width = slot_width(p.plan[j].probes);
             let mut count = 1;
             while count < 16 / width
-                && j + count < out.len().min(8)
+                && j + count < n
                 && p.plan[j + count].probes as usize <= width
-                && self.levels(p.lambda[j + count]).0 == levels
+                && p.level[j + count] == p.level[j]
             {
                 count += 1;
             }
-            let pixels: [usize; 4] = std::array::from_fn(|s| k + j + s.min(count - 1));
             // SAFETY: this function runs with AVX-512 F and BW.
-            let rgba = unsafe { self.probe_group(run, &pixels, p, k, count, width, levels) };
-            // Element by element: a copy of a variable length is a memmove call.
+            let rgba = unsafe { self.probe_group(p, j, count, width) };
             for (o, c) in out[j..].iter_mut().zip(&rgba[..count]) {
                 *o = *c;
             }
@@ -75,79 +49,68 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     }
 
     /// One sixteen-lane group: slot `s` (of `count`, `width` lanes each)
-    /// holds the probes of run pixel `pixels[s]`, whose plan is
-    /// `p.plan[pixels[s] - k]`; all of them read `levels`. Returns the
-    /// pixels' colours (the first `count` are meaningful).
+    /// holds the probes of pixel `j + s` of `p`, and all of them read pixel
+    /// `j`'s levels. Returns the pixels' colours (the first `count` are
+    /// meaningful; the lanes of the other slots sample other pixels' or
+    /// zero positions, which stay inside the level, and are not summed).
     ///
     /// # Safety
     /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
-    #[allow(clippy::too_many_arguments)]
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    unsafe fn probe_group(
-        &self,
-        run: &Run,
-        pixels: &[usize; 4],
-        p: &Plans8,
-        k: usize,
-        count: usize,
-        width: usize,
-        levels: Levels,
-    ) -> [u32; 4] {
-        // Per slot: uv, span, step = 1 / (N - 1) (0 for one probe, which
-        // sits at uv itself as the scalar filter samples it), the last
-        // probe index and the level weight; unused slots repeat the last.
-        let mut slots = [[0f32; 4]; 7];
-        let mut plans = [&p.plan[0]; 4];
-        for (s, &i) in pixels.iter().enumerate() {
-            let q = &p.plan[i - k];
-            plans[s] = q;
-            let uv = run.uv(i);
-            let step = if q.probes > 1 { 1.0 / (q.probes - 1) as f32 } else { 0.0 };
-            let weight = self.levels(p.lambda[i - k]).1;
-            let values = [uv.x, uv.y, q.span.x, q.span.y, step, (q.probes - 1) as f32, weight];
-            for (slot, value) in slots.iter_mut().zip(values) {
-                slot[s] = value;
-            }
-        }
+    unsafe fn probe_group(&self, p: &Plans8, j: usize, count: usize, width: usize) -> [u32; 4] {
         // Lane l serves slot l / width as its probe l % width.
         let lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
         let slot = _mm512_srlv_epi32(lane, _mm512_set1_epi32(width.trailing_zeros() as i32));
         let within = _mm512_and_si512(lane, _mm512_set1_epi32(width as i32 - 1));
-        // SAFETY: plain 16-byte loads of a local array.
-        let spread = |v: &[f32; 4]| _mm512_permutexvar_ps(slot, _mm512_castps128_ps512(unsafe { _mm_loadu_ps(v.as_ptr()) }));
-        let [bu, bv, su, sv, step, last_probe, weight] = &slots;
+        // Four consecutive pixels' values, slot s's in the lanes of slot s.
+        let four = |c: &[f32; 12]| unsafe { _mm_loadu_ps(c[j..j + 4].as_ptr()) };
+        let spread = |c: &[f32; 12]| _mm512_permutexvar_ps(slot, _mm512_castps128_ps512(four(c)));
         // probe_at: uv + span * (i * step - 0.5), per component, same order.
-        let i = _mm512_cvtepi32_ps(_mm512_min_epi32(within, _mm512_cvttps_epi32(spread(last_probe))));
-        let s = _mm512_sub_ps(_mm512_mul_ps(i, spread(step)), _mm512_set1_ps(0.5));
-        let u = _mm512_add_ps(spread(bu), _mm512_mul_ps(spread(su), s));
-        let v = _mm512_add_ps(spread(bv), _mm512_mul_ps(spread(sv), s));
+        let i = _mm512_cvtepi32_ps(_mm512_min_epi32(within, _mm512_cvttps_epi32(spread(&p.last_probe))));
+        let s = _mm512_sub_ps(_mm512_mul_ps(i, spread(&p.step)), _mm512_set1_ps(0.5));
+        let u = _mm512_add_ps(spread(&p.u), _mm512_mul_ps(spread(&p.span_u), s));
+        let v = _mm512_add_ps(spread(&p.v), _mm512_mul_ps(spread(&p.span_v), s));
         let t = &self.texels;
+        let level = p.level[j];
         // SAFETY (every block below): this function runs with AVX-512 F and BW.
         let probes: Hex = unsafe {
-            match levels {
-                Levels::Base => bilinear16(t, t.level(0), u, v),
-                Levels::Last(l) => bilinear16(t, t.level(l), u, v),
-                Levels::Pair(l) => {
-                    let w = weight_units16(spread(weight));
-                    bilinear16(t, t.level(l), u, v).lerp(bilinear16(t, t.level(l + 1), u, v), w)
-                }
+            if level < 0 {
+                bilinear16(t, t.level(0), u, v)
+            } else if level as usize >= t.last_level() {
+                bilinear16(t, t.level(level as usize), u, v)
+            } else {
+                let l = level as usize;
+                let w = weight_units16(spread(&p.weight));
+                bilinear16(t, t.level(l), u, v).lerp(bilinear16(t, t.level(l + 1), u, v), w)
             }
         };
         // Lane l counts when l % width < its pixel's probe count.
-        let keep = (0..count).fold(0u32, |m, s| m | (((1u32 << plans[s].probes) - 1) << (s * width))) as u16;
-        let sums = unsafe { probes.block_sums(keep) };
-        let block = |b: usize| Accum(unsafe { Hex::block(sums, b) });
-        let add = |a: Accum, b: Accum| Accum(_mm_add_epi32(a.0, b.0));
-        let mut rgba = [0u32; 4];
-        for (s, out) in rgba.iter_mut().enumerate().take(count) {
-            let sum = match width {
-                4 => block(s),
-                8 => add(block(2 * s), block(2 * s + 1)),
-                _ => add(add(block(0), block(1)), add(block(2), block(3))),
-            };
-            *out = sum.mean_to_rgba8(plans[s].probes);
+        let keep = (0..count).fold(0u32, |m, s| m | (((1u32 << p.plan[j + s].probes) - 1) << (s * width))) as u16;
+        // Per 128-bit lane the sum of a block of four lanes; slot s's sum
+        // gathered into 128-bit lane s (the blocks of a wider slot added).
+        let mut sums = unsafe { probes.block_sums(keep) };
+        if width >= 8 {
+            sums = _mm512_add_epi32(sums, _mm512_shuffle_i64x2::<0b10_11_00_01>(sums, sums));
+            if width == 16 {
+                sums = _mm512_add_epi32(sums, _mm512_shuffle_i64x2::<0b01_00_11_10>(sums, sums));
+            }
+            // Slots at lanes 0 and 2 (width 8) or 0 (width 16) move to 0, 1.
+            sums = _mm512_shuffle_i64x2::<0b00_00_10_00>(sums, sums);
         }
+        // Accum::mean_to_rgba8 on the four slots at once: the same
+        // factor per slot, the same operations per channel.
+        let scale = _mm512_permutexvar_ps(
+            _mm512_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3),
+            _mm512_castps128_ps512(four(&p.scale)),
+        );
+        let f = _mm512_add_ps(_mm512_mul_ps(_mm512_cvtepi32_ps(sums), scale), _mm512_set1_ps(0.5));
+        let i = _mm512_cvttps_epi32(f);
+        let packed = _mm512_packus_epi16(_mm512_packs_epi32(i, i), _mm512_setzero_si512());
+        // Byte 0..4 of each 128-bit lane is its slot's RGBA8.
+        let px = _mm512_permutexvar_epi32(_mm512_setr_epi32(0, 4, 8, 12, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0), packed);
+        let mut rgba = [0u32; 4];
+        unsafe { _mm_storeu_si128(rgba.as_mut_ptr().cast(), _mm512_castsi512_si128(px)) };
         rgba
     }
 }

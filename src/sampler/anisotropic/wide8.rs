@@ -10,7 +10,7 @@
 //! the same order, so the plans, and the pixels, are bit-identical to the
 //! scalar path's (tests/fast_path.rs).
 
-use super::super::fixed::Accum;
+use super::super::fixed::{Accum, BYTE_SHIFT};
 use super::super::lod::UvDerivatives;
 use super::super::mode::LodModel;
 use super::super::run::{RUN_LEN, Run};
@@ -22,11 +22,28 @@ use crate::texture::TexelDecode;
 use glam::Vec2;
 use std::arch::x86_64::*;
 
-/// The plans of eight pixels and their clamped LODs.
+/// The plans of eight pixels and their clamped LODs, and what the
+/// sixteen-lane probe groups read per pixel, one array per quantity
+/// (padded with zeros so four pixels from any of the eight load at once).
 #[derive(Default)]
 pub(super) struct Plans8 {
     pub(super) plan: [AnisoPlan; 8],
     pub(super) lambda: [f32; 8],
+    /// The levels the probes read: -1 for level 0 (magnified), else the
+    /// first level `l` (one level when `l` is the last, else `l, l + 1`).
+    pub(super) level: [i32; 8],
+    pub(super) u: [f32; 12],
+    pub(super) v: [f32; 12],
+    pub(super) span_u: [f32; 12],
+    pub(super) span_v: [f32; 12],
+    /// `1 / (N - 1)`, 0 for one probe (which then sits at uv itself).
+    pub(super) step: [f32; 12],
+    /// The last probe's index, `N - 1`.
+    pub(super) last_probe: [f32; 12],
+    /// The level lerp weight `min(lambda, last) - l` (0 for one level).
+    pub(super) weight: [f32; 12],
+    /// The mean's factor `1 / (N * 128)`, as `Accum::mean_to_rgba8`'s.
+    pub(super) scale: [f32; 12],
 }
 
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
@@ -50,7 +67,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             // SAFETY (every block): this function runs with AVX2, and
             // with AVX-512 F and BW when wide16 is true.
             match unsafe { self.plans8(run, k, &mut p) } {
-                true if wide16 => unsafe { self.run_avx512(run, k, &p, o) },
+                true if wide16 => unsafe { self.run_avx512(&p, o) },
                 true => {
                     for (j, o) in o.iter_mut().enumerate() {
                         *o = unsafe { self.probes_wide8(run.uv(k + j), &p.plan[j], p.lambda[j]) };
@@ -132,12 +149,35 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         let clamped =
             _mm256_min_ps(splat(self.lod.max_lod), _mm256_max_ps(splat(self.lod.min_lod), lambda));
         let lanes = |v: __m256| super::super::wide8::lanes(v);
-        let (eta, lambda, span_u, span_v) = (lanes(eta), lanes(lambda), lanes(span_u), lanes(span_v));
-        let probes: [u32; 8] = unsafe { std::mem::transmute::<__m256i, [u32; 8]>(probes) };
+        let (eta_l, lambda_l, span_ul, span_vl) = (lanes(eta), lanes(lambda), lanes(span_u), lanes(span_v));
+        let probes_l: [u32; 8] = unsafe { std::mem::transmute::<__m256i, [u32; 8]>(probes) };
         for (j, plan) in out.plan.iter_mut().enumerate() {
-            *plan = AnisoPlan { eta: eta[j], probes: probes[j], lambda: lambda[j], span: Vec2::new(span_u[j], span_v[j]) };
+            let span = Vec2::new(span_ul[j], span_vl[j]);
+            *plan = AnisoPlan { eta: eta_l[j], probes: probes_l[j], lambda: lambda_l[j], span };
         }
         out.lambda = lanes(clamped);
+        // What the probe groups read: probe_at's terms and the levels of
+        // AnisoKernel::levels, lane by lane.
+        let store = |to: &mut [f32; 12], x: __m256| unsafe { _mm256_storeu_ps(to.as_mut_ptr(), x) };
+        store(&mut out.u, load(&run.u));
+        store(&mut out.v, load(&run.v));
+        store(&mut out.span_u, span_u);
+        store(&mut out.span_v, span_v);
+        let n = _mm256_cvtepi32_ps(probes);
+        let several = _mm256_cmp_ps::<_CMP_GT_OQ>(n, one);
+        store(&mut out.step, _mm256_and_ps(_mm256_div_ps(one, _mm256_sub_ps(n, one)), several));
+        store(&mut out.last_probe, _mm256_sub_ps(n, one));
+        store(&mut out.scale, _mm256_div_ps(one, _mm256_mul_ps(n, splat((1 << BYTE_SHIFT) as f32))));
+        let last = self.texels.last_level() as i32;
+        let lam = _mm256_min_ps(clamped, splat(last as f32));
+        let lvl = _mm256_cvttps_epi32(lam);
+        let magnified = _mm256_cmp_ps::<_CMP_LE_OQ>(clamped, _mm256_setzero_ps());
+        // At the last level lam - l is 0 already; magnified lanes read one
+        // level and their weight is unused, but kept 0 like the others.
+        store(&mut out.weight, _mm256_andnot_ps(magnified, _mm256_sub_ps(lam, _mm256_cvtepi32_ps(lvl))));
+        // Magnified lanes become -1 (all bits set).
+        let level = _mm256_or_si256(lvl, _mm256_castps_si256(magnified));
+        unsafe { _mm256_storeu_si256(out.level.as_mut_ptr().cast(), level) };
         true
     }
 
