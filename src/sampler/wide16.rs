@@ -168,8 +168,10 @@ pub unsafe fn bilinear16<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
         }
         let limit = _mm512_set1_ps(INDEX_LIMIT);
         let neg_limit = _mm512_set1_ps(-INDEX_LIMIT);
-        let axis = |c: __m512, n: u32| {
-            let tc = _mm512_sub_ps(_mm512_mul_ps(c, _mm512_set1_ps(n as f32)), _mm512_set1_ps(0.5));
+        let texel_coord = |c: __m512, n: u32| _mm512_sub_ps(_mm512_mul_ps(c, _mm512_set1_ps(n as f32)), _mm512_set1_ps(0.5));
+        let (tu, tv) = (texel_coord(u, level.width()), texel_coord(v, level.height()));
+        let inside = |tc: __m512| _mm512_cmp_ps_mask::<_CMP_LT_OQ>(_mm512_abs_ps(tc), limit);
+        let axis = |tc: __m512| {
             let fl = _mm512_min_ps(_mm512_max_ps(_mm512_roundscale_ps::<0x09>(tc), neg_limit), limit);
             let i0 = _mm512_cvttps_epi32(fl);
             let cl = _mm512_min_ps(_mm512_max_ps(tc, neg_limit), limit);
@@ -179,8 +181,18 @@ pub unsafe fn bilinear16<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
             );
             (i0, weight_units16(w))
         };
-        let (i0, wx) = axis(u, level.width());
-        let (j0, wy) = axis(v, level.height());
+        // Within +-2^30 (and not NaN) every clamp above is the identity:
+        // floor(tc) is an integer in [-2^30, tc] (so its conversion back is
+        // exact), tc - floor(tc) is exact and in [0, 1), and its weight,
+        // below 32768, truncates as the clamped one does. The common case
+        // skips the clamps.
+        let inside_axis = |tc: __m512| {
+            let fl = _mm512_roundscale_ps::<0x09>(tc);
+            let w = _mm512_mul_ps(_mm512_sub_ps(tc, fl), _mm512_set1_ps(WEIGHT_ONE));
+            (_mm512_cvttps_epi32(fl), _mm512_cvttps_epi32(w))
+        };
+        let ((i0, wx), (j0, wy)) =
+            if inside(tu) & inside(tv) == 0xffff { (inside_axis(tu), inside_axis(tv)) } else { (axis(tu), axis(tv)) };
         let [ax, ay] = level.axes();
         let x0 = wrap_lanes::<WU>(i0, ax);
         let x1 = wrap_next::<WU>(x0, i0, ax);

@@ -223,9 +223,9 @@ pub unsafe fn bilinear8<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
     unsafe {
         let limit = _mm256_set1_ps(INDEX_LIMIT);
         let neg_limit = _mm256_set1_ps(-INDEX_LIMIT);
-        let half = _mm256_set1_ps(0.5);
-        let axis = |c: __m256, n: u32| {
-            let tc = _mm256_sub_ps(_mm256_mul_ps(c, _mm256_set1_ps(n as f32)), half);
+        let texel_coord = |c: __m256, n: u32| _mm256_sub_ps(_mm256_mul_ps(c, _mm256_set1_ps(n as f32)), _mm256_set1_ps(0.5));
+        let (tu, tv) = (texel_coord(u, level.width()), texel_coord(v, level.height()));
+        let axis = |tc: __m256| {
             let fl = _mm256_min_ps(_mm256_max_ps(_mm256_floor_ps(tc), neg_limit), limit);
             let i0 = _mm256_cvttps_epi32(fl);
             let cl = _mm256_min_ps(_mm256_max_ps(tc, neg_limit), limit);
@@ -235,8 +235,19 @@ pub unsafe fn bilinear8<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
             );
             (i0, weight_units8(w))
         };
-        let (i0, wx) = axis(u, level.width());
-        let (j0, wy) = axis(v, level.height());
+        // Within +-2^30 (and not NaN) every clamp above is the identity
+        // (see bilinear16): the common case skips them.
+        let inside = |tc: __m256| {
+            let abs = _mm256_andnot_ps(_mm256_set1_ps(-0.0), tc);
+            _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(abs, limit))
+        };
+        let inside_axis = |tc: __m256| {
+            let fl = _mm256_floor_ps(tc);
+            let w = _mm256_mul_ps(_mm256_sub_ps(tc, fl), _mm256_set1_ps(super::fixed::WEIGHT_ONE));
+            (_mm256_cvttps_epi32(fl), _mm256_cvttps_epi32(w))
+        };
+        let ((i0, wx), (j0, wy)) =
+            if inside(tu) & inside(tv) == 0xff { (inside_axis(tu), inside_axis(tv)) } else { (axis(tu), axis(tv)) };
         let [ax, ay] = level.axes();
         let one = _mm256_set1_epi32(1);
         let x0 = wrap_lanes(&t.wrap_u, i0, ax);
