@@ -41,8 +41,16 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             }
             // SAFETY: this function runs with AVX-512 F and BW.
             let rgba = unsafe { self.probe_group(p, j, count, width) };
-            for (o, c) in out[j..].iter_mut().zip(&rgba[..count]) {
-                *o = *c;
+            // Four at once where they fit (the slots past `count` are the
+            // next pixels', rewritten by the next groups); a variable-length
+            // copy would be a memmove call.
+            match out.get_mut(j..j + 4) {
+                Some(four) => four.copy_from_slice(&rgba),
+                None => {
+                    for (o, c) in out[j..].iter_mut().zip(&rgba[..count]) {
+                        *o = *c;
+                    }
+                }
             }
             j += count;
         }
