@@ -65,6 +65,8 @@ pub struct AnisoKernel<'a, WU, WV, D> {
 }
 
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for AnisoKernel<'_, WU, WV, D> {
+    const PADDED_TAIL: bool = true;
+
     #[inline(always)]
     fn sample(&self, uv: Vec2, d: &UvDerivatives) -> Vec4 {
         self.filter::<FloatArith>(uv, d)

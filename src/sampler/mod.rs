@@ -115,6 +115,11 @@ impl LodParams {
 
 /// A kernel bound to a texture: one filter, wrap pair and encoding.
 pub trait SampleKernel: Sync {
+    /// Whether the kernel's vector path runs its last partial group whole
+    /// over a padded run ([`Run::pad_tail`]), so producers of runs pad
+    /// them; kernels whose tail is cheap leave it false and skip the copy.
+    const PADDED_TAIL: bool = false;
+
     /// The filtered linear RGBA value at `uv` for a pixel with derivatives `d`.
     fn sample(&self, uv: Vec2, d: &UvDerivatives) -> Vec4;
 
@@ -432,6 +437,9 @@ fn batch_body<K: SampleKernel, const PATH: u8>(k: &K, uvs: &[Vec2], derivs: &[Uv
         for (i, (uv, d)) in uvs.iter().zip(ds).enumerate() {
             run.set_uv(i, *uv);
             run.set_derivatives(i, *d);
+        }
+        if K::PADDED_TAIL {
+            run.pad_tail();
         }
         #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
         if PATH == BatchPath::Avx2 as u8 {

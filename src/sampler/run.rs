@@ -45,6 +45,44 @@ impl Run {
         self.len = n.min(RUN_LEN);
     }
 
+    /// The length rounded up to a whole group of sixteen (at most
+    /// [`RUN_LEN`], a multiple of sixteen): the lanes a kernel may read.
+    #[inline(always)]
+    pub fn padded_len(&self) -> usize {
+        (self.len.div_ceil(16) * 16).min(RUN_LEN)
+    }
+
+    /// Copies the last pixel into the lanes `len..padded_len()`, so a
+    /// kernel's last group of eight or sixteen can run whole: those lanes
+    /// filter like the last pixel (the same levels, so a group that shares
+    /// levels still does) and their results are dropped. Each lane's
+    /// result depends only on its own inputs, so padding changes no pixel.
+    #[inline(always)]
+    pub fn pad_tail(&mut self) {
+        self.pad_tail_of(true);
+    }
+
+    /// [`Self::pad_tail`] of uv only, or (`derivatives`) of every
+    /// component: a run whose derivatives are not set pads only uv.
+    #[inline(always)]
+    pub fn pad_tail_of(&mut self, derivatives: bool) {
+        let (n, end) = (self.len, self.padded_len());
+        if n == 0 || n == end {
+            return;
+        }
+        let pad = |c: &mut [f32; RUN_LEN]| {
+            let last = c[n - 1];
+            c[n..end].fill(last);
+        };
+        pad(&mut self.u);
+        pad(&mut self.v);
+        if derivatives {
+            for c in [&mut self.dudx, &mut self.dvdx, &mut self.dudy, &mut self.dvdy] {
+                pad(c);
+            }
+        }
+    }
+
     /// Pixel `k`'s uv.
     #[inline(always)]
     pub fn uv(&self, k: usize) -> Vec2 {
@@ -123,5 +161,35 @@ pub(crate) fn each_pixel(run: &Run, out: &mut [u32], mut f: impl FnMut(Vec2, &Uv
     let ds = run.derivatives_all();
     for (k, (o, d)) in out.iter_mut().zip(&ds).enumerate().take(run.len()) {
         *o = f(run.uv(k), d);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn padding_copies_the_last_pixel_up_to_a_whole_sixteen() {
+        let mut run = Run::default();
+        run.set_len(19);
+        for k in 0..19 {
+            run.set_uv(k, Vec2::new(k as f32, -(k as f32)));
+            run.set_derivatives(k, UvDerivatives::new(k as f32, 1.0, 2.0, 3.0));
+        }
+        assert_eq!(run.padded_len(), 32);
+        run.pad_tail();
+        for k in 19..32 {
+            assert_eq!((run.uv(k), run.derivatives(k)), (run.uv(18), run.derivatives(18)), "lane {k}");
+        }
+        assert_eq!(run.u[32], 0.0, "nothing past the padded length");
+        // Without derivatives only uv is padded; a full run needs nothing.
+        run.set_len(3);
+        run.pad_tail_of(false);
+        assert_eq!((run.uv(15), run.dudx[15]), (run.uv(2), 15.0));
+        run.set_len(RUN_LEN);
+        assert_eq!(run.padded_len(), RUN_LEN);
+        let before = run.clone();
+        run.pad_tail();
+        assert_eq!(run.u, before.u);
     }
 }

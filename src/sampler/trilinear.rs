@@ -26,6 +26,8 @@ pub struct MipKernel<'a, WU, WV, D, const LINEAR_TEXEL: bool, const LINEAR_MIP: 
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const LINEAR_MIP: bool>
     SampleKernel for MipKernel<'_, WU, WV, D, LINEAR_TEXEL, LINEAR_MIP>
 {
+    const PADDED_TAIL: bool = true;
+
     #[inline(always)]
     fn sample(&self, uv: Vec2, d: &UvDerivatives) -> Vec4 {
         self.filter::<FloatArith>(uv, d)
@@ -137,26 +139,25 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
             return unsafe { self.run_wide16(run, out) };
         }
         // SAFETY: this function runs with AVX2.
-        unsafe { self.run_wide8_from(run, out, 0) };
+        unsafe { self.run_wide8_groups(run, out) };
     }
 
-    /// [`Self::run_wide8`] over pixels `start..` (`start` a multiple of 8).
+    /// [`Self::run_wide8`]'s groups of eight, the last one over the run's
+    /// padding ([`Run::pad_tail`]).
     ///
     /// # Safety
     /// The CPU must have AVX2.
     #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
     #[inline]
     #[target_feature(enable = "avx2")]
-    unsafe fn run_wide8_from(&self, run: &Run, out: &mut [u32], start: usize) {
+    unsafe fn run_wide8_groups(&self, run: &Run, out: &mut [u32]) {
         let n = run.len().min(out.len());
-        let start = start.min(n);
-        let end = start + (n - start) / 8 * 8;
-        for (g, o) in out[start..end].chunks_exact_mut(8).enumerate() {
-            let k = start + 8 * g;
+        for k in (0..n.min(run.padded_len())).step_by(8) {
+            let mut rgba = [0; 8];
             // SAFETY: this function runs with AVX2.
-            unsafe { self.group8(run, k, super::wide8::lambda8(&self.lod, self.size, run, k), o) };
+            unsafe { self.group8(run, k, super::wide8::lambda8(&self.lod, self.size, run, k), &mut rgba) };
+            super::wide8::keep_group(&mut out[k..n], &rgba);
         }
-        self.run_wide_from(run, out, end);
     }
 
     /// Pixels `k..k + 8` into `o` with their clamped LODs `lam8` (`None`

@@ -452,9 +452,26 @@ pub fn lanes(v: __m256) -> Lanes8 {
     unsafe { std::mem::transmute::<__m256, Lanes8>(v) }
 }
 
+/// The pixels of a group's results `rgba` that `out` (the rest of the run
+/// from the group's first pixel) has room for: all of them as one
+/// fixed-size copy, or the first `out.len()` of the last partial group.
+#[inline(always)]
+pub fn keep_group<const N: usize>(out: &mut [u32], rgba: &[u32; N]) {
+    match out.get_mut(..N) {
+        Some(o) => o.copy_from_slice(rgba),
+        None => {
+            for (o, c) in out.iter_mut().zip(rgba) {
+                *o = *c;
+            }
+        }
+    }
+}
+
 /// Level 0 of the run's eight-pixel groups into `out`, bilinear when
 /// `LINEAR` (else the nearest texels themselves); returns where the groups
-/// end (the caller does the rest four-wide).
+/// end (the caller does the rest four-wide). Whole groups only: for these
+/// cheap filters a last partial group over the padding costs more than
+/// the four-wide and single tail it replaces.
 #[inline]
 #[target_feature(enable = "avx2")]
 pub unsafe fn level0_run<const LINEAR: bool, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(

@@ -103,6 +103,9 @@ fn shade_tile_body<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
                 }
                 #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
                 run_coords::<DERIVS>(piece, params, a, b, j, &mut run);
+                if K::PADDED_TAIL {
+                    run.pad_tail_of(DERIVS);
+                }
                 let out = &mut color[row + (a - x0) as usize..row + (b - x0) as usize];
                 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
                 if AVX2 {

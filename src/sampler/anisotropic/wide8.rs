@@ -14,7 +14,7 @@ use super::super::fixed::{Accum, BYTE_SHIFT};
 use super::super::lod::UvDerivatives;
 use super::super::mode::LodModel;
 use super::super::run::{RUN_LEN, Run};
-use super::super::wide8::{bilinear8, log2_8, weight_units8};
+use super::super::wide8::{bilinear8, keep_group, log2_8, weight_units8};
 use super::super::wide16::avx512_available;
 use super::super::wrap::WrapAxis;
 use super::{AnisoKernel, AnisoPlan, PROBE_COUNT_SLACK};
@@ -47,9 +47,10 @@ pub(super) struct Plans8 {
 }
 
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
-    /// The run: each group of eight pixels planned at once, then each
-    /// pixel's probes; a group with a lane that needs a special case (and
-    /// the last `len % 8` pixels) planned pixel by pixel. With AVX-512 the
+    /// The run: each group of eight pixels planned at once (the last one
+    /// over the run's padding, [`Run::pad_tail`]), then each pixel's
+    /// probes; a group with a lane that needs a special case planned pixel
+    /// by pixel. With AVX-512 the
     /// probes of the planned groups go sixteen lanes at a time instead
     /// ([`Self::run_avx512`]).
     ///
@@ -61,28 +62,24 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         let wide16 = avx512_available();
         let mut p = Plans8::default();
         let n = run.len().min(out.len());
-        let end = n / 8 * 8;
-        for (g, o) in out[..end].chunks_exact_mut(8).enumerate() {
-            let k = 8 * g;
+        for k in (0..n.min(run.padded_len())).step_by(8) {
+            let mut rgba = [0; 8];
             // SAFETY (every block): this function runs with AVX2, and
             // with AVX-512 F and BW when wide16 is true.
             match unsafe { self.plans8(run, k, &mut p) } {
-                true if wide16 => unsafe { self.run_avx512(&p, o) },
+                true if wide16 => unsafe { self.run_avx512(&p, &mut rgba) },
                 true => {
-                    for (j, o) in o.iter_mut().enumerate() {
+                    for (j, o) in rgba.iter_mut().enumerate().take(n - k) {
                         *o = unsafe { self.probes_wide8(run.uv(k + j), &p.plan[j], p.lambda[j]) };
                     }
                 }
                 false => {
-                    for (j, o) in o.iter_mut().enumerate() {
+                    for (j, o) in rgba.iter_mut().enumerate().take(n - k) {
                         *o = unsafe { self.filter_fixed_wide8(run.uv(k + j), &run.derivatives(k + j)) };
                     }
                 }
             }
-        }
-        for (k, o) in out.iter_mut().enumerate().take(n).skip(end) {
-            // SAFETY: this function runs with AVX2.
-            *o = unsafe { self.filter_fixed_wide8(run.uv(k), &run.derivatives(k)) };
+            keep_group(&mut out[k..n], &rgba);
         }
     }
 

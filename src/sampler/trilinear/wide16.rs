@@ -8,7 +8,7 @@
 //! fixed path's operations in the same order (tests/fast_path.rs).
 
 use super::super::run::{RUN_LEN, Run};
-use super::super::wide8::{lambda8, lanes};
+use super::super::wide8::{keep_group, lambda8, lanes};
 use super::super::wide16::{bilinear16, weight_units16};
 use super::super::wrap::WrapAxis;
 use super::{GroupLevels, MipKernel, group_levels};
@@ -18,8 +18,8 @@ use std::arch::x86_64::*;
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const LINEAR_MIP: bool>
     MipKernel<'_, WU, WV, D, LINEAR_TEXEL, LINEAR_MIP>
 {
-    /// The run in groups of sixteen pixels (module docs); the last
-    /// `len % 16` pixels as the AVX2 path takes them.
+    /// The run in groups of sixteen pixels (module docs), the last one
+    /// over the run's padding ([`Run::pad_tail`]).
     ///
     /// # Safety
     /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
@@ -27,25 +27,24 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
     pub(super) unsafe fn run_wide16(&self, run: &Run, out: &mut [u32]) {
         let n = run.len().min(out.len());
-        let end = n / 16 * 16;
-        for (g, o) in out[..end].chunks_exact_mut(16).enumerate() {
-            let k = 16 * g;
+        for k in (0..n.min(run.padded_len())).step_by(16) {
             // SAFETY (every block): this function runs with AVX2 and AVX-512.
             let (lo, hi) = unsafe { (lambda8(&self.lod, self.size, run, k), lambda8(&self.lod, self.size, run, k + 8)) };
-            if let (Some(lo), Some(hi)) = (lo, hi)
-                && let Some(rgba) = unsafe { self.uniform16(run, k, lo, hi) }
-            {
-                o.copy_from_slice(&rgba);
-                continue;
-            }
-            let (first, second) = o.split_at_mut(8);
-            unsafe {
-                self.group8(run, k, lo, first);
-                self.group8(run, k + 8, hi, second);
-            }
+            let rgba = match (lo, hi) {
+                (Some(lo), Some(hi)) => unsafe { self.uniform16(run, k, lo, hi) },
+                _ => None,
+            };
+            let rgba = rgba.unwrap_or_else(|| {
+                let mut rgba = [0; 16];
+                let (first, second) = rgba.split_at_mut(8);
+                unsafe { self.group8(run, k, lo, first) };
+                if k + 8 < n {
+                    unsafe { self.group8(run, k + 8, hi, second) };
+                }
+                rgba
+            });
+            keep_group(&mut out[k..n], &rgba);
         }
-        // SAFETY: this function runs with AVX2.
-        unsafe { self.run_wide8_from(run, out, end) };
     }
 
     /// Pixels `k..k + 16` with clamped LODs `lo` (the first eight) and `hi`
