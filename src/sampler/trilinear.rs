@@ -74,18 +74,10 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
     #[inline(always)]
     fn run_wide(&self, run: &Run, out: &mut [u32]) {
-        self.run_wide_from(run, out, 0);
-    }
-
-    /// [`Self::run_wide`] over pixels `start..` (`start` a multiple of 4).
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-    #[inline(always)]
-    fn run_wide_from(&self, run: &Run, out: &mut [u32], start: usize) {
         let n = run.len().min(out.len());
-        let start = start.min(n);
-        let groups = start + (n - start) / 4 * 4;
-        for (g, o) in out[start..groups].chunks_exact_mut(4).enumerate() {
-            self.group4(run, start + 4 * g, None, o);
+        let groups = n / 4 * 4;
+        for (g, o) in out[..groups].chunks_exact_mut(4).enumerate() {
+            self.group4(run, 4 * g, None, o);
         }
         for (k, o) in out.iter_mut().enumerate().take(n).skip(groups) {
             *o = self.filter::<FixedArith>(run.uv(k), &run.derivatives(k));
