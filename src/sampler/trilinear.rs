@@ -147,8 +147,10 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
         for k in (0..n.min(run.padded_len())).step_by(8) {
             let mut rgba = [0; 8];
             // SAFETY: this function runs with AVX2.
-            unsafe { self.group8(run, k, super::wide8::lambda8(&self.lod, self.size, run, k), &mut rgba) };
-            super::wide8::keep_group(&mut out[k..n], &rgba);
+            unsafe {
+                self.group8(run, k, super::wide8::lambda8(&self.lod, self.size, run, k), &mut rgba);
+                super::wide8::store8(&mut out[k..n], &rgba);
+            }
         }
     }
 

@@ -138,6 +138,18 @@ impl Hex {
     }
 }
 
+/// Stores the first `out.len()` (at most sixteen) of a group's results
+/// `rgba` into `out`, as [`super::wide8::store8`] (one masked store).
+#[inline]
+#[target_feature(enable = "avx512f,avx512bw")]
+pub unsafe fn store16(out: &mut [u32], rgba: &[u32; 16]) {
+    let n = out.len().min(16) as u32;
+    let mask = ((1u32 << n) - 1) as u16;
+    // SAFETY: only lanes below out.len() are written (the mask), and the
+    // load reads the whole local array.
+    unsafe { _mm512_mask_storeu_epi32(out.as_mut_ptr().cast(), mask, _mm512_loadu_si512(rgba.as_ptr().cast())) };
+}
+
 /// Weights in 1/32768 units of sixteen lanes (`weight_units`).
 #[inline]
 #[target_feature(enable = "avx512f,avx512bw")]

@@ -452,18 +452,21 @@ pub fn lanes(v: __m256) -> Lanes8 {
     unsafe { std::mem::transmute::<__m256, Lanes8>(v) }
 }
 
-/// The pixels of a group's results `rgba` that `out` (the rest of the run
-/// from the group's first pixel) has room for: all of them as one
-/// fixed-size copy, or the first `out.len()` of the last partial group.
-#[inline(always)]
-pub fn keep_group<const N: usize>(out: &mut [u32], rgba: &[u32; N]) {
-    match out.get_mut(..N) {
-        Some(o) => o.copy_from_slice(rgba),
-        None => {
-            for (o, c) in out.iter_mut().zip(rgba) {
-                *o = *c;
-            }
-        }
+/// Stores the first `out.len()` (at most eight) of a group's results
+/// `rgba` into `out`, the rest of the run from the group's first pixel: a
+/// masked store, so the last partial group costs what a whole one does (a
+/// copy of a variable length would be a memmove call).
+#[inline]
+#[target_feature(enable = "avx2")]
+pub unsafe fn store8(out: &mut [u32], rgba: &[u32; 8]) {
+    let n = out.len().min(8) as i32;
+    let lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    let mask = _mm256_cmpgt_epi32(_mm256_set1_epi32(n), lanes);
+    // SAFETY: only lanes below out.len() are written (the mask), and the
+    // load reads the whole local array.
+    unsafe {
+        let v = _mm256_loadu_si256(rgba.as_ptr().cast());
+        _mm256_maskstore_epi32(out.as_mut_ptr().cast(), mask, v);
     }
 }
 

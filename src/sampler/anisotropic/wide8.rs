@@ -14,7 +14,7 @@ use super::super::fixed::{Accum, BYTE_SHIFT};
 use super::super::lod::UvDerivatives;
 use super::super::mode::LodModel;
 use super::super::run::{RUN_LEN, Run};
-use super::super::wide8::{bilinear8, keep_group, log2_8, weight_units8};
+use super::super::wide8::{bilinear8, log2_8, store8, weight_units8};
 use super::super::wide16::avx512_available;
 use super::super::wrap::WrapAxis;
 use super::{AnisoKernel, AnisoPlan, PROBE_COUNT_SLACK};
@@ -79,7 +79,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
                     }
                 }
             }
-            keep_group(&mut out[k..n], &rgba);
+            // SAFETY: this function runs with AVX2.
+            unsafe { store8(&mut out[k..n], &rgba) };
         }
     }
 

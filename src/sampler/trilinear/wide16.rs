@@ -8,8 +8,8 @@
 //! fixed path's operations in the same order (tests/fast_path.rs).
 
 use super::super::run::{RUN_LEN, Run};
-use super::super::wide8::{keep_group, lambda8, lanes};
-use super::super::wide16::{bilinear16, weight_units16};
+use super::super::wide8::{lambda8, lanes, store8};
+use super::super::wide16::{bilinear16, store16, weight_units16};
 use super::super::wrap::WrapAxis;
 use super::{GroupLevels, MipKernel, group_levels};
 use crate::texture::TexelDecode;
@@ -29,7 +29,17 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
         let n = run.len().min(out.len());
         for k in (0..n.min(run.padded_len())).step_by(16) {
             // SAFETY (every block): this function runs with AVX2 and AVX-512.
-            let (lo, hi) = unsafe { (lambda8(&self.lod, self.size, run, k), lambda8(&self.lod, self.size, run, k + 8)) };
+            let lo = unsafe { lambda8(&self.lod, self.size, run, k) };
+            if n - k <= 8 {
+                // A last group of at most eight pixels: eight lanes do.
+                let mut rgba = [0; 8];
+                unsafe {
+                    self.group8(run, k, lo, &mut rgba);
+                    store8(&mut out[k..n], &rgba);
+                }
+                continue;
+            }
+            let hi = unsafe { lambda8(&self.lod, self.size, run, k + 8) };
             let rgba = match (lo, hi) {
                 (Some(lo), Some(hi)) => unsafe { self.uniform16(run, k, lo, hi) },
                 _ => None,
@@ -37,13 +47,13 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
             let rgba = rgba.unwrap_or_else(|| {
                 let mut rgba = [0; 16];
                 let (first, second) = rgba.split_at_mut(8);
-                unsafe { self.group8(run, k, lo, first) };
-                if k + 8 < n {
-                    unsafe { self.group8(run, k + 8, hi, second) };
+                unsafe {
+                    self.group8(run, k, lo, first);
+                    self.group8(run, k + 8, hi, second);
                 }
                 rgba
             });
-            keep_group(&mut out[k..n], &rgba);
+            unsafe { store16(&mut out[k..n], &rgba) };
         }
     }
 
