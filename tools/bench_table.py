@@ -114,7 +114,7 @@ def main():
         "",
         "Msamples/s, one thread, 512x512 RGBA8 noise texture with its mip chain, 64K samples per batch. "
         "`f32`: `Sampler::sample_batch` (linear f32 out); `rgba8`: `Sampler::sample_batch_rgba8` "
-        "(the renderer's fixed-point path, eight-wide with AVX2 or four-wide with SSE4.1). `magnified` / `minified`: random uvs at 0.5 / 4 "
+        "(the renderer's fixed-point path, sixteen-wide with AVX-512, eight-wide with AVX2 or four-wide with SSE4.1, whichever the CPU has). `magnified` / `minified`: random uvs at 0.5 / 4 "
         "texels per pixel; `scanline`: rows of 64 samples stepping 4 texels per pixel, as a rasterized span.",
         "",
         *sampler_table(res),
