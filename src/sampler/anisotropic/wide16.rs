@@ -18,8 +18,8 @@ use crate::texture::TexelDecode;
 use std::arch::x86_64::*;
 
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
-    /// The pixels of plans `p` (eight from run pixel `k`) into `out`, in
-    /// packed sixteen-lane groups (module docs).
+    /// The eight pixels planned in `p` into `out` (their eight places in
+    /// the run), in packed sixteen-lane groups (module docs).
     ///
     /// # Safety
     /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
