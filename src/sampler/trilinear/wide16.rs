@@ -2,16 +2,16 @@
 //! time with AVX-512 (run-time chosen, see [`super::super::wide16`]).
 //!
 //! A group of sixteen pixels that all read the same levels (the rule of
-//! [`group_levels`]) is one [`bilinear16`] per level and one lerp; any
+//! `group_levels`, here in mask form) is one [`bilinear16`] per level and one lerp; any
 //! other group is two groups of eight, as the AVX2 path takes them. The
 //! LODs are the eight-lane [`lambda8`]'s, so every lane does the scalar
 //! fixed path's operations in the same order (tests/fast_path.rs).
 
 use super::super::run::{RUN_LEN, Run};
-use super::super::wide8::{lambda8, lanes, store8};
+use super::super::wide8::{lambda8, store8};
 use super::super::wide16::{bilinear16, store16, weight_units16};
 use super::super::wrap::WrapAxis;
-use super::{GroupLevels, MipKernel, group_levels};
+use super::{GroupLevels, MipKernel};
 use crate::texture::TexelDecode;
 use std::arch::x86_64::*;
 
@@ -68,10 +68,13 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
         if !LINEAR_TEXEL {
             return None;
         }
-        let (l, h) = (lanes(lo), lanes(hi));
-        let lam: [f32; 16] = std::array::from_fn(|i| if i < 8 { l[i] } else { h[i - 8] });
+        let lam = _mm512_castpd_ps(_mm512_insertf64x4::<1>(
+            _mm512_castpd256_pd512(_mm256_castps_pd(lo)),
+            _mm256_castps_pd(hi),
+        ));
         let last = self.texels.last_level();
-        let levels = group_levels::<LINEAR_MIP>(&lam, last)?;
+        // SAFETY: this function runs with AVX-512 F and BW.
+        let levels = unsafe { group_levels16::<LINEAR_MIP>(lam, last) }?;
         let sixteen = |c: &[f32; RUN_LEN]| c.get(k..k + 16).map(|s| unsafe { _mm512_loadu_ps(s.as_ptr()) });
         let (u, v) = (sixteen(&run.u)?, sixteen(&run.v)?);
         let t = &self.texels;
@@ -79,7 +82,6 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
         let texels = match levels {
             GroupLevels::One(l) => unsafe { bilinear16(t, t.level(l), u, v) },
             GroupLevels::Pair(l) => unsafe {
-                let lam = _mm512_loadu_ps(lam.as_ptr());
                 let lam = _mm512_min_ps(lam, _mm512_set1_ps(last as f32));
                 let w = weight_units16(_mm512_sub_ps(lam, _mm512_set1_ps(l as f32)));
                 bilinear16(t, t.level(l), u, v).lerp(bilinear16(t, t.level(l + 1), u, v), w)
@@ -87,4 +89,40 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
         };
         Some(unsafe { texels.to_rgba8() })
     }
+}
+
+/// [`group_levels`] of sixteen clamped LODs in mask form: the same rule
+/// and the same answer (lambda8's LODs are finite, so the scalar form's
+/// comparisons and truncations are these lane by lane).
+///
+/// # Safety
+/// The CPU must have AVX-512 F and BW.
+#[inline]
+#[target_feature(enable = "avx512f,avx512bw")]
+unsafe fn group_levels16<const LINEAR_MIP: bool>(lam: __m512, last: usize) -> Option<GroupLevels> {
+    let zero = _mm512_setzero_ps();
+    if _mm512_cmp_ps_mask::<_CMP_LE_OQ>(lam, zero) == 0xffff {
+        return Some(GroupLevels::One(0));
+    }
+    if _mm512_cmp_ps_mask::<_CMP_GT_OQ>(lam, zero) != 0xffff {
+        return None;
+    }
+    let capped = _mm512_min_ps(lam, _mm512_set1_ps(last as f32));
+    // lam > 0, so truncation is `as usize`; nearest_level is
+    // ceil_positive(x + 0.5) - 1 (at least 0).
+    let level = if LINEAR_MIP {
+        _mm512_cvttps_epi32(capped)
+    } else {
+        let x = _mm512_add_ps(capped, _mm512_set1_ps(0.5));
+        let t = _mm512_cvttps_epi32(x);
+        let up = _mm512_cmp_ps_mask::<_CMP_LT_OQ>(_mm512_cvtepi32_ps(t), x);
+        let ceil = _mm512_mask_add_epi32(t, up, t, _mm512_set1_epi32(1));
+        _mm512_max_epi32(_mm512_sub_epi32(ceil, _mm512_set1_epi32(1)), _mm512_setzero_si512())
+    };
+    let first = _mm512_permutexvar_epi32(_mm512_setzero_si512(), level);
+    if _mm512_cmpeq_epi32_mask(level, first) != 0xffff {
+        return None;
+    }
+    let lvl = _mm_cvtsi128_si32(_mm512_castsi512_si128(level)) as usize;
+    Some(if LINEAR_MIP && lvl < last { GroupLevels::Pair(lvl) } else if LINEAR_MIP { GroupLevels::One(last) } else { GroupLevels::One(lvl) })
 }
