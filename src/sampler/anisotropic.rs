@@ -16,6 +16,8 @@ use super::SampleKernel;
 use super::lod::UvDerivatives;
 use super::run::{Run, each_pixel};
 use super::texels::{Arith, FixedArith, FloatArith, Texels};
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+use super::trilinear::GroupLevels;
 use super::wrap::WrapAxis;
 use crate::texture::TexelDecode;
 use glam::{Vec2, Vec4};
@@ -167,18 +169,12 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             return self.filter_planned::<FixedArith>(uv, &p, lambda);
         }
         let t = &self.texels;
-        let last = t.last_level();
-        let probe4 = |u, v| {
-            if lambda <= 0.0 {
-                return bilinear4(t, t.level(0), u, v);
+        let levels = GroupLevels::linear_mip(lambda, t.last_level());
+        let probe4 = |u, v| match levels {
+            (GroupLevels::One(l), _) => bilinear4(t, t.level(l), u, v),
+            (GroupLevels::Pair(l), w) => {
+                bilinear4(t, t.level(l), u, v).lerp(bilinear4(t, t.level(l + 1), u, v), weight_units4([w; 4]))
             }
-            let lam = lambda.min(last as f32);
-            let lvl = lam as usize;
-            let b0 = bilinear4(t, t.level(lvl), u, v);
-            if lvl >= last {
-                return b0;
-            }
-            b0.lerp(bilinear4(t, t.level(lvl + 1), u, v), weight_units4([lam - lvl as f32; 4]))
         };
         let mut sum = Accum::zero();
         for g in (0..p.probes).step_by(4) {

@@ -263,12 +263,28 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
 
 /// The level(s) a group of pixels reads together.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum GroupLevels {
+pub(super) enum GroupLevels {
     /// One level for every pixel (magnified: level 0; beyond the chain:
     /// the last level; nearest-level filters: the shared nearest level).
     One(usize),
     /// Levels `l` and `l + 1`, lerped by each pixel's LOD fraction.
     Pair(usize),
+}
+
+impl GroupLevels {
+    /// What one pixel with clamped LOD `lambda` reads under a linear mip
+    /// filter (a trilinear probe), and the lerp weight of a pair: level 0
+    /// when magnified, the last level at or beyond the chain's end, else
+    /// `l = trunc(min(lambda, last))` and `l + 1` by `min(lambda, last) - l`.
+    #[inline(always)]
+    pub(super) fn linear_mip(lambda: f32, last: usize) -> (Self, f32) {
+        if lambda <= 0.0 {
+            return (Self::One(0), 0.0);
+        }
+        let lam = lambda.min(last as f32);
+        let lvl = lam as usize;
+        if lvl >= last { (Self::One(lvl), 0.0) } else { (Self::Pair(lvl), lam - lvl as f32) }
+    }
 }
 
 /// What a group with clamped LODs `lam` (from `LodParams`) reads, when all

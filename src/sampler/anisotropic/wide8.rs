@@ -17,6 +17,7 @@ use super::super::run::{RUN_LEN, Run};
 use super::super::wide8::{bilinear8, log2_8, store8, weight_units8};
 use super::super::wide16::avx512_available;
 use super::super::wrap::WrapAxis;
+use super::super::trilinear::GroupLevels;
 use super::{AnisoKernel, AnisoPlan, PROBE_COUNT_SLACK};
 use crate::texture::TexelDecode;
 use glam::Vec2;
@@ -50,9 +51,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The run: each group of eight pixels planned at once (the last one
     /// over the run's padding, [`Run::pad_tail`]), then each pixel's
     /// probes; a group with a lane that needs a special case planned pixel
-    /// by pixel. With AVX-512 the
-    /// probes of the planned groups go sixteen lanes at a time instead
-    /// ([`Self::run_avx512`]).
+    /// by pixel. With AVX-512 the probes of the planned groups go sixteen
+    /// lanes at a time instead ([`Self::run_avx512`]).
     ///
     /// # Safety
     /// The CPU must have AVX2.
@@ -85,9 +85,10 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     }
 
     /// Writes the plans of pixels `k..k + 8` as [`Self::plan_for`] makes
-    /// them into `out`, or returns false when a lane is not the common case: the Exact model (an
-    /// SVD per pixel), a NaN or infinite entry or column length, or a
-    /// `rho_max / eta` whose logarithm leaves the table (zero, subnormal).
+    /// them into `out`, or returns false when a lane is not the common
+    /// case: the Exact model (an SVD per pixel), a NaN or infinite entry or
+    /// column length, or a `rho_max / eta` whose logarithm leaves the table
+    /// (zero, subnormal).
     ///
     /// # Safety
     /// The CPU must have AVX2.
@@ -155,7 +156,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         }
         out.lambda = lanes(clamped);
         // What the probe groups read: probe_at's terms and the levels of
-        // AnisoKernel::levels, lane by lane.
+        // GroupLevels::linear_mip, lane by lane.
         let store = |to: &mut [f32; 12], x: __m256| unsafe { _mm256_storeu_ps(to.as_mut_ptr(), x) };
         store(&mut out.u, load(&run.u));
         store(&mut out.v, load(&run.v));
@@ -206,19 +207,16 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             return self.probes_fixed4(uv, p, lambda);
         }
         let t = &self.texels;
-        let last = t.last_level();
+        let levels = GroupLevels::linear_mip(lambda, t.last_level());
         // SAFETY (every block below): this function runs with AVX2.
         let probe8 = |u, v| unsafe {
-            if lambda <= 0.0 {
-                return bilinear8(t, t.level(0), u, v);
+            match levels {
+                (GroupLevels::One(l), _) => bilinear8(t, t.level(l), u, v),
+                (GroupLevels::Pair(l), w) => {
+                    let w = weight_units8(_mm256_set1_ps(w));
+                    bilinear8(t, t.level(l), u, v).lerp(bilinear8(t, t.level(l + 1), u, v), w)
+                }
             }
-            let lam = lambda.min(last as f32);
-            let lvl = lam as usize;
-            let b0 = bilinear8(t, t.level(lvl), u, v);
-            if lvl >= last {
-                return b0;
-            }
-            b0.lerp(bilinear8(t, t.level(lvl + 1), u, v), weight_units8(_mm256_set1_ps(lam - lvl as f32)))
         };
         // probe_at: uv + span * (i * step - 0.5), per component, same
         // order; lane j of group g is probe min(g + j, last probe).
