@@ -284,4 +284,66 @@ mod tests {
             assert_eq!(used.as_bytes(), fresh_plane.as_bytes());
         }
     }
+
+    /// Small quads in one tile: their spans (eight pixels) share runs
+    /// across rows and triangles, and each pixel still shows the nearest
+    /// quad covering it, the first drawn on a tie, as drawn alone.
+    #[test]
+    fn packed_small_spans_keep_the_depth_order_of_drawing() {
+        use crate::scene::{Scene, Triangle, Vertex};
+        use crate::texture::{ColorEncoding, Texture};
+        // 4x1 clamp: u = 0.125 reads red, u = 0.875 green.
+        let mut tex = Texture::from_fn(4, 1, ColorEncoding::Linear, |x, _| {
+            if x < 2 { [255, 0, 0, 255] } else { [0, 255, 0, 255] }
+        })
+        .unwrap();
+        tex.build_mips();
+        let quad = |x0: f64, y0: f64, z: f64, u: f64| -> Vec<Triangle> {
+            // An 8x8-pixel quad of the 64x64 image at pixel (x0, y0).
+            let (x1, y1) = (x0 + 8.0, y0 + 8.0);
+            let p = |x: f64, y: f64| Vertex::from_array([x / 32.0 - 1.0, 1.0 - y / 32.0, z, 1.0, u, 0.5]);
+            vec![[p(x0, y0), p(x1, y0), p(x1, y1)], [p(x0, y0), p(x1, y1), p(x0, y1)]]
+        };
+        // Red quads on a grid; green ones shifted by (3, 5), in front of
+        // the even cells and behind the odd ones, drawn after or before.
+        let cells: Vec<(f64, f64, bool)> =
+            (0..6).flat_map(|i| (0..6).map(move |j| (4.0 + 9.0 * i as f64, 2.0 + 9.0 * j as f64, (i + j) % 2 == 0))).collect();
+        let red_z = |_: bool| 0.5;
+        let green_z = |even: bool| if even { 0.2 } else { 0.8 };
+        let red = |&(x, y, even): &(f64, f64, bool)| quad(x, y, red_z(even), 0.125);
+        let green = |&(x, y, even): &(f64, f64, bool)| quad(x + 3.0, y + 5.0, green_z(even), 0.875);
+        // Each cell's two quads one after the other, so their spans share
+        // runs: red then green, or green then red.
+        let pairs = |green_first: bool| -> Vec<Triangle> {
+            cells.iter().flat_map(|c| if green_first { [green(c), red(c)] } else { [red(c), green(c)] }.concat()).collect()
+        };
+        let wrap = Wrap::both(WrapMode::Clamp);
+        let scene = |tris: Vec<Triangle>| Scene::new("packed", 64, 64, wrap, [0.0, 0.0, 1.0, 1.0], tris).unwrap();
+        let r = Renderer::new(1).unwrap();
+        for mode in [FilterMode::Point, FilterMode::Trilinear, "aniso16".parse().unwrap()] {
+            let opts = RenderOptions::with_mode(mode);
+            let alone_red = r.render(&scene(cells.iter().flat_map(red).collect()), &tex, &opts).unwrap();
+            let alone_green = r.render(&scene(cells.iter().flat_map(green).collect()), &tex, &opts).unwrap();
+            let blue = [0, 0, 255, 255];
+            for tris in [pairs(false), pairs(true)] {
+                let both = r.render(&scene(tris), &tex, &opts).unwrap();
+                for (y, x) in (0..64).flat_map(|y| (0..64).map(move |x| (y, x))) {
+                    let (pr, pg) = (alone_red.pixel(x, y), alone_green.pixel(x, y));
+                    // Green is in front exactly where its cell is even.
+                    let cell = cells.iter().find(|&&(cx, cy, _)| {
+                        let (gx, gy) = (cx + 3.0, cy + 5.0);
+                        (x as f64) >= gx && (x as f64) < gx + 8.0 && (y as f64) >= gy && (y as f64) < gy + 8.0
+                    });
+                    let green_in_front = cell.is_some_and(|c| c.2);
+                    let want = match (pr != blue, pg != blue) {
+                        (true, true) => if green_in_front { pg } else { pr },
+                        (true, false) => pr,
+                        (false, true) => pg,
+                        (false, false) => blue,
+                    };
+                    assert_eq!(both.pixel(x, y), want, "{mode} pixel ({x}, {y})");
+                }
+            }
+        }
+    }
 }

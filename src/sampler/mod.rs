@@ -23,6 +23,8 @@ mod wide;
 mod wide16;
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
 mod wide8;
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+pub(crate) use wide8::store8;
 mod wrap;
 
 pub use anisotropic::{AnisoKernel, AnisoPlan, PROBE_COUNT_SLACK, plan as aniso_plan};

@@ -1,17 +1,21 @@
 //! Shading: the one place the sampler is called. For each piece binned to
-//! a tile, walk its exact row spans, cut each span into runs of visible
-//! pixels (depth test), compute the run's uv (and derivatives when the
-//! filter needs a LOD) into small arrays, and hand the whole run to the
-//! kernel's [`SampleKernel::shade_run`], which writes RGBA8 straight into
-//! the tile row. Runs keep the per-pixel loops free of branches on the
-//! depth buffer and let the kernel use its fixed-point path.
+//! a tile, walk its exact row spans, cut each span into spans of visible
+//! pixels (depth test), compute their uv (and derivatives when the filter
+//! needs a LOD) into a run's small arrays, packing short spans of any
+//! rows and pieces into one run ([`pack`]), and hand the whole run to the
+//! kernel's [`SampleKernel::shade_run`], which writes RGBA8 into the tile
+//! row (a run of one span) or a buffer copied out span by span. Runs keep
+//! the per-pixel loops free of branches on the depth buffer and let the
+//! kernel use its fixed-point path.
 
 mod depth;
+mod pack;
 
 use crate::framebuffer::{TILE_SIZE, TileBuffers};
 use crate::raster::{Interpolation, LodGranularity, Piece, to_uv_derivatives};
 use crate::sampler::{RUN_LEN, Run, SampleKernel};
 use glam::{DVec2, Vec2};
+use pack::SpanPacker;
 
 /// Interpolation settings of a draw.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -73,7 +77,7 @@ fn shade_tile_body<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
 ) {
     let rect = tile.rect;
     let stride = TILE_SIZE.min(rect.width()) as usize;
-    let mut run = Run::default();
+    let mut packer = SpanPacker::default();
     for &k in bin {
         let piece = &pieces[k as usize];
         let s = &piece.setup;
@@ -93,32 +97,12 @@ fn shade_tile_body<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
             let row = (j - rect.y0) as usize * stride;
             let x0 = rect.x0;
             let mut shade = |a: u32, b: u32, color: &mut [u32]| {
-                #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-                if AVX2 {
-                    // SAFETY: AVX2 is true only inside shade_tile_avx2,
-                    // entered after avx2_available().
-                    unsafe { run_coords_avx2::<DERIVS>(piece, params, a, b, j, &mut run) };
-                } else {
-                    run_coords::<DERIVS>(piece, params, a, b, j, &mut run);
-                }
-                #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
-                run_coords::<DERIVS>(piece, params, a, b, j, &mut run);
-                if K::PADDED_TAIL {
-                    run.pad_tail_of(DERIVS);
-                }
-                let out = &mut color[row + (a - x0) as usize..row + (b - x0) as usize];
-                #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-                if AVX2 {
-                    // SAFETY: AVX2 is true only inside shade_tile_avx2,
-                    // entered after avx2_available().
-                    unsafe { kernel.shade_run_avx2(&run, out) };
-                    return;
-                }
-                kernel.shade_run(&run, out);
+                let dst = row + (a - x0) as usize;
+                packer.push::<K, DERIVS, AVX2>(kernel, piece, params, (a, b, j), dst, color);
             };
             // Depth LESS against the tile's buffer (or the far plane when
             // there is none), written for visible pixels; contiguous
-            // visible pixels form one run.
+            // visible pixels form one span.
             let z0 = s.depth.at(i0 as f64 + 0.5, y);
             let z_at = |i: u32| (z0 + (i - i0) as f64 * s.depth.dx) as f32;
             // Without a buffer the test is "z < 1"; z(i) is monotone in i
@@ -135,7 +119,7 @@ fn shade_tile_body<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
                 Some(d) => depth::test_span(&mut d[base..base + n], z0, s.depth.dx),
                 None => (0..n).fold(0u64, |v, k| v | (u64::from(z_at(i0 + k as u32) < 1.0) << k)),
             };
-            // Each run of set bits is one run of visible pixels.
+            // Each run of set bits is one span of visible pixels.
             while visible != 0 {
                 let a = visible.trailing_zeros();
                 let len = (!(visible >> a)).trailing_zeros();
@@ -144,6 +128,7 @@ fn shade_tile_body<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
             }
         }
     }
+    packer.flush::<K, DERIVS, AVX2>(kernel, &mut tile.color);
 }
 
 /// [`run_coords`] compiled with AVX2 (a closure does not take its
@@ -155,19 +140,38 @@ fn shade_tile_body<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
 #[inline]
 #[target_feature(enable = "avx2")]
-unsafe fn run_coords_avx2<const DERIVS: bool>(piece: &Piece, params: ShadeParams, a: u32, b: u32, j: u32, run: &mut Run) {
-    run_coords::<DERIVS>(piece, params, a, b, j, run);
+unsafe fn run_coords_avx2<const DERIVS: bool>(
+    piece: &Piece,
+    params: ShadeParams,
+    a: u32,
+    b: u32,
+    j: u32,
+    lane: usize,
+    run: &mut Run,
+) {
+    run_coords::<DERIVS>(piece, params, a, b, j, lane, run);
 }
 
 /// uv (f32) and, when `DERIVS`, derivatives of the pixels `a..b` of row
-/// `j` into `run`. Plane values are evaluated at each pixel from the run
-/// start (`f0 + k * dx` in f64: no drift from repeated additions); loops
-/// write one component array each, so they vectorise.
+/// `j` into lanes `lane..lane + b - a` of `run`, which then ends there
+/// (`lane + b - a <= RUN_LEN`). Plane values are evaluated at each pixel
+/// from the span start (`f0 + k * dx` in f64: no drift from repeated
+/// additions); loops write one component array each, so they vectorise.
 #[inline(always)]
-fn run_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, a: u32, b: u32, j: u32, run: &mut Run) {
+#[allow(clippy::too_many_arguments)]
+fn run_coords<const DERIVS: bool>(
+    piece: &Piece,
+    params: ShadeParams,
+    a: u32,
+    b: u32,
+    j: u32,
+    lane: usize,
+    run: &mut Run,
+) {
     let s = &piece.setup;
-    let n = (b - a) as usize;
-    run.set_len(n);
+    let lane = lane.min(RUN_LEN);
+    let n = ((b - a) as usize).min(RUN_LEN - lane);
+    run.set_len(lane + n);
     let (x0, y) = (a as f64 + 0.5, j as f64 + 0.5);
     if DERIVS && params.granularity != LodGranularity::Pixel {
         // Derivatives not from the pixel's own planes: the uv comes from
@@ -189,31 +193,34 @@ fn run_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, a: u32, b:
                 _ => piece.triangle_derivatives.unwrap_or_default(),
             };
             let uv = s.uv_at(params.interp, i as f64 + 0.5, y);
-            run.set_uv(k, Vec2::new(uv.x as f32, uv.y as f32));
-            run.set_derivatives(k, to_uv_derivatives(dx, dy));
+            run.set_uv(lane + k, Vec2::new(uv.x as f32, uv.y as f32));
+            run.set_derivatives(lane + k, to_uv_derivatives(dx, dy));
         }
         return;
     }
+    let Run { u, v, dudx, dvdx, dudy, dvdy, .. } = run;
+    let span = lane..lane + n;
+    let (u, v) = (&mut u[span.clone()], &mut v[span.clone()]);
     match params.interp {
         Interpolation::Perspective => {
             let (q0, uw0, vw0) = (s.inv_w.at(x0, y), s.u_w.at(x0, y), s.v_w.at(x0, y));
             let (dq, duw, dvw) = (s.inv_w.dx, s.u_w.dx, s.v_w.dx);
             let (dqy, duwy, dvwy) = (s.inv_w.dy, s.u_w.dy, s.v_w.dy);
-            let Run { u: ru, v: rv, dudx, dvdx, dudy, dvdy, .. } = run;
-            let n = n.min(RUN_LEN);
+            let (dudx, dvdx) = (&mut dudx[span.clone()], &mut dvdx[span.clone()]);
+            let (dudy, dvdy) = (&mut dudy[span.clone()], &mut dvdy[span]);
             for k in 0..n {
                 let kf = k as f64;
                 let (q, uw, vw) = (q0 + kf * dq, uw0 + kf * duw, vw0 + kf * dvw);
                 let r = 1.0 / q;
-                let (u, v) = (uw * r, vw * r);
-                ru[k] = u as f32;
-                rv[k] = v as f32;
+                let (uk, vk) = (uw * r, vw * r);
+                u[k] = uk as f32;
+                v[k] = vk as f32;
                 if DERIVS {
                     // The quotient rule, as TriangleSetup::perspective_from_planes.
-                    dudx[k] = ((duw - u * dq) * r) as f32;
-                    dvdx[k] = ((dvw - v * dq) * r) as f32;
-                    dudy[k] = ((duwy - u * dqy) * r) as f32;
-                    dvdy[k] = ((dvwy - v * dqy) * r) as f32;
+                    dudx[k] = ((duw - uk * dq) * r) as f32;
+                    dvdx[k] = ((dvw - vk * dq) * r) as f32;
+                    dudy[k] = ((duwy - uk * dqy) * r) as f32;
+                    dvdy[k] = ((dvwy - vk * dqy) * r) as f32;
                 }
             }
         }
@@ -221,12 +228,12 @@ fn run_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, a: u32, b:
             let (u0, v0) = (s.u.at(x0, y), s.v.at(x0, y));
             for k in 0..n {
                 let kf = k as f64;
-                run.u[k] = (u0 + kf * s.u.dx) as f32;
-                run.v[k] = (v0 + kf * s.v.dx) as f32;
+                u[k] = (u0 + kf * s.u.dx) as f32;
+                v[k] = (v0 + kf * s.v.dx) as f32;
             }
             if DERIVS {
                 let d = to_uv_derivatives(DVec2::new(s.u.dx, s.v.dx), DVec2::new(s.u.dy, s.v.dy));
-                for k in 0..n {
+                for k in span {
                     run.set_derivatives(k, d);
                 }
             }

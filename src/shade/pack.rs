@@ -1,0 +1,142 @@
+//! Packing a piece's visible spans into runs.
+//!
+//! A span is one row's visible pixels of a piece in a tile. Small
+//! triangles have short spans (the tunnel's average about eleven pixels),
+//! and a run per span would leave most of a kernel's sixteen-lane groups
+//! to padding and pay the run's set-up per span. So consecutive spans
+//! share a run until the next would not fit, across rows and pieces (a
+//! draw has one kernel; each span's coordinates come from its own piece);
+//! the run is shaded into a buffer and each span copied to its row. A run
+//! that holds one span is shaded straight into the tile, so full tile rows
+//! cost no copy.
+//!
+//! Colours land in the order the spans were pushed: runs are shaded in
+//! order and a run's spans copied in order. So where a later piece passed
+//! the depth test over an earlier one (the test and the depth write happen
+//! at push time), its colour is the one that stays, as without packing.
+
+use super::{ShadeParams, run_coords};
+use crate::raster::Piece;
+use crate::sampler::{RUN_LEN, Run, SampleKernel};
+
+/// Where a span of the run goes.
+#[derive(Debug, Clone, Copy, Default)]
+struct Span {
+    /// Its first pixel in the tile's colour buffer.
+    dst: u32,
+    /// Its first lane in the run.
+    lane: u8,
+    /// Its length in pixels (1..=RUN_LEN).
+    len: u8,
+}
+
+/// A run being filled with spans (module docs). `AVX2` is
+/// true only when the methods are inlined into the AVX2 tile loop.
+pub(super) struct SpanPacker {
+    run: Run,
+    spans: [Span; RUN_LEN],
+    count: usize,
+    /// The shaded run before its spans are copied out; eight lanes of
+    /// slack so the copy moves whole groups of eight.
+    out: [u32; RUN_LEN + 8],
+}
+
+impl Default for SpanPacker {
+    fn default() -> Self {
+        Self { run: Run::default(), spans: [Span::default(); RUN_LEN], count: 0, out: [0; RUN_LEN + 8] }
+    }
+}
+
+impl SpanPacker {
+    /// Adds pixels `a..b` of row `j` of `piece` (at most [`RUN_LEN`]),
+    /// whose colours go to `color[dst..dst + b - a]`;
+    /// shades the run first when they would not fit.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn push<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
+        &mut self,
+        kernel: &K,
+        piece: &Piece,
+        params: ShadeParams,
+        (a, b, j): (u32, u32, u32),
+        dst: usize,
+        color: &mut [u32],
+    ) {
+        let n = (b - a) as usize;
+        if self.run.len() + n > RUN_LEN {
+            self.flush::<K, DERIVS, AVX2>(kernel, color);
+        }
+        let lane = self.run.len();
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+        if AVX2 {
+            // SAFETY: AVX2 is true only inside shade_tile_avx2, entered
+            // after avx2_available().
+            unsafe { super::run_coords_avx2::<DERIVS>(piece, params, a, b, j, lane, &mut self.run) };
+        } else {
+            run_coords::<DERIVS>(piece, params, a, b, j, lane, &mut self.run);
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
+        run_coords::<DERIVS>(piece, params, a, b, j, lane, &mut self.run);
+        self.spans[self.count] = Span { dst: dst as u32, lane: lane as u8, len: n as u8 };
+        self.count += 1;
+    }
+
+    /// Shades the run's spans into `color` and empties it.
+    #[inline(always)]
+    pub(super) fn flush<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
+        &mut self,
+        kernel: &K,
+        color: &mut [u32],
+    ) {
+        if self.count == 0 {
+            return;
+        }
+        if K::PADDED_TAIL {
+            self.run.pad_tail_of(DERIVS);
+        }
+        let n = self.run.len();
+        if self.count == 1 {
+            let dst = self.spans[0].dst as usize;
+            Self::shade::<K, AVX2>(kernel, &self.run, &mut color[dst..dst + n]);
+        } else {
+            Self::shade::<K, AVX2>(kernel, &self.run, &mut self.out[..n]);
+            for s in &self.spans[..self.count] {
+                let (dst, lane, len) = (s.dst as usize, s.lane as usize, s.len as usize);
+                copy_span::<AVX2>(&mut color[dst..dst + len], &self.out[lane..lane + len + 8]);
+            }
+        }
+        self.run.set_len(0);
+        self.count = 0;
+    }
+
+    #[inline(always)]
+    fn shade<K: SampleKernel, const AVX2: bool>(kernel: &K, run: &Run, out: &mut [u32]) {
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+        if AVX2 {
+            // SAFETY: AVX2 is true only inside shade_tile_avx2, entered
+            // after avx2_available().
+            unsafe { kernel.shade_run_avx2(run, out) };
+            return;
+        }
+        kernel.shade_run(run, out);
+    }
+}
+
+/// `dst.copy_from_slice(&src[..dst.len()])`, with AVX2 in masked groups of
+/// eight (`src` has eight values of slack): spans are short, and a copy of
+/// variable length is a call to memmove.
+#[inline(always)]
+fn copy_span<const AVX2: bool>(dst: &mut [u32], src: &[u32]) {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    if AVX2 {
+        for (k, d) in dst.chunks_mut(8).enumerate() {
+            if let Some(eight) = src.get(8 * k..8 * k + 8).and_then(|s| <&[u32; 8]>::try_from(s).ok()) {
+                // SAFETY: AVX2 is true only inside shade_tile_avx2,
+                // entered after avx2_available().
+                unsafe { crate::sampler::store8(d, eight) };
+            }
+        }
+        return;
+    }
+    dst.copy_from_slice(&src[..dst.len()]);
+}
