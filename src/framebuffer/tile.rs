@@ -68,15 +68,25 @@ impl TileGrid {
         TileRect { x0, y0, x1: (x0 + TILE_SIZE).min(self.width), y1: (y0 + TILE_SIZE).min(self.height) }
     }
 
-    /// For each tile, the pieces whose bounding box overlaps it, in drawing
-    /// order (so every tile applies the depth test in the same order).
+    /// For each tile, the pieces whose bounding box overlaps it and that
+    /// may cover one of its pixels ([`TriangleSetup::may_cover`] of the
+    /// box's part in the tile), in drawing order (so every tile applies
+    /// the depth test in the same order). A long sliver's box spans many
+    /// tiles it never enters (the peers' floor walked ten rows per row it
+    /// drew); those are left out.
+    ///
+    /// [`TriangleSetup::may_cover`]: crate::raster::TriangleSetup::may_cover
     pub fn bin(&self, pieces: &[Piece]) -> Vec<Vec<u32>> {
         let mut bins = vec![Vec::new(); self.count()];
         for (k, p) in pieces.iter().enumerate() {
             let [x0, y0, x1, y1] = p.setup.bbox;
             for r in y0 / TILE_SIZE..=(y1 - 1) / TILE_SIZE {
                 for c in x0 / TILE_SIZE..=(x1 - 1) / TILE_SIZE {
-                    bins[(r * self.cols + c) as usize].push(k as u32);
+                    let (tx, ty) = (c * TILE_SIZE, r * TILE_SIZE);
+                    let part = [x0.max(tx), y0.max(ty), x1.min(tx + TILE_SIZE), y1.min(ty + TILE_SIZE)];
+                    if p.setup.may_cover(part) {
+                        bins[(r * self.cols + c) as usize].push(k as u32);
+                    }
                 }
             }
         }

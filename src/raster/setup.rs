@@ -259,6 +259,103 @@ impl TriangleSetup {
         }
         if i0 >= i1 { (0, 0) } else { (i0 as u32, i1 as u32) }
     }
+
+    /// False when no pixel centre of columns `[x0, x1)` and rows
+    /// `[y0, y1)` (non-empty ranges) can be inside: some edge is negative
+    /// at all of them (its maximum over the rectangle, at a corner, is
+    /// below zero). True may still cover nothing (a sliver passing a
+    /// corner); binning uses it to leave out the tiles of a long sliver's
+    /// box that it never reaches.
+    pub fn may_cover(&self, [x0, y0, x1, y1]: [u32; 4]) -> bool {
+        let centre = |i: u32| i as i64 * SUBPIXEL + SUBPIXEL / 2;
+        let (xs, ys) = ([centre(x0), centre(x1 - 1)], [centre(y0), centre(y1 - 1)]);
+        self.edges.iter().all(|e| e.eval(xs[usize::from(e.a > 0)], ys[usize::from(e.b > 0)]) >= 0)
+    }
+
+    /// [`Self::span`] of rows `j, j + 1, ...` in turn, stepped exactly
+    /// ([`SpanWalk`]).
+    #[inline]
+    pub fn span_walk(&self, j: u32, lo: u32, hi: u32) -> SpanWalk {
+        let y = j as i64 * SUBPIXEL + SUBPIXEL / 2;
+        let bound = |e: &Edge| {
+            let a = e.a * SUBPIXEL;
+            let b = e.a * (SUBPIXEL / 2) + e.b * y + e.c;
+            let db = e.b * SUBPIXEL;
+            let kind = match a.signum() {
+                1 => BoundKind::Lower,
+                -1 => BoundKind::Upper,
+                _ => BoundKind::Flat,
+            };
+            if kind == BoundKind::Flat {
+                // The sign of b itself, which steps by db (no division).
+                return EdgeBound { kind, d: i64::MAX, q: b, r: 0, dq: db, dr: 0 };
+            }
+            let d = a.abs();
+            EdgeBound { kind, d, q: b.div_euclid(d), r: b.rem_euclid(d), dq: db.div_euclid(d), dr: db.rem_euclid(d) }
+        };
+        let [e0, e1, e2] = &self.edges;
+        SpanWalk { bounds: [bound(e0), bound(e1), bound(e2)], lo: lo as i64, hi: hi as i64 }
+    }
+}
+
+/// What one edge bounds in a row's span.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum BoundKind {
+    /// `A > 0`: the span starts at `-floor(B / A)`.
+    Lower,
+    /// `A < 0`: the span ends after `floor(B / -A)`.
+    Upper,
+    /// `A = 0`: the row is empty when `B < 0`.
+    Flat,
+}
+
+/// One edge's `floor(B / d)` as quotient `q` and remainder `r` in
+/// `[0, d)`, with B's step per row `dq * d + dr` split the same way.
+#[derive(Debug, Clone, Copy)]
+struct EdgeBound {
+    kind: BoundKind,
+    d: i64,
+    q: i64,
+    r: i64,
+    dq: i64,
+    dr: i64,
+}
+
+/// The spans of consecutive rows of one triangle, from
+/// [`TriangleSetup::span_walk`]: [`TriangleSetup::span`]'s answers,
+/// with each edge's floor division carried from row to row (B grows by
+/// the same amount every row, so quotient and remainder step by fixed
+/// parts and one carry). A row costs a few additions and compares instead
+/// of three 64-bit divisions, which were a tenth of the tunnel's frame.
+#[derive(Debug, Clone)]
+pub struct SpanWalk {
+    bounds: [EdgeBound; 3],
+    lo: i64,
+    hi: i64,
+}
+
+impl SpanWalk {
+    /// The current row's span `[i0, i1)` (`(0, 0)` when empty), then
+    /// steps to the next row.
+    #[inline]
+    pub fn next_row(&mut self) -> (u32, u32) {
+        let (mut i0, mut i1, mut flat_out) = (self.lo, self.hi, false);
+        for e in &mut self.bounds {
+            match e.kind {
+                BoundKind::Lower => i0 = i0.max(-e.q),
+                BoundKind::Upper => i1 = i1.min(e.q + 1),
+                BoundKind::Flat => flat_out |= e.q < 0,
+            }
+            // r + dr < 2d, so one carry keeps r in [0, d) (Flat: d is
+            // i64::MAX and r, dr are 0). Branch-free: the carry is as
+            // likely as not, row after row.
+            e.r += e.dr;
+            let carry = -i64::from(e.r >= e.d);
+            e.r -= e.d & carry;
+            e.q += e.dq - carry;
+        }
+        if flat_out || i0 >= i1 { (0, 0) } else { (i0 as u32, i1 as u32) }
+    }
 }
 
 #[cfg(test)]
@@ -305,6 +402,53 @@ mod tests {
         for t in tris {
             let s = TriangleSetup::new(t, 16, 16, 0).unwrap();
             assert_eq!(covered(&s, 16, 16), brute(&s, 16, 16));
+        }
+    }
+
+    proptest::proptest! {
+        /// Any triangle and rectangle: when `may_cover` says no, no pixel
+        /// centre of the rectangle is covered.
+        #[test]
+        fn may_cover_is_false_only_without_covered_centres(
+            c in proptest::collection::vec(-400i32..=400, 6),
+            x in (0u32..40, 1u32..24),
+            y in (0u32..40, 1u32..24),
+        ) {
+            let p = |k: usize| sv(f64::from(c[2 * k]) / 8.0, f64::from(c[2 * k + 1]) / 8.0);
+            let Some(s) = TriangleSetup::new([p(0), p(1), p(2)], 64, 64, 0) else {
+                return Ok(());
+            };
+            let rect = [x.0, y.0, x.0 + x.1, y.0 + y.1];
+            let any = (rect[1]..rect[3]).any(|j| {
+                let (a, b) = s.span(j, rect[0], rect[2]);
+                a < b
+            });
+            if !s.may_cover(rect) {
+                proptest::prop_assert!(!any, "{:?} covers a centre of {:?}", c, rect);
+            }
+        }
+
+        /// Triangles of any shape and size (slivers, flat edges, edges
+        /// far outside the rows walked), on an eighth-pixel lattice (so
+        /// edges pass exactly through pixel centres and remainders reach
+        /// their divisor) or off it: the walk's spans are span's, row
+        /// after row, clipped to a column range.
+        #[test]
+        fn span_walk_steps_to_the_spans_of_span(
+            c in proptest::collection::vec(-800i32..=800, 6),
+            lattice in proptest::bool::ANY,
+            start in 0u32..40,
+            cols in (0u32..30, 30u32..70),
+        ) {
+            let scale = if lattice { (8.0, 8.0) } else { (7.3, 10.7) };
+            let p = |k: usize| sv(f64::from(c[2 * k]) / scale.0, f64::from(c[2 * k + 1]) / scale.1);
+            let Some(s) = TriangleSetup::new([p(0), p(1), p(2)], 64, 64, 0) else {
+                return Ok(());
+            };
+            let mut walk = s.span_walk(start, cols.0, cols.1);
+            for j in start..start + 80 {
+                proptest::prop_assert_eq!(walk.next_row(), s.span(j, cols.0, cols.1), "row {}", j);
+            }
         }
     }
 

@@ -88,8 +88,9 @@ fn shade_tile_body<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
         // Pixel depth is a convex combination of vertex depths (error
         // ~1e-15): below this margin "z < 1" holds for every pixel.
         let always_in_front = (s.max_depth + 1e-9) < 1.0;
+        let mut walk = s.span_walk(y0, x_lo, x_hi);
         for j in y0..y1 {
-            let (i0, i1) = s.span(j, x_lo, x_hi);
+            let (i0, i1) = walk.next_row();
             if i0 >= i1 {
                 continue;
             }
