@@ -59,6 +59,12 @@ pub struct Renderer {
     threads: usize,
     #[cfg(feature = "parallel")]
     pool: Option<rayon::ThreadPool>,
+    /// The last frame's pieces buffer, reused by the next: the tunnel's
+    /// pieces are about 2 MB, which the allocator maps fresh for every
+    /// frame, and page faults on the copy into it were 2-3% of the frame.
+    /// Renders at the same time on one renderer take turns with it or
+    /// (when it is busy) a buffer of their own.
+    pieces: std::sync::Mutex<Vec<Piece>>,
 }
 
 impl std::fmt::Debug for Renderer {
@@ -94,13 +100,13 @@ impl Renderer {
             } else {
                 None
             };
-            Ok(Self { threads, pool })
+            Ok(Self { threads, pool, pieces: Default::default() })
         }
         #[cfg(not(feature = "parallel"))]
         {
             // Serial build: the requested count is validated but unused.
             let _ = threads;
-            Ok(Self { threads: 1 })
+            Ok(Self { threads: 1, pieces: Default::default() })
         }
     }
 
@@ -143,10 +149,17 @@ impl Renderer {
         // that kept two threads from halving the frame.
         let n = scene.triangles().len();
         let chunks: Vec<_> = (0..n.div_ceil(PREPARE_CHUNK)).map(|c| c * PREPARE_CHUNK..n.min((c + 1) * PREPARE_CHUNK)).collect();
-        let pieces = self.map(&chunks, |r| prepare_range(scene, r.clone(), opts.interp, opts.granularity)).concat();
+        let mut reused = self.pieces.try_lock().ok();
+        let mut own = Vec::new();
+        let pieces = reused.as_deref_mut().unwrap_or(&mut own);
+        pieces.clear();
+        for part in self.map(&chunks, |r| prepare_range(scene, r.clone(), opts.interp, opts.granularity)) {
+            pieces.extend_from_slice(&part);
+        }
+        let pieces = &*pieces;
         let grid = TileGrid::new(scene.width(), scene.height());
-        let bins = grid.bin(&pieces);
-        let plan = RenderPlan::with_depth_tiles(opts, self.map(&bins, |bin| RenderPlan::may_overlap(&pieces, bin)));
+        let bins = grid.bin(pieces);
+        let plan = RenderPlan::with_depth_tiles(opts, self.map(&bins, |bin| RenderPlan::may_overlap(pieces, bin)));
         let clear = pack_unorm8(Vec4::from_array(scene.clear()));
         let params = ShadeParams { interp: opts.interp, granularity: opts.granularity };
         if (image.width(), image.height()) != (scene.width(), scene.height()) {
@@ -156,7 +169,7 @@ impl Renderer {
             texture,
             DrawTiles {
                 renderer: self,
-                pieces: &pieces,
+                pieces,
                 bins: &bins,
                 grid,
                 plan: &plan,
