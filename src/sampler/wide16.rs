@@ -15,12 +15,16 @@
 //! code compiled with AVX-512 F and BW enabled (a `#[target_feature]` root
 //! entered after [`avx512_available`] returned true).
 
+use super::LodParams;
 use super::fixed::{BYTE_SHIFT, WEIGHT_ONE};
-use super::mode::WrapMode;
+use super::lod::{LOG2_TABLE, LOG2_TABLE_BITS};
+use super::mode::{LodModel, WrapMode};
+use super::run::{RUN_LEN, Run};
 use super::texels::Texels;
 use super::wide8::{Oct, bilinear8};
 use super::wrap::{AxisSize, INDEX_LIMIT, WrapAxis};
 use crate::texture::{Level, TexelDecode};
+use glam::Vec2;
 use std::arch::x86_64::*;
 
 /// Whether this CPU runs AVX-512 F and BW (and the sixteen-lane path is
@@ -148,6 +152,67 @@ pub unsafe fn store16(out: &mut [u32], rgba: &[u32; 16]) {
     // SAFETY: only lanes below out.len() are written (the mask), and the
     // load reads the whole local array.
     unsafe { _mm512_mask_storeu_epi32(out.as_mut_ptr().cast(), mask, _mm512_loadu_si512(rgba.as_ptr().cast())) };
+}
+
+/// [`super::wide8::lambda8`] of pixels `k..k + 16` in one pass: the
+/// same operations lane by lane, so the same LODs, or `None` where it
+/// would return `None` for either half.
+///
+/// # Safety
+/// The CPU must have AVX-512 F and BW.
+#[inline]
+#[target_feature(enable = "avx512f,avx512bw")]
+pub unsafe fn lambda16(lod: &LodParams, size: Vec2, run: &Run, k: usize) -> Option<__m512> {
+    if lod.model == LodModel::Exact {
+        return None;
+    }
+    let load = |c: &[f32; RUN_LEN]| c.get(k..k + 16).map(|s| unsafe { _mm512_loadu_ps(s.as_ptr()) });
+    let dudx = _mm512_mul_ps(load(&run.dudx)?, _mm512_set1_ps(size.x));
+    let dvdx = _mm512_mul_ps(load(&run.dvdx)?, _mm512_set1_ps(size.y));
+    let dudy = _mm512_mul_ps(load(&run.dudy)?, _mm512_set1_ps(size.x));
+    let dvdy = _mm512_mul_ps(load(&run.dvdy)?, _mm512_set1_ps(size.y));
+    let total = _mm512_add_ps(_mm512_add_ps(_mm512_add_ps(dudx, dudy), dvdx), dvdy);
+    if _mm512_cmp_ps_mask::<_CMP_LT_OQ>(_mm512_abs_ps(total), _mm512_set1_ps(f32::INFINITY)) != 0xffff {
+        return None;
+    }
+    let sq = |x: __m512, y: __m512| _mm512_add_ps(_mm512_mul_ps(x, x), _mm512_mul_ps(y, y));
+    let rho2 = match lod.model {
+        LodModel::Blur => _mm512_max_ps(sq(dudx, dvdx), sq(dudy, dvdy)),
+        LodModel::Sharp => _mm512_min_ps(sq(dudx, dvdx), sq(dudy, dvdy)),
+        _ => _mm512_max_ps(sq(dudx, dudy), sq(dvdx, dvdy)),
+    };
+    // SAFETY: this function runs with AVX-512 F and BW.
+    let log = unsafe { log2_16(rho2) }?;
+    let lambda = _mm512_add_ps(_mm512_mul_ps(_mm512_set1_ps(0.5), log), _mm512_set1_ps(lod.bias));
+    Some(_mm512_min_ps(_mm512_max_ps(lambda, _mm512_set1_ps(lod.min_lod)), _mm512_set1_ps(lod.max_lod)))
+}
+
+/// `wide8::log2_8` on sixteen lanes: `fast_log2` (two gathers from its
+/// table), or `None` if a lane is zero, subnormal, infinite, NaN or
+/// negative.
+#[inline]
+#[target_feature(enable = "avx512f,avx512bw")]
+unsafe fn log2_16(x: __m512) -> Option<__m512> {
+    let bits = _mm512_castps_si512(x);
+    let exp = _mm512_srli_epi32::<23>(bits);
+    let ok = _mm512_cmpgt_epi32_mask(exp, _mm512_setzero_si512()) & _mm512_cmpgt_epi32_mask(_mm512_set1_epi32(255), exp);
+    if ok != 0xffff {
+        return None;
+    }
+    let mant = _mm512_and_si512(bits, _mm512_set1_epi32(0x007f_ffff));
+    let k = _mm512_srli_epi32::<{ 23 - LOG2_TABLE_BITS }>(mant);
+    let frac = _mm512_mul_ps(
+        _mm512_cvtepi32_ps(_mm512_and_si512(mant, _mm512_set1_epi32((1 << (23 - LOG2_TABLE_BITS)) - 1))),
+        _mm512_set1_ps(1.0 / (1u32 << (23 - LOG2_TABLE_BITS)) as f32),
+    );
+    let e = _mm512_cvtepi32_ps(_mm512_sub_epi32(exp, _mm512_set1_epi32(127)));
+    // Entry k is [base, step] at float offset 2k; every k is below the
+    // table's length (eight mantissa bits).
+    let table = LOG2_TABLE.as_ptr().cast::<f32>();
+    let k2 = _mm512_slli_epi32::<1>(k);
+    // SAFETY: both gathers read entries k of the table (see above).
+    let (base, step) = unsafe { (_mm512_i32gather_ps::<4>(k2, table), _mm512_i32gather_ps::<4>(k2, table.add(1))) };
+    Some(_mm512_add_ps(_mm512_add_ps(e, base), _mm512_mul_ps(step, frac)))
 }
 
 /// Weights in 1/32768 units of sixteen lanes (`weight_units`).

@@ -153,6 +153,27 @@ unsafe fn run_coords_avx2<const DERIVS: bool>(
     run_coords::<DERIVS>(piece, params, a, b, j, lane, run);
 }
 
+/// [`run_coords`] compiled with AVX-512 F: its f64 loops eight lanes per
+/// instruction (the same operations, so the same bits).
+///
+/// # Safety
+/// The CPU must have AVX2 and AVX-512 F.
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[inline]
+#[target_feature(enable = "avx2,avx512f")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn run_coords_avx512<const DERIVS: bool>(
+    piece: &Piece,
+    params: ShadeParams,
+    a: u32,
+    b: u32,
+    j: u32,
+    lane: usize,
+    run: &mut Run,
+) {
+    run_coords::<DERIVS>(piece, params, a, b, j, lane, run);
+}
+
 /// uv (f32) and, when `DERIVS`, derivatives of the pixels `a..b` of row
 /// `j` into lanes `lane..lane + b - a` of `run`, which then ends there
 /// (`lane + b - a <= RUN_LEN`). Plane values are evaluated at each pixel

@@ -34,6 +34,8 @@ struct Span {
 /// true only when the methods are inlined into the AVX2 tile loop.
 pub(super) struct SpanPacker {
     run: Run,
+    /// Whether the coordinates loop may run with AVX-512 (decided once).
+    avx512: bool,
     spans: [Span; RUN_LEN],
     count: usize,
     /// The shaded run before its spans are copied out; eight lanes of
@@ -43,7 +45,7 @@ pub(super) struct SpanPacker {
 
 impl Default for SpanPacker {
     fn default() -> Self {
-        Self { run: Run::default(), spans: [Span::default(); RUN_LEN], count: 0, out: [0; RUN_LEN + 8] }
+        Self { run: Run::default(), avx512: crate::sampler::avx512_available(), spans: [Span::default(); RUN_LEN], count: 0, out: [0; RUN_LEN + 8] }
     }
 }
 
@@ -68,7 +70,12 @@ impl SpanPacker {
         }
         let lane = self.run.len();
         #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-        if AVX2 {
+        if AVX2 && self.avx512 {
+            // SAFETY: avx512 is avx512_available() (AVX-512 F and BW), and
+            // AVX2 is true only inside shade_tile_avx2, entered after
+            // avx2_available().
+            unsafe { super::run_coords_avx512::<DERIVS>(piece, params, a, b, j, lane, &mut self.run) };
+        } else if AVX2 {
             // SAFETY: AVX2 is true only inside shade_tile_avx2, entered
             // after avx2_available().
             unsafe { super::run_coords_avx2::<DERIVS>(piece, params, a, b, j, lane, &mut self.run) };

@@ -4,12 +4,13 @@
 //! A group of sixteen pixels that all read the same levels (the rule of
 //! `group_levels`, here in mask form) is one [`bilinear16`] per level and one lerp; any
 //! other group is two groups of eight, as the AVX2 path takes them. The
-//! LODs are the eight-lane [`lambda8`]'s, so every lane does the scalar
-//! fixed path's operations in the same order (tests/fast_path.rs).
+//! LODs are [`lambda16`]'s, the eight-lane [`lambda8`]'s operations on
+//! sixteen lanes, so every lane does the scalar fixed path's operations in
+//! the same order (tests/fast_path.rs).
 
 use super::super::run::{RUN_LEN, Run};
 use super::super::wide8::{lambda8, store8};
-use super::super::wide16::{bilinear16, store16, weight_units16};
+use super::super::wide16::{bilinear16, lambda16, store16, weight_units16};
 use super::super::wrap::WrapAxis;
 use super::{GroupLevels, MipKernel};
 use crate::texture::TexelDecode;
@@ -29,8 +30,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
         let n = run.len().min(out.len());
         for k in (0..n.min(run.padded_len())).step_by(16) {
             // SAFETY (every block): this function runs with AVX2 and AVX-512.
-            let lo = unsafe { lambda8(&self.lod, self.size, run, k) };
             if n - k <= 8 {
+                let lo = unsafe { lambda8(&self.lod, self.size, run, k) };
                 // A last group of at most eight pixels: eight lanes do.
                 let mut rgba = [0; 8];
                 unsafe {
@@ -39,39 +40,41 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
                 }
                 continue;
             }
-            let hi = unsafe { lambda8(&self.lod, self.size, run, k + 8) };
-            let rgba = match (lo, hi) {
-                (Some(lo), Some(hi)) => unsafe { self.uniform16(run, k, lo, hi) },
-                _ => None,
-            };
-            let rgba = rgba.unwrap_or_else(|| {
-                let mut rgba = [0; 16];
-                let (first, second) = rgba.split_at_mut(8);
-                unsafe {
-                    self.group8(run, k, lo, first);
-                    self.group8(run, k + 8, hi, second);
+            // All sixteen LODs at once; when a lane is a special case,
+            // the halves as lambda8 gives them (one of them None).
+            let (lo, hi) = match unsafe { lambda16(&self.lod, self.size, run, k) } {
+                Some(lam) => {
+                    if let Some(rgba) = unsafe { self.uniform16(run, k, lam) } {
+                        unsafe { store16(&mut out[k..n], &rgba) };
+                        continue;
+                    }
+                    let half = |h: __m256d| _mm256_castpd_ps(h);
+                    let wide = _mm512_castps_pd(lam);
+                    (Some(half(_mm512_castpd512_pd256(wide))), Some(half(_mm512_extractf64x4_pd::<1>(wide))))
                 }
-                rgba
-            });
+                None => unsafe { (lambda8(&self.lod, self.size, run, k), lambda8(&self.lod, self.size, run, k + 8)) },
+            };
+            let mut rgba = [0; 16];
+            let (first, second) = rgba.split_at_mut(8);
+            unsafe {
+                self.group8(run, k, lo, first);
+                self.group8(run, k + 8, hi, second);
+            }
             unsafe { store16(&mut out[k..n], &rgba) };
         }
     }
 
-    /// Pixels `k..k + 16` with clamped LODs `lo` (the first eight) and `hi`
-    /// when all read the same levels; else `None`.
+    /// Pixels `k..k + 16` with clamped LODs `lam` when all read the same
+    /// levels; else `None`.
     ///
     /// # Safety
     /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    unsafe fn uniform16(&self, run: &Run, k: usize, lo: __m256, hi: __m256) -> Option<[u32; 16]> {
+    unsafe fn uniform16(&self, run: &Run, k: usize, lam: __m512) -> Option<[u32; 16]> {
         if !LINEAR_TEXEL {
             return None;
         }
-        let lam = _mm512_castpd_ps(_mm512_insertf64x4::<1>(
-            _mm512_castpd256_pd512(_mm256_castps_pd(lo)),
-            _mm256_castps_pd(hi),
-        ));
         let last = self.texels.last_level();
         // SAFETY: this function runs with AVX-512 F and BW.
         let levels = unsafe { group_levels16::<LINEAR_MIP>(lam, last) }?;
