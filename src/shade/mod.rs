@@ -141,16 +141,8 @@ fn shade_tile_body<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
 #[inline]
 #[target_feature(enable = "avx2")]
-unsafe fn run_coords_avx2<const DERIVS: bool>(
-    piece: &Piece,
-    params: ShadeParams,
-    a: u32,
-    b: u32,
-    j: u32,
-    lane: usize,
-    run: &mut Run,
-) {
-    run_coords::<DERIVS>(piece, params, a, b, j, lane, run);
+unsafe fn run_coords_avx2<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLanes, run: &mut Run) {
+    run_coords::<DERIVS>(piece, params, at, run);
 }
 
 /// [`run_coords`] compiled with AVX-512 F: its f64 loops eight lanes per
@@ -161,35 +153,27 @@ unsafe fn run_coords_avx2<const DERIVS: bool>(
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
 #[inline]
 #[target_feature(enable = "avx2,avx512f")]
-#[allow(clippy::too_many_arguments)]
-unsafe fn run_coords_avx512<const DERIVS: bool>(
-    piece: &Piece,
-    params: ShadeParams,
+unsafe fn run_coords_avx512<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLanes, run: &mut Run) {
+    run_coords::<DERIVS>(piece, params, at, run);
+}
+
+/// Pixels `a..b` of row `j`, for lanes `lane..lane + b - a` of a run.
+#[derive(Debug, Clone, Copy)]
+struct SpanLanes {
     a: u32,
     b: u32,
     j: u32,
     lane: usize,
-    run: &mut Run,
-) {
-    run_coords::<DERIVS>(piece, params, a, b, j, lane, run);
 }
 
 /// uv (f32) and, when `DERIVS`, derivatives of the pixels `a..b` of row
-/// `j` into lanes `lane..lane + b - a` of `run`, which then ends there
+/// `j` into lanes `lane..lane + b - a` of `run` (`at`), which then ends there
 /// (`lane + b - a <= RUN_LEN`). Plane values are evaluated at each pixel
 /// from the span start (`f0 + k * dx` in f64: no drift from repeated
 /// additions); loops write one component array each, so they vectorise.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn run_coords<const DERIVS: bool>(
-    piece: &Piece,
-    params: ShadeParams,
-    a: u32,
-    b: u32,
-    j: u32,
-    lane: usize,
-    run: &mut Run,
-) {
+fn run_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLanes, run: &mut Run) {
+    let SpanLanes { a, b, j, lane } = at;
     let s = &piece.setup;
     let lane = lane.min(RUN_LEN);
     let n = ((b - a) as usize).min(RUN_LEN - lane);

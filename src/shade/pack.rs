@@ -15,7 +15,7 @@
 //! the depth test over an earlier one (the test and the depth write happen
 //! at push time), its colour is the one that stays, as without packing.
 
-use super::{ShadeParams, run_coords};
+use super::{ShadeParams, SpanLanes, run_coords};
 use crate::raster::Piece;
 use crate::sampler::{RUN_LEN, Run, SampleKernel};
 
@@ -69,21 +69,22 @@ impl SpanPacker {
             self.flush::<K, DERIVS, AVX2>(kernel, color);
         }
         let lane = self.run.len();
+        let at = SpanLanes { a, b, j, lane };
         #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
         if AVX2 && self.avx512 {
             // SAFETY: avx512 is avx512_available() (AVX-512 F and BW), and
             // AVX2 is true only inside shade_tile_avx2, entered after
             // avx2_available().
-            unsafe { super::run_coords_avx512::<DERIVS>(piece, params, a, b, j, lane, &mut self.run) };
+            unsafe { super::run_coords_avx512::<DERIVS>(piece, params, at, &mut self.run) };
         } else if AVX2 {
             // SAFETY: AVX2 is true only inside shade_tile_avx2, entered
             // after avx2_available().
-            unsafe { super::run_coords_avx2::<DERIVS>(piece, params, a, b, j, lane, &mut self.run) };
+            unsafe { super::run_coords_avx2::<DERIVS>(piece, params, at, &mut self.run) };
         } else {
-            run_coords::<DERIVS>(piece, params, a, b, j, lane, &mut self.run);
+            run_coords::<DERIVS>(piece, params, at, &mut self.run);
         }
         #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
-        run_coords::<DERIVS>(piece, params, a, b, j, lane, &mut self.run);
+        run_coords::<DERIVS>(piece, params, at, &mut self.run);
         self.spans[self.count] = Span { dst: dst as u32, lane: lane as u8, len: n as u8 };
         self.count += 1;
     }
