@@ -45,7 +45,13 @@ pub(super) struct SpanPacker {
 
 impl Default for SpanPacker {
     fn default() -> Self {
-        Self { run: Run::default(), avx512: crate::sampler::avx512_available(), spans: [Span::default(); RUN_LEN], count: 0, out: [0; RUN_LEN + 8] }
+        Self {
+            run: Run::default(),
+            avx512: crate::sampler::avx512_available(),
+            spans: [Span::default(); RUN_LEN],
+            count: 0,
+            out: [0; RUN_LEN + 8],
+        }
     }
 }
 
