@@ -238,26 +238,11 @@ impl TriangleSetup {
     }
 
     /// The pixel columns `[i0, i1)` of row `j` whose centres are inside,
-    /// intersected with `[lo, hi)`: solved exactly per edge in i64.
+    /// intersected with `[lo, hi)`: solved exactly per edge in i64 (the
+    /// first row of [`Self::span_walk`]).
     #[inline]
     pub fn span(&self, j: u32, lo: u32, hi: u32) -> (u32, u32) {
-        let y = j as i64 * SUBPIXEL + SUBPIXEL / 2;
-        let (mut i0, mut i1) = (lo as i64, hi as i64);
-        for e in &self.edges {
-            // E(i) = A i + B at X = i * 256 + 128.
-            let a = e.a * SUBPIXEL;
-            let b = e.a * (SUBPIXEL / 2) + e.b * y + e.c;
-            if a > 0 {
-                // i >= ceil(-B / A)
-                i0 = i0.max(-(b.div_euclid(a)));
-            } else if a < 0 {
-                // i <= floor(B / -A)
-                i1 = i1.min(b.div_euclid(-a) + 1);
-            } else if b < 0 {
-                return (0, 0);
-            }
-        }
-        if i0 >= i1 { (0, 0) } else { (i0 as u32, i1 as u32) }
+        self.span_walk(j, lo, hi).next_row()
     }
 
     /// False when no pixel centre of columns `[x0, x1)` and rows
@@ -272,8 +257,11 @@ impl TriangleSetup {
         self.edges.iter().all(|e| e.eval(xs[usize::from(e.a > 0)], ys[usize::from(e.b > 0)]) >= 0)
     }
 
-    /// [`Self::span`] of rows `j, j + 1, ...` in turn, stepped exactly
-    /// ([`SpanWalk`]).
+    /// The spans of rows `j, j + 1, ...` in turn, each intersected with
+    /// `[lo, hi)`, stepped exactly ([`SpanWalk`]). Per edge `E(i) = A i +
+    /// B` at `X = i * 256 + 128`: `A > 0` starts the span at
+    /// `ceil(-B / A)`, `A < 0` ends it after `floor(B / -A)`, `A = 0`
+    /// empties the row when `B < 0`.
     #[inline]
     pub fn span_walk(&self, j: u32, lo: u32, hi: u32) -> SpanWalk {
         let y = j as i64 * SUBPIXEL + SUBPIXEL / 2;
@@ -322,8 +310,8 @@ struct EdgeBound {
 }
 
 /// The spans of consecutive rows of one triangle, from
-/// [`TriangleSetup::span_walk`]: [`TriangleSetup::span`]'s answers,
-/// with each edge's floor division carried from row to row (B grows by
+/// [`TriangleSetup::span_walk`], with each edge's floor division (done
+/// once, at the first row) carried from row to row (B grows by
 /// the same amount every row, so quotient and remainder step by fixed
 /// parts and one carry). A row costs a few additions and compares instead
 /// of three 64-bit divisions, which were a tenth of the tunnel's frame.
@@ -431,8 +419,9 @@ mod tests {
         /// Triangles of any shape and size (slivers, flat edges, edges
         /// far outside the rows walked), on an eighth-pixel lattice (so
         /// edges pass exactly through pixel centres and remainders reach
-        /// their divisor) or off it: the walk's spans are span's, row
-        /// after row, clipped to a column range.
+        /// their divisor) or off it: the walk stepped from a start row
+        /// gives each row the span solved from that row directly (`span`),
+        /// clipped to a column range.
         #[test]
         fn span_walk_steps_to_the_spans_of_span(
             c in proptest::collection::vec(-800i32..=800, 6),
