@@ -142,6 +142,14 @@ impl Hex {
     }
 }
 
+/// Lanes 0..8 and 8..16 of `x` (AVX-512 F has no 256-bit extract of
+/// f32 lanes without DQ, so through the f64 one).
+#[inline]
+#[target_feature(enable = "avx512f")]
+pub fn halves(x: __m512) -> (__m256, __m256) {
+    (_mm512_castps512_ps256(x), _mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(x))))
+}
+
 /// Stores the first `out.len()` (at most sixteen) of a group's results
 /// `rgba` into `out`, as [`super::wide8::store8`] (one masked store).
 #[inline]
@@ -236,9 +244,8 @@ pub unsafe fn bilinear16<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
 ) -> Hex {
     unsafe {
         let split_calls = || {
-            let lo = |x: __m512| _mm512_castps512_ps256(x);
-            let hi = |x: __m512| _mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(x)));
-            Hex::join(bilinear8(t, level, lo(u), lo(v)), bilinear8(t, level, hi(u), hi(v)))
+            let ((ul, uh), (vl, vh)) = (halves(u), halves(v));
+            Hex::join(bilinear8(t, level, ul, vl), bilinear8(t, level, uh, vh))
         };
         if WU::MODE.is_none() || WV::MODE.is_none() {
             return split_calls();

@@ -10,7 +10,7 @@
 
 use super::super::run::{RUN_LEN, Run};
 use super::super::wide8::{lambda8, store8};
-use super::super::wide16::{bilinear16, lambda16, store16, weight_units16};
+use super::super::wide16::{bilinear16, halves, lambda16, store16, weight_units16};
 use super::super::wrap::WrapAxis;
 use super::{GroupLevels, MipKernel};
 use crate::texture::TexelDecode;
@@ -48,9 +48,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
                         unsafe { store16(&mut out[k..n], &rgba) };
                         continue;
                     }
-                    let half = |h: __m256d| _mm256_castpd_ps(h);
-                    let wide = _mm512_castps_pd(lam);
-                    (Some(half(_mm512_castpd512_pd256(wide))), Some(half(_mm512_extractf64x4_pd::<1>(wide))))
+                    let (lo, hi) = halves(lam);
+                    (Some(lo), Some(hi))
                 }
                 None => unsafe { (lambda8(&self.lod, self.size, run, k), lambda8(&self.lod, self.size, run, k + 8)) },
             };
