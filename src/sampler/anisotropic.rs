@@ -23,6 +23,8 @@ use crate::texture::TexelDecode;
 use glam::{Vec2, Vec4};
 
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+mod lines16;
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
 mod wide16;
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
 mod wide8;

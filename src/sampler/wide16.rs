@@ -119,27 +119,44 @@ impl Hex {
         }
     }
 
+    /// The pixels as RGBA i32 lanes: entry `r` holds pixel `4b + r` in
+    /// 128-bit lane `b`. Lanes are non-negative 15-bit values, so sums of
+    /// them in i32 do not depend on the order of the additions.
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512bw")]
+    pub unsafe fn widen(self) -> [__m512i; 4] {
+        // Per lane b, the low four i16 of `a` are pixel 4b, the high four
+        // pixel 4b + 1; of `b`, pixels 4b + 2 and 4b + 3.
+        let z = _mm512_setzero_si512();
+        [
+            _mm512_unpacklo_epi16(self.a, z),
+            _mm512_unpackhi_epi16(self.a, z),
+            _mm512_unpacklo_epi16(self.b, z),
+            _mm512_unpackhi_epi16(self.b, z),
+        ]
+    }
+
     /// The sums of each block of four pixels (`4b..4b + 4`, 128-bit lane
     /// `b`) as RGBA i32 lanes, counting pixel `q` only where bit `q` of
-    /// `keep` is set. Lanes are non-negative 15-bit values, widened to i32
-    /// before any sum, so the order of the additions does not matter.
+    /// `keep` is set.
     #[inline]
     #[target_feature(enable = "avx512f,avx512bw")]
     pub unsafe fn block_sums(self, keep: u16) -> __m512i {
-        // Per lane b, the low four i16 of `a` are pixel 4b, the high four
-        // pixel 4b + 1; of `b`, pixels 4b + 2 and 4b + 3. A pixel's kept
-        // bit becomes the four channel bits of its i32 lane b.
-        let channels = |first: u16| ((keep >> first) & 0x1111).wrapping_mul(0xF);
-        let z = _mm512_setzero_si512();
-        let part = |v: __m512i, first: u16, high: bool| {
-            let wide = if high { _mm512_unpackhi_epi16(v, z) } else { _mm512_unpacklo_epi16(v, z) };
-            _mm512_maskz_mov_epi32(channels(first), wide)
-        };
-        _mm512_add_epi32(
-            _mm512_add_epi32(part(self.a, 0, false), part(self.a, 1, true)),
-            _mm512_add_epi32(part(self.b, 2, false), part(self.b, 3, true)),
-        )
+        // A pixel's kept bit becomes the four channel bits of its i32
+        // lane b.
+        let part = |w: __m512i, r: u16| _mm512_maskz_mov_epi32(channel_bits(keep, r), w);
+        // SAFETY: this function runs with AVX-512 F and BW.
+        let [w0, w1, w2, w3] = unsafe { self.widen() };
+        _mm512_add_epi32(_mm512_add_epi32(part(w0, 0), part(w1, 1)), _mm512_add_epi32(part(w2, 2), part(w3, 3)))
     }
+}
+
+/// The i32 lane mask of entry `r` of [`Hex::widen`] that keeps pixel `q`
+/// where bit `q` of `keep` is set: pixel `4b + r`'s bit becomes the four
+/// channel bits of 128-bit lane `b`.
+#[inline]
+pub fn channel_bits(keep: u16, r: u16) -> u16 {
+    ((keep >> r) & 0x1111).wrapping_mul(0xF)
 }
 
 /// Lanes 0..8 and 8..16 of `x` (AVX-512 F has no 256-bit extract of

@@ -15,10 +15,10 @@ use super::super::lod::UvDerivatives;
 use super::super::mode::LodModel;
 use super::super::run::{RUN_LEN, Run};
 use super::super::wide8::{bilinear8, log2_8, store8, weight_units8};
-use super::super::wide16::avx512_available;
+use super::super::wide16::{avx512_available, store16};
 use super::super::wrap::WrapAxis;
 use super::super::trilinear::GroupLevels;
-use super::{AnisoKernel, AnisoPlan, PROBE_COUNT_SLACK};
+use super::{AnisoKernel, AnisoPlan, PROBE_COUNT_SLACK, lines16};
 use crate::texture::TexelDecode;
 use glam::Vec2;
 use std::arch::x86_64::*;
@@ -60,13 +60,31 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn run_avx2(&self, run: &Run, out: &mut [u32]) {
         let wide16 = avx512_available();
-        let mut p = Plans8::default();
+        let (mut p, mut q) = (Plans8::default(), Plans8::default());
         let n = run.len().min(out.len());
-        for k in (0..n.min(run.padded_len())).step_by(8) {
-            let mut rgba = [0; 8];
+        let end = n.min(run.padded_len());
+        let mut k = 0;
+        while k < end {
             // SAFETY (every block): this function runs with AVX2, and
             // with AVX-512 F and BW when wide16 is true.
-            match unsafe { self.plans8(run, k, &mut p) } {
+            let planned = unsafe { self.plans8(run, k, &mut p) };
+            if wide16 && planned && k + 8 < end && unsafe { self.plans8(run, k + 8, &mut q) } {
+                // Sixteen planned pixels: one lane each where they suit
+                // it, else each eight in slots.
+                let rgba = if lines16::takes_lines(&p, &q) {
+                    unsafe { self.probe_lines16(&p, &q) }
+                } else {
+                    let mut rgba = [0; 16];
+                    unsafe { self.run_avx512(&p, &mut rgba[..8]) };
+                    unsafe { self.run_avx512(&q, &mut rgba[8..]) };
+                    rgba
+                };
+                unsafe { store16(&mut out[k..n], &rgba) };
+                k += 16;
+                continue;
+            }
+            let mut rgba = [0; 8];
+            match planned {
                 true if wide16 => unsafe { self.run_avx512(&p, &mut rgba) },
                 true => {
                     for (j, o) in rgba.iter_mut().enumerate().take(n - k) {
@@ -81,6 +99,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             }
             // SAFETY: this function runs with AVX2.
             unsafe { store8(&mut out[k..n], &rgba) };
+            k += 8;
         }
     }
 

@@ -1,0 +1,144 @@
+//! The probes of sixteen pixels at once, one lane per pixel, with AVX-512
+//! (run-time chosen, see [`super::super::wide16`]).
+//!
+//! [`super::wide16`] gives each pixel a slot of lanes for its probes and
+//! pays, per pixel, for spreading its plan over the slot, for summing the
+//! slot across lanes and for the mean. Where sixteen consecutive pixels
+//! read the same levels and have about as many probes each (a grazing
+//! surface: sixteen probes almost everywhere), it is cheaper the other way
+//! round: lane `j` is pixel `j`, step `i` puts every pixel's probe `i` in
+//! its lane, and the sums are plain lane-wise additions. The per-pixel
+//! work then happens once per sixteen pixels.
+//!
+//! Each lane does the operations of `probe_at`, the probe and
+//! `Accum::mean_to_rgba8` in the same order, and a pixel's sum has the
+//! same terms, so every pixel is bit-identical to the scalar fixed path
+//! (tests/fast_path.rs).
+
+use super::super::wide16::{Hex, bilinear16, channel_bits, weight_units16};
+use super::super::wrap::WrapAxis;
+use super::AnisoKernel;
+use super::wide8::Plans8;
+use crate::texture::TexelDecode;
+use std::arch::x86_64::*;
+
+/// Lanes a group of sixteen pixels would take in [`super::wide16`]'s
+/// slots (4, 8 or 16 per pixel), against which a line of `max` steps of
+/// sixteen lanes is weighed.
+fn slot_lanes(probes: u32) -> u32 {
+    if probes <= 4 {
+        4
+    } else if probes <= 8 {
+        8
+    } else {
+        16
+    }
+}
+
+/// Whether the sixteen pixels of `lo` and `hi` go one lane per pixel:
+/// they read the same levels, and the steps (their largest probe count)
+/// cost no more lanes than their slots would.
+pub(super) fn takes_lines(lo: &Plans8, hi: &Plans8) -> bool {
+    let level = lo.level[0];
+    let plans = lo.plan.iter().chain(&hi.plan);
+    if lo.level.iter().chain(&hi.level).any(|&l| l != level) {
+        return false;
+    }
+    let max = plans.clone().map(|p| p.probes).max().unwrap_or(1);
+    let slots: u32 = plans.map(|p| slot_lanes(p.probes)).sum();
+    max * 16 <= slots
+}
+
+/// Sixteen f32 lanes: pixels 0..8 from `lo`, 8..16 from `hi`.
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn join(lo: &[f32; 12], hi: &[f32; 12]) -> __m512 {
+    unsafe {
+        let l = _mm512_castps256_ps512(_mm256_loadu_ps(lo.as_ptr()));
+        let h = _mm256_castps_pd(_mm256_loadu_ps(hi.as_ptr()));
+        _mm512_castpd_ps(_mm512_insertf64x4::<1>(_mm512_castps_pd(l), h))
+    }
+}
+
+/// A group's sum of kept probes, as RGBA i32 lanes in the order
+/// [`Hex::widen`] gives them.
+struct Sums([__m512i; 4]);
+
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
+    /// The sixteen pixels planned in `lo` and `hi` (which
+    /// [`takes_lines`] accepted) into `out`, in pixel order.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
+    #[inline]
+    #[target_feature(enable = "avx2,avx512f,avx512bw")]
+    pub(super) unsafe fn probe_lines16(&self, lo: &Plans8, hi: &Plans8) -> [u32; 16] {
+        // SAFETY (every block): this function runs with AVX-512 F and BW,
+        // and the arrays hold twelve lanes, of which join reads eight.
+        unsafe {
+            let (u, v) = (join(&lo.u, &hi.u), join(&lo.v, &hi.v));
+            let (span_u, span_v) = (join(&lo.span_u, &hi.span_u), join(&lo.span_v, &hi.span_v));
+            let step = join(&lo.step, &hi.step);
+            let last_probe = _mm512_cvttps_epi32(join(&lo.last_probe, &hi.last_probe));
+            let t = &self.texels;
+            let level = lo.level[0];
+            let w = weight_units16(join(&lo.weight, &hi.weight));
+            let probe = |u, v| -> Hex {
+                if level < 0 {
+                    bilinear16(t, t.level(0), u, v)
+                } else if level as usize >= t.last_level() {
+                    bilinear16(t, t.level(level as usize), u, v)
+                } else {
+                    let l = level as usize;
+                    bilinear16(t, t.level(l), u, v).lerp(bilinear16(t, t.level(l + 1), u, v), w)
+                }
+            };
+            let steps = lo.plan.iter().chain(&hi.plan).map(|p| p.probes).max().unwrap_or(1);
+            let mut sums = Sums([_mm512_setzero_si512(); 4]);
+            for i in 0..steps as i32 {
+                // probe_at: uv + span * (i * step - 0.5), the index capped
+                // at each pixel's last probe as the slots cap it.
+                let index = _mm512_min_epi32(_mm512_set1_epi32(i), last_probe);
+                let s = _mm512_sub_ps(_mm512_mul_ps(_mm512_cvtepi32_ps(index), step), _mm512_set1_ps(0.5));
+                let pu = _mm512_add_ps(u, _mm512_mul_ps(span_u, s));
+                let pv = _mm512_add_ps(v, _mm512_mul_ps(span_v, s));
+                // Pixel j keeps probe i when i <= its last probe.
+                let keep = _mm512_cmpge_epi32_mask(last_probe, _mm512_set1_epi32(i));
+                sums.add(probe(pu, pv), keep);
+            }
+            let scale = join(&lo.scale, &hi.scale);
+            sums.mean_to_rgba8(scale)
+        }
+    }
+}
+
+impl Sums {
+    /// Adds the pixels of `h` whose bit in `keep` is set.
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512bw")]
+    unsafe fn add(&mut self, h: Hex, keep: __mmask16) {
+        // SAFETY: this function runs with AVX-512 F and BW.
+        let wide = unsafe { h.widen() };
+        for (r, (s, x)) in self.0.iter_mut().zip(wide).enumerate() {
+            *s = _mm512_mask_add_epi32(*s, channel_bits(keep, r as u16), *s, x);
+        }
+    }
+
+    /// `Accum::mean_to_rgba8` of each pixel with its factor in lane `j`
+    /// of `scale` (`1 / (N * 128)`): the same operations per channel.
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512bw")]
+    unsafe fn mean_to_rgba8(self, scale: __m512) -> [u32; 16] {
+        let mean = |r: i32| {
+            let of_pixel = _mm512_setr_epi32(r, r, r, r, r + 4, r + 4, r + 4, r + 4, r + 8, r + 8, r + 8, r + 8, r + 12, r + 12, r + 12, r + 12);
+            let f = _mm512_mul_ps(_mm512_cvtepi32_ps(self.0[r as usize]), _mm512_permutexvar_ps(of_pixel, scale));
+            _mm512_cvttps_epi32(_mm512_add_ps(f, _mm512_set1_ps(0.5)))
+        };
+        // Per 128-bit lane b: pixels 4b, 4b + 1 | 4b + 2, 4b + 3 as i16,
+        // then all four as bytes, in pixel order.
+        let (m0, m1, m2, m3) = (mean(0), mean(1), mean(2), mean(3));
+        let px = _mm512_packus_epi16(_mm512_packs_epi32(m0, m1), _mm512_packs_epi32(m2, m3));
+        // SAFETY: same size; every bit pattern is valid.
+        unsafe { std::mem::transmute::<__m512i, [u32; 16]>(px) }
+    }
+}
