@@ -12,8 +12,8 @@ mod depth;
 mod pack;
 
 use crate::framebuffer::{TILE_SIZE, TileBuffers};
-use crate::raster::{Interpolation, LodGranularity, Piece, to_uv_derivatives};
-use crate::sampler::{RUN_LEN, Run, SampleKernel};
+use crate::raster::{Interpolation, LodGranularity, Piece, TriangleSetup, to_uv_derivatives};
+use crate::sampler::{RUN_LEN, Run, SampleKernel, UvDerivatives};
 use glam::{DVec2, Vec2};
 use pack::SpanPacker;
 
@@ -166,6 +166,30 @@ struct SpanLanes {
     lane: usize,
 }
 
+/// The coarse derivatives of the aligned 2x2 quads (as
+/// [`TriangleSetup::quad_derivatives`]) of the first `n` pixels of `at`
+/// into their lanes: each quad of the span evaluated once, in a loop over
+/// the quads, then copied to its one or two pixels.
+#[inline(always)]
+fn quad_derivatives(s: &TriangleSetup, interp: Interpolation, at: SpanLanes, n: usize, run: &mut Run) {
+    const QUADS: usize = RUN_LEN / 2 + 1;
+    let SpanLanes { a, j, lane, .. } = at;
+    let first = a & !1;
+    let quads = ((a as usize + n - first as usize).div_ceil(2)).min(QUADS);
+    let y0 = (j & !1) as f64 + 0.5;
+    let mut d = [[0.0f32; 4]; QUADS];
+    for (q, d) in d.iter_mut().enumerate().take(quads) {
+        let x0 = (first + 2 * q as u32) as f64 + 0.5;
+        let base = s.uv_at(interp, x0, y0);
+        let (dx, dy) = (s.uv_at(interp, x0 + 1.0, y0) - base, s.uv_at(interp, x0, y0 + 1.0) - base);
+        *d = [dx.x as f32, dx.y as f32, dy.x as f32, dy.y as f32];
+    }
+    for k in 0..n {
+        let [dudx, dvdx, dudy, dvdy] = d[(a + k as u32 - first) as usize / 2];
+        run.set_derivatives(lane + k, UvDerivatives { duv_dx: Vec2::new(dudx, dvdx), duv_dy: Vec2::new(dudy, dvdy) });
+    }
+}
+
 /// uv (f32) and, when `DERIVS`, derivatives of the pixels `a..b` of row
 /// `j` into lanes `lane..lane + b - a` of `run` (`at`), which then ends there
 /// (`lane + b - a <= RUN_LEN`). Plane values are evaluated at each pixel
@@ -181,26 +205,22 @@ fn run_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLa
     let (x0, y) = (a as f64 + 0.5, j as f64 + 0.5);
     if DERIVS && params.granularity != LodGranularity::Pixel {
         // Derivatives not from the pixel's own planes: the uv comes from
-        // the planes, the derivatives from the quad or the triangle.
-        // Both pixels of a quad column share its derivatives: evaluate
-        // them once per quad.
-        let mut quad: Option<(u32, (DVec2, DVec2))> = None;
-        for k in 0..n {
-            let i = a + k as u32;
-            let (dx, dy) = match params.granularity {
-                LodGranularity::Quad => match quad {
-                    Some((q, d)) if q == i & !1 => d,
-                    _ => {
-                        let d = s.quad_derivatives(params.interp, i, j);
-                        quad = Some((i & !1, d));
-                        d
-                    }
-                },
-                _ => piece.triangle_derivatives.unwrap_or_default(),
-            };
-            let uv = s.uv_at(params.interp, i as f64 + 0.5, y);
-            run.set_uv(lane + k, Vec2::new(uv.x as f32, uv.y as f32));
-            run.set_derivatives(lane + k, to_uv_derivatives(dx, dy));
+        // the planes, the derivatives from the quad or the triangle. Each
+        // loop is one formula over the span's lanes, so it vectorises.
+        let Run { u, v, .. } = run;
+        for (k, (u, v)) in u[lane..lane + n].iter_mut().zip(&mut v[lane..lane + n]).enumerate() {
+            let uv = s.uv_at(params.interp, (a + k as u32) as f64 + 0.5, y);
+            (*u, *v) = (uv.x as f32, uv.y as f32);
+        }
+        match params.granularity {
+            LodGranularity::Quad => quad_derivatives(s, params.interp, at, n, run),
+            _ => {
+                let d = piece.triangle_derivatives.unwrap_or_default();
+                let d = to_uv_derivatives(d.0, d.1);
+                for k in lane..lane + n {
+                    run.set_derivatives(k, d);
+                }
+            }
         }
         return;
     }
@@ -241,6 +261,49 @@ fn run_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLa
                 let d = to_uv_derivatives(DVec2::new(s.u.dx, s.v.dx), DVec2::new(s.u.dy, s.v.dy));
                 for k in span {
                     run.set_derivatives(k, d);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::raster::prepare;
+    use crate::scenes::grazing_plane;
+    use crate::{Wrap, WrapMode};
+
+    /// Quad and triangle granularity: each lane's uv is its own pixel's
+    /// (`uv_at`), and its derivatives are its aligned quad's differences
+    /// (`TriangleSetup::quad_derivatives`) or the triangle's, whatever
+    /// parity the span starts at and at whichever lane.
+    #[test]
+    fn coarse_derivatives_are_each_quads_differences_and_uv_the_pixels_own() {
+        let plane = grazing_plane(96, 64, 15.0, 2.0, Wrap::both(WrapMode::Repeat)).unwrap();
+        for interp in [Interpolation::Perspective, Interpolation::Affine] {
+            for granularity in [LodGranularity::Quad, LodGranularity::Triangle] {
+                let params = ShadeParams { interp, granularity };
+                for piece in prepare(&plane, interp, granularity) {
+                    let s = &piece.setup;
+                    for (a, b, j, lane) in [(0, 64, 40, 0), (3, 40, 41, 5), (17, 18, 50, 63), (30, 93, 63, 1)] {
+                        let mut run = Run::default();
+                        run_coords::<true>(&piece, params, SpanLanes { a, b, j, lane }, &mut run);
+                        let n = run.len() - lane;
+                        assert_eq!(n, ((b - a) as usize).min(RUN_LEN - lane));
+                        for k in 0..n {
+                            let i = a + k as u32;
+                            let uv = s.uv_at(interp, i as f64 + 0.5, j as f64 + 0.5);
+                            assert_eq!(run.uv(lane + k), Vec2::new(uv.x as f32, uv.y as f32), "{interp} pixel ({i}, {j})");
+                            let (dx, dy) = match granularity {
+                                LodGranularity::Quad => s.quad_derivatives(interp, i, j),
+                                _ => piece.triangle_derivatives.unwrap(),
+                            };
+                            let want = to_uv_derivatives(dx, dy);
+                            let got = run.derivatives(lane + k);
+                            assert_eq!((got.duv_dx, got.duv_dy), (want.duv_dx, want.duv_dy), "{interp} {granularity} ({i}, {j})");
+                        }
+                    }
                 }
             }
         }
