@@ -15,7 +15,7 @@
 //! same terms, so every pixel is bit-identical to the scalar fixed path
 //! (tests/fast_path.rs).
 
-use super::super::wide16::{Hex, bilinear16, channel_bits, weight_units16};
+use super::super::wide16::{Hex, channel_bits, weight_units16};
 use super::super::wrap::WrapAxis;
 use super::AnisoKernel;
 use super::wide8::Plans8;
@@ -80,19 +80,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             let (span_u, span_v) = (join(&lo.span_u, &hi.span_u), join(&lo.span_v, &hi.span_v));
             let step = join(&lo.step, &hi.step);
             let last_probe = _mm512_cvttps_epi32(join(&lo.last_probe, &hi.last_probe));
-            let t = &self.texels;
-            let level = lo.level[0];
-            let w = weight_units16(join(&lo.weight, &hi.weight));
-            let probe = |u, v| -> Hex {
-                if level < 0 {
-                    bilinear16(t, t.level(0), u, v)
-                } else if level as usize >= t.last_level() {
-                    bilinear16(t, t.level(level as usize), u, v)
-                } else {
-                    let l = level as usize;
-                    bilinear16(t, t.level(l), u, v).lerp(bilinear16(t, t.level(l + 1), u, v), w)
-                }
-            };
+            let (level, w) = (lo.level[0], weight_units16(join(&lo.weight, &hi.weight)));
             let steps = lo.plan.iter().chain(&hi.plan).map(|p| p.probes).max().unwrap_or(1);
             let mut sums = Sums([_mm512_setzero_si512(); 4]);
             for i in 0..steps as i32 {
@@ -104,7 +92,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
                 let pv = _mm512_add_ps(v, _mm512_mul_ps(span_v, s));
                 // Pixel j keeps probe i when i <= its last probe.
                 let keep = _mm512_cmpge_epi32_mask(last_probe, _mm512_set1_epi32(i));
-                sums.add(probe(pu, pv), keep);
+                sums.add(self.probes16(level, pu, pv, w), keep);
             }
             let scale = join(&lo.scale, &hi.scale);
             sums.mean_to_rgba8(scale)

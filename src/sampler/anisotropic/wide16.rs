@@ -56,6 +56,29 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         }
     }
 
+    /// Sixteen probes at `(u, v)` reading the levels that `level` names
+    /// (as [`Plans8::level`]: -1 for level 0, else `level` alone if it is
+    /// the last, else it and the next, lerped by `w` in 1/32768 units).
+    ///
+    /// # Safety
+    /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
+    #[inline]
+    #[target_feature(enable = "avx2,avx512f,avx512bw")]
+    pub(super) unsafe fn probes16(&self, level: i32, u: __m512, v: __m512, w: __m512i) -> Hex {
+        let t = &self.texels;
+        // SAFETY (every block): this function runs with AVX-512 F and BW.
+        unsafe {
+            if level < 0 {
+                bilinear16(t, t.level(0), u, v)
+            } else if level as usize >= t.last_level() {
+                bilinear16(t, t.level(level as usize), u, v)
+            } else {
+                let l = level as usize;
+                bilinear16(t, t.level(l), u, v).lerp(bilinear16(t, t.level(l + 1), u, v), w)
+            }
+        }
+    }
+
     /// One sixteen-lane group: slot `s` (of `count`, `width` lanes each)
     /// holds the probes of pixel `j + s` of `p`, and all of them read pixel
     /// `j`'s levels. Returns the pixels' colours (the first `count` are
@@ -79,20 +102,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         let s = _mm512_sub_ps(_mm512_mul_ps(i, spread(&p.step)), _mm512_set1_ps(0.5));
         let u = _mm512_add_ps(spread(&p.u), _mm512_mul_ps(spread(&p.span_u), s));
         let v = _mm512_add_ps(spread(&p.v), _mm512_mul_ps(spread(&p.span_v), s));
-        let t = &self.texels;
-        let level = p.level[j];
         // SAFETY (every block below): this function runs with AVX-512 F and BW.
-        let probes: Hex = unsafe {
-            if level < 0 {
-                bilinear16(t, t.level(0), u, v)
-            } else if level as usize >= t.last_level() {
-                bilinear16(t, t.level(level as usize), u, v)
-            } else {
-                let l = level as usize;
-                let w = weight_units16(spread(&p.weight));
-                bilinear16(t, t.level(l), u, v).lerp(bilinear16(t, t.level(l + 1), u, v), w)
-            }
-        };
+        let probes = unsafe { self.probes16(p.level[j], u, v, weight_units16(spread(&p.weight))) };
         // Lane l counts when l % width < its pixel's probe count.
         let keep = (0..count).fold(0u32, |m, s| m | (((1u32 << p.plan[j + s].probes) - 1) << (s * width))) as u16;
         // Per 128-bit lane the sum of a block of four lanes; slot s's sum
