@@ -119,7 +119,7 @@ impl TriangleSetup {
 
     /// Coarse derivatives of the aligned 2x2 quad holding pixel `(i, j)`:
     /// d/dx from the quad's top row, d/dy from its left column.
-    #[inline]
+    #[inline(always)]
     pub fn quad_derivatives(&self, interp: Interpolation, i: u32, j: u32) -> (DVec2, DVec2) {
         let (x0, y0) = ((i & !1) as f64 + 0.5, (j & !1) as f64 + 0.5);
         let base = self.uv_at(interp, x0, y0);

@@ -14,7 +14,7 @@ mod pack;
 use crate::framebuffer::{TILE_SIZE, TileBuffers};
 use crate::raster::{Interpolation, LodGranularity, Piece, TriangleSetup, to_uv_derivatives};
 use crate::sampler::{RUN_LEN, Run, SampleKernel, UvDerivatives};
-use glam::{DVec2, Vec2};
+use glam::DVec2;
 use pack::SpanPacker;
 
 /// Interpolation settings of a draw.
@@ -166,27 +166,22 @@ struct SpanLanes {
     lane: usize,
 }
 
-/// The coarse derivatives of the aligned 2x2 quads (as
-/// [`TriangleSetup::quad_derivatives`]) of the first `n` pixels of `at`
-/// into their lanes: each quad of the span evaluated once, in a loop over
-/// the quads, then copied to its one or two pixels.
+/// [`TriangleSetup::quad_derivatives`] of the first `n` pixels of `at`
+/// into their lanes: each quad the span touches evaluated once, in a loop
+/// over the quads, then copied to its one or two pixels.
 #[inline(always)]
-fn quad_derivatives(s: &TriangleSetup, interp: Interpolation, at: SpanLanes, n: usize, run: &mut Run) {
+fn quad_lanes(s: &TriangleSetup, interp: Interpolation, at: SpanLanes, n: usize, run: &mut Run) {
     const QUADS: usize = RUN_LEN / 2 + 1;
     let SpanLanes { a, j, lane, .. } = at;
     let first = a & !1;
     let quads = ((a as usize + n - first as usize).div_ceil(2)).min(QUADS);
-    let y0 = (j & !1) as f64 + 0.5;
-    let mut d = [[0.0f32; 4]; QUADS];
+    let mut d = [UvDerivatives::default(); QUADS];
     for (q, d) in d.iter_mut().enumerate().take(quads) {
-        let x0 = (first + 2 * q as u32) as f64 + 0.5;
-        let base = s.uv_at(interp, x0, y0);
-        let (dx, dy) = (s.uv_at(interp, x0 + 1.0, y0) - base, s.uv_at(interp, x0, y0 + 1.0) - base);
-        *d = [dx.x as f32, dx.y as f32, dy.x as f32, dy.y as f32];
+        let (dx, dy) = s.quad_derivatives(interp, first + 2 * q as u32, j);
+        *d = to_uv_derivatives(dx, dy);
     }
     for k in 0..n {
-        let [dudx, dvdx, dudy, dvdy] = d[(a + k as u32 - first) as usize / 2];
-        run.set_derivatives(lane + k, UvDerivatives { duv_dx: Vec2::new(dudx, dvdx), duv_dy: Vec2::new(dudy, dvdy) });
+        run.set_derivatives(lane + k, d[(a + k as u32 - first) as usize / 2]);
     }
 }
 
@@ -213,7 +208,7 @@ fn run_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLa
             (*u, *v) = (uv.x as f32, uv.y as f32);
         }
         match params.granularity {
-            LodGranularity::Quad => quad_derivatives(s, params.interp, at, n, run),
+            LodGranularity::Quad => quad_lanes(s, params.interp, at, n, run),
             _ => {
                 let d = piece.triangle_derivatives.unwrap_or_default();
                 let d = to_uv_derivatives(d.0, d.1);
@@ -272,6 +267,7 @@ mod tests {
     use super::*;
     use crate::raster::prepare;
     use crate::scenes::grazing_plane;
+    use glam::Vec2;
     use crate::{Wrap, WrapMode};
 
     /// Quad and triangle granularity: each lane's uv is its own pixel's

@@ -65,8 +65,8 @@ unsafe fn join(lo: &[f32; 12], hi: &[f32; 12]) -> __m512 {
 struct Sums([__m512i; 4]);
 
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
-    /// The sixteen pixels planned in `lo` and `hi` (which
-    /// [`takes_lines`] accepted) into `out`, in pixel order.
+    /// The colours of the sixteen pixels planned in `lo` and `hi` (which
+    /// [`takes_lines`] accepted), in pixel order.
     ///
     /// # Safety
     /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.

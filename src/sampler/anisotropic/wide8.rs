@@ -52,7 +52,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// over the run's padding, [`Run::pad_tail`]), then each pixel's
     /// probes; a group with a lane that needs a special case planned pixel
     /// by pixel. With AVX-512 the probes of the planned groups go sixteen
-    /// lanes at a time instead ([`Self::run_avx512`]).
+    /// lanes at a time instead: two planned groups one lane per pixel
+    /// where [`lines16::takes_lines`] accepts them
+    /// ([`Self::probe_lines16`]), else in slots ([`Self::run_avx512`]).
     ///
     /// # Safety
     /// The CPU must have AVX2.
