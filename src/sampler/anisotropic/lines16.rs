@@ -23,8 +23,8 @@ use crate::texture::TexelDecode;
 use std::arch::x86_64::*;
 
 /// Lanes a group of sixteen pixels would take in [`super::wide16`]'s
-/// slots (4, 8 or 16 per pixel), against which a line of `max` steps of
-/// sixteen lanes is weighed.
+/// slots (4, 8 or 16 per pixel), against which a line of steps of sixteen
+/// lanes is weighed.
 fn slot_lanes(probes: u32) -> u32 {
     if probes <= 4 {
         4
@@ -35,18 +35,19 @@ fn slot_lanes(probes: u32) -> u32 {
     }
 }
 
-/// Whether the sixteen pixels of `lo` and `hi` go one lane per pixel:
-/// they read the same levels, and the steps (their largest probe count)
-/// cost no more lanes than their slots would.
-pub(super) fn takes_lines(lo: &Plans8, hi: &Plans8) -> bool {
+/// The steps of the sixteen pixels of `lo` and `hi` one lane per pixel
+/// (their largest probe count), or `None` where they go in slots instead:
+/// when they read different levels, or the steps would cost more lanes
+/// than their slots.
+pub(super) fn line_steps(lo: &Plans8, hi: &Plans8) -> Option<u32> {
     let level = lo.level[0];
-    let plans = lo.plan.iter().chain(&hi.plan);
     if lo.level.iter().chain(&hi.level).any(|&l| l != level) {
-        return false;
+        return None;
     }
-    let max = plans.clone().map(|p| p.probes).max().unwrap_or(1);
+    let plans = lo.plan.iter().chain(&hi.plan);
+    let steps = plans.clone().map(|p| p.probes).max().unwrap_or(1);
     let slots: u32 = plans.map(|p| slot_lanes(p.probes)).sum();
-    max * 16 <= slots
+    (steps * 16 <= slots).then_some(steps)
 }
 
 /// Sixteen f32 lanes: pixels 0..8 from `lo`, 8..16 from `hi`.
@@ -65,14 +66,14 @@ unsafe fn join(lo: &[f32; 12], hi: &[f32; 12]) -> __m512 {
 struct Sums([__m512i; 4]);
 
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
-    /// The colours of the sixteen pixels planned in `lo` and `hi` (which
-    /// [`takes_lines`] accepted), in pixel order.
+    /// The colours of the sixteen pixels planned in `lo` and `hi`, in
+    /// pixel order, in the `steps` that [`line_steps`] gave them.
     ///
     /// # Safety
     /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    pub(super) unsafe fn probe_lines16(&self, lo: &Plans8, hi: &Plans8) -> [u32; 16] {
+    pub(super) unsafe fn probe_lines16(&self, lo: &Plans8, hi: &Plans8, steps: u32) -> [u32; 16] {
         // SAFETY (every block): this function runs with AVX-512 F and BW,
         // and the arrays hold twelve lanes, of which join reads eight.
         unsafe {
@@ -81,7 +82,6 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             let step = join(&lo.step, &hi.step);
             let last_probe = _mm512_cvttps_epi32(join(&lo.last_probe, &hi.last_probe));
             let (level, w) = (lo.level[0], weight_units16(join(&lo.weight, &hi.weight)));
-            let steps = lo.plan.iter().chain(&hi.plan).map(|p| p.probes).max().unwrap_or(1);
             let mut sums = Sums([_mm512_setzero_si512(); 4]);
             for i in 0..steps as i32 {
                 // probe_at: uv + span * (i * step - 0.5), the index capped

@@ -53,7 +53,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// probes; a group with a lane that needs a special case planned pixel
     /// by pixel. With AVX-512 the probes of the planned groups go sixteen
     /// lanes at a time instead: two planned groups one lane per pixel
-    /// where [`lines16::takes_lines`] accepts them
+    /// where [`lines16::line_steps`] gives them steps
     /// ([`Self::probe_lines16`]), else in slots ([`Self::run_avx512`]).
     ///
     /// # Safety
@@ -73,8 +73,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             if wide16 && planned && k + 8 < end && unsafe { self.plans8(run, k + 8, &mut q) } {
                 // Sixteen planned pixels: one lane each where they suit
                 // it, else each eight in slots.
-                let rgba = if lines16::takes_lines(&p, &q) {
-                    unsafe { self.probe_lines16(&p, &q) }
+                let rgba = if let Some(steps) = lines16::line_steps(&p, &q) {
+                    unsafe { self.probe_lines16(&p, &q, steps) }
                 } else {
                     let mut rgba = [0; 16];
                     unsafe { self.run_avx512(&p, &mut rgba[..8]) };
