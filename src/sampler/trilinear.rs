@@ -116,9 +116,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     /// [`Self::run_wide`] eight pixels at a time: a group whose eight
     /// pixels are all magnified or share a level (pair) goes through
     /// [`wide8`](super::wide8); any other as two groups of four with the
-    /// LODs already computed. With AVX-512, bilinear texels go sixteen
-    /// pixels at a time instead ([`Self::run_wide16`]). The same bits as the
-    /// four-lane form.
+    /// LODs already computed. With AVX-512 they go sixteen pixels at a time
+    /// instead ([`Self::run_wide16`]). The same bits as the four-lane form.
     ///
     /// # Safety
     /// The CPU must have AVX2.
@@ -126,7 +125,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     #[inline]
     #[target_feature(enable = "avx2")]
     unsafe fn run_wide8(&self, run: &Run, out: &mut [u32]) {
-        if LINEAR_TEXEL && super::wide16::avx512_available() {
+        if super::wide16::avx512_available() {
             // SAFETY: the CPU has AVX-512 F and BW (checked just above).
             return unsafe { self.run_wide16(run, out) };
         }

@@ -21,7 +21,7 @@ use super::lod::{LOG2_TABLE, LOG2_TABLE_BITS};
 use super::mode::{LodModel, WrapMode};
 use super::run::{RUN_LEN, Run};
 use super::texels::Texels;
-use super::wide8::{Oct, bilinear8};
+use super::wide8::{Oct, bilinear8, nearest8};
 use super::wrap::{AxisSize, INDEX_LIMIT, WrapAxis};
 use crate::texture::{Level, TexelDecode};
 use glam::Vec2;
@@ -92,6 +92,17 @@ impl Hex {
         let join = |l: __m256i, h: __m256i| _mm512_inserti64x4::<1>(_mm512_castsi256_si512(l), h);
         let ([la, lb], [ha, hb]) = (lo.halves(), hi.halves());
         Self { a: join(la, ha), b: join(lb, hb) }
+    }
+
+    /// Sixteen texels in pixel order (u32 lanes) as a group, as
+    /// [`Oct::from_texels`].
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512bw")]
+    pub unsafe fn from_texels(t: __m512i) -> Self {
+        // Per 128-bit lane b: [t4b t4b+1 t4b+2 t4b+3] -> a = [t4b | t4b+1],
+        // b = [t4b+2 | t4b+3].
+        let (a, b) = unsafe { expand(t) };
+        Self { a, b }
     }
 
     /// The sixteen pixels rounded to RGBA8, in pixel order.
@@ -246,6 +257,38 @@ unsafe fn log2_16(x: __m512) -> Option<__m512> {
 pub unsafe fn weight_units16(w: __m512) -> __m512i {
     let w = _mm512_mul_ps(w, _mm512_set1_ps(WEIGHT_ONE));
     _mm512_cvttps_epi32(_mm512_min_ps(_mm512_max_ps(w, _mm512_setzero_ps()), _mm512_set1_ps(32767.0)))
+}
+
+/// The nearest texels of `level` at sixteen coordinates in pixel order,
+/// lane by lane [`nearest8`] (one gather). A wrap without a vector form is
+/// two [`nearest8`] calls.
+#[inline]
+#[target_feature(enable = "avx2,avx512f,avx512bw")]
+pub unsafe fn nearest16<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+    t: &Texels<'_, WU, WV, D>,
+    level: &Level,
+    u: __m512,
+    v: __m512,
+) -> __m512i {
+    unsafe {
+        if WU::MODE.is_none() || WV::MODE.is_none() {
+            let ((ul, uh), (vl, vh)) = (halves(u), halves(v));
+            let (lo, hi) = (nearest8(t, level, ul, vl), nearest8(t, level, uh, vh));
+            return _mm512_inserti64x4::<1>(_mm512_castsi256_si512(lo), hi);
+        }
+        let (limit, neg_limit) = (_mm512_set1_ps(INDEX_LIMIT), _mm512_set1_ps(-INDEX_LIMIT));
+        let index = |c: __m512, n: u32| {
+            let tc = _mm512_mul_ps(c, _mm512_set1_ps(n as f32));
+            _mm512_cvttps_epi32(_mm512_min_ps(_mm512_max_ps(_mm512_roundscale_ps::<0x09>(tc), neg_limit), limit))
+        };
+        let [ax, ay] = level.axes();
+        let x = wrap_lanes::<WU>(index(u, level.width()), ax);
+        let y = wrap_lanes::<WV>(index(v, level.height()), ay);
+        let i = _mm512_add_epi32(_mm512_mullo_epi32(y, _mm512_set1_epi32(level.width() as i32)), x);
+        // SAFETY: every lane is a wrapped y * width + wrapped x, inside the
+        // level.
+        _mm512_i32gather_epi32::<4>(i, level.texels().as_ptr().cast::<i32>())
+    }
 }
 
 /// The fixed-point bilinear filter of `level` at sixteen coordinates, lane

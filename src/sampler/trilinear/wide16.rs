@@ -1,8 +1,9 @@
-//! The bilinear mip filters (mip_bilinear, trilinear) sixteen pixels at a
-//! time with AVX-512 (run-time chosen, see [`super::super::wide16`]).
+//! The four mip filters sixteen pixels at a time with AVX-512 (run-time
+//! chosen, see [`super::super::wide16`]).
 //!
 //! A group of sixteen pixels that all read the same levels (the rule of
-//! `group_levels`, here in mask form) is one [`bilinear16`] per level and one lerp; any
+//! `group_levels`, here in mask form) is one [`bilinear16`] (or
+//! [`nearest16`]) per level and one lerp; any
 //! other group is two groups of eight, as the AVX2 path takes them. The
 //! LODs are [`lambda16`]'s, the eight-lane [`lambda8`]'s operations on
 //! sixteen lanes, so every lane does the scalar fixed path's operations in
@@ -10,7 +11,7 @@
 
 use super::super::run::{RUN_LEN, Run};
 use super::super::wide8::{lambda8, store8};
-use super::super::wide16::{bilinear16, halves, lambda16, store16, weight_units16};
+use super::super::wide16::{Hex, bilinear16, halves, lambda16, nearest16, store16, weight_units16};
 use super::super::wrap::WrapAxis;
 use super::{GroupLevels, MipKernel};
 use crate::texture::TexelDecode;
@@ -71,25 +72,35 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
     unsafe fn uniform16(&self, run: &Run, k: usize, lam: __m512) -> Option<[u32; 16]> {
-        if !LINEAR_TEXEL {
-            return None;
-        }
         let last = self.texels.last_level();
         // SAFETY: this function runs with AVX-512 F and BW.
         let levels = unsafe { group_levels16::<LINEAR_MIP>(lam, last) }?;
         let sixteen = |c: &[f32; RUN_LEN]| c.get(k..k + 16).map(|s| unsafe { _mm512_loadu_ps(s.as_ptr()) });
         let (u, v) = (sixteen(&run.u)?, sixteen(&run.v)?);
-        let t = &self.texels;
         // SAFETY (every block): this function runs with AVX-512 F and BW.
         let texels = match levels {
-            GroupLevels::One(l) => unsafe { bilinear16(t, t.level(l), u, v) },
+            GroupLevels::One(l) => unsafe { self.texel16(l, u, v) },
             GroupLevels::Pair(l) => unsafe {
                 let lam = _mm512_min_ps(lam, _mm512_set1_ps(last as f32));
                 let w = weight_units16(_mm512_sub_ps(lam, _mm512_set1_ps(l as f32)));
-                bilinear16(t, t.level(l), u, v).lerp(bilinear16(t, t.level(l + 1), u, v), w)
+                self.texel16(l, u, v).lerp(self.texel16(l + 1, u, v), w)
             },
         };
         Some(unsafe { texels.to_rgba8() })
+    }
+
+    /// The texel filter of level `l` for sixteen pixels.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
+    #[inline]
+    #[target_feature(enable = "avx2,avx512f,avx512bw")]
+    unsafe fn texel16(&self, l: usize, u: __m512, v: __m512) -> Hex {
+        let t = &self.texels;
+        // SAFETY: this function runs with AVX2 and AVX-512 F and BW.
+        unsafe {
+            if LINEAR_TEXEL { bilinear16(t, t.level(l), u, v) } else { Hex::from_texels(nearest16(t, t.level(l), u, v)) }
+        }
     }
 }
 
