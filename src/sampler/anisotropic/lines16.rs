@@ -41,13 +41,16 @@ fn slot_lanes(probes: u32) -> u32 {
 /// than their slots.
 pub(super) fn line_steps(lo: &Plans8, hi: &Plans8) -> Option<u32> {
     let level = lo.level[0];
-    if lo.level.iter().chain(&hi.level).any(|&l| l != level) {
-        return None;
+    // One pass over both halves without early exits, so it vectorises.
+    let (mut same, mut steps, mut slots) = (true, 1, 0);
+    for p in [lo, hi] {
+        for (&l, &n) in p.level.iter().zip(&p.probes) {
+            same &= l == level;
+            steps = steps.max(n);
+            slots += slot_lanes(n);
+        }
     }
-    let plans = lo.plan.iter().chain(&hi.plan);
-    let steps = plans.clone().map(|p| p.probes).max().unwrap_or(1);
-    let slots: u32 = plans.map(|p| slot_lanes(p.probes)).sum();
-    (steps * 16 <= slots).then_some(steps)
+    (same && steps * 16 <= slots).then_some(steps)
 }
 
 /// Sixteen f32 lanes: pixels 0..8 from `lo`, 8..16 from `hi`.

@@ -30,11 +30,11 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         let n = out.len().min(8);
         let mut j = 0;
         while j < n {
-            let width = slot_width(p.plan[j].probes);
+            let width = slot_width(p.probes[j]);
             let mut count = 1;
             while count < 16 / width
                 && j + count < n
-                && p.plan[j + count].probes as usize <= width
+                && p.probes[j + count] as usize <= width
                 && p.level[j + count] == p.level[j]
             {
                 count += 1;
@@ -105,7 +105,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         // SAFETY (every block below): this function runs with AVX-512 F and BW.
         let probes = unsafe { self.probes16(p.level[j], u, v, weight_units16(spread(&p.weight))) };
         // Lane l counts when l % width < its pixel's probe count.
-        let keep = (0..count).fold(0u32, |m, s| m | (((1u32 << p.plan[j + s].probes) - 1) << (s * width))) as u16;
+        let keep = (0..count).fold(0u32, |m, s| m | (((1u32 << p.probes[j + s]) - 1) << (s * width))) as u16;
         // Per 128-bit lane the sum of a block of four lanes; slot s's sum
         // gathered into 128-bit lane s (the blocks of a wider slot added).
         let mut sums = unsafe { probes.block_sums(keep) };

@@ -28,8 +28,13 @@ use std::arch::x86_64::*;
 /// (padded with zeros so four pixels from any of the eight load at once).
 #[derive(Default)]
 pub(super) struct Plans8 {
+    /// The whole plans and clamped LODs, for the eight-lane probes; only
+    /// filled when [`AnisoKernel::plans8`] is asked for them (the
+    /// sixteen-lane groups read the arrays below).
     pub(super) plan: [AnisoPlan; 8],
     pub(super) lambda: [f32; 8],
+    /// Each pixel's probe count N.
+    pub(super) probes: [u32; 8],
     /// The levels the probes read: -1 for level 0 (magnified), else the
     /// first level `l` (one level when `l` is the last, else `l, l + 1`).
     pub(super) level: [i32; 8],
@@ -69,8 +74,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         while k < end {
             // SAFETY (every block): this function runs with AVX2, and
             // with AVX-512 F and BW when wide16 is true.
-            let planned = unsafe { self.plans8(run, k, &mut p) };
-            if wide16 && planned && k + 8 < end && unsafe { self.plans8(run, k + 8, &mut q) } {
+            let planned = unsafe { self.plans8(run, k, &mut p, !wide16) };
+            if wide16 && planned && k + 8 < end && unsafe { self.plans8(run, k + 8, &mut q, false) } {
                 // Sixteen planned pixels: one lane each where they suit
                 // it, else each eight in slots.
                 let rgba = if let Some(steps) = lines16::line_steps(&p, &q) {
@@ -106,7 +111,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     }
 
     /// Writes the plans of pixels `k..k + 8` as [`Self::plan_for`] makes
-    /// them into `out`, or returns false when a lane is not the common
+    /// them into `out` (the whole [`AnisoPlan`]s and clamped LODs only when
+    /// `whole`), or returns false when a lane is not the common
     /// case: the Exact model (an SVD per pixel), a NaN or infinite entry or
     /// column length, or a `rho_max / eta` whose logarithm leaves the table
     /// (zero, subnormal).
@@ -115,7 +121,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The CPU must have AVX2.
     #[inline]
     #[target_feature(enable = "avx2")]
-    unsafe fn plans8(&self, run: &Run, k: usize, out: &mut Plans8) -> bool {
+    unsafe fn plans8(&self, run: &Run, k: usize, out: &mut Plans8, whole: bool) -> bool {
         if self.lod.model == LodModel::Exact || k + 8 > RUN_LEN {
             return false;
         }
@@ -168,14 +174,17 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         // compiles to (a tie returns lambda).
         let clamped =
             _mm256_min_ps(splat(self.lod.max_lod), _mm256_max_ps(splat(self.lod.min_lod), lambda));
-        let lanes = |v: __m256| super::super::wide8::lanes(v);
-        let (eta_l, lambda_l, span_ul, span_vl) = (lanes(eta), lanes(lambda), lanes(span_u), lanes(span_v));
         let probes_l: [u32; 8] = unsafe { std::mem::transmute::<__m256i, [u32; 8]>(probes) };
-        for (j, plan) in out.plan.iter_mut().enumerate() {
-            let span = Vec2::new(span_ul[j], span_vl[j]);
-            *plan = AnisoPlan { eta: eta_l[j], probes: probes_l[j], lambda: lambda_l[j], span };
+        out.probes = probes_l;
+        if whole {
+            let lanes = |v: __m256| super::super::wide8::lanes(v);
+            let (eta_l, lambda_l, span_ul, span_vl) = (lanes(eta), lanes(lambda), lanes(span_u), lanes(span_v));
+            for (j, plan) in out.plan.iter_mut().enumerate() {
+                let span = Vec2::new(span_ul[j], span_vl[j]);
+                *plan = AnisoPlan { eta: eta_l[j], probes: probes_l[j], lambda: lambda_l[j], span };
+            }
+            out.lambda = lanes(clamped);
         }
-        out.lambda = lanes(clamped);
         // What the probe groups read: probe_at's terms and the levels of
         // GroupLevels::linear_mip, lane by lane.
         let store = |to: &mut [f32; 12], x: __m256| unsafe { _mm256_storeu_ps(to.as_mut_ptr(), x) };
