@@ -85,6 +85,12 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             let step = join(&lo.step, &hi.step);
             let last_probe = _mm512_cvttps_epi32(join(&lo.last_probe, &hi.last_probe));
             let (level, w) = (lo.level[0], weight_units16(join(&lo.weight, &hi.weight)));
+            if steps == 1 {
+                // One probe each, at uv (a zero span): its mean,
+                // trunc(x / 128 + 0.5) of a 15-bit channel x, is exactly
+                // the rounding (x + 64) >> 7 of to_rgba8.
+                return self.probes16(level, u, v, w).to_rgba8();
+            }
             let mut sums = Sums([_mm512_setzero_si512(); 4]);
             for i in 0..steps as i32 {
                 // probe_at: uv + span * (i * step - 0.5), the index capped
