@@ -105,6 +105,21 @@ impl Hex {
         Self { a, b }
     }
 
+    /// Pixel `k` from `other` where bit `k` of `pick` is set, else from
+    /// `self`.
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512bw")]
+    pub unsafe fn select(self, other: Self, pick: __mmask16) -> Self {
+        // The pixels' bits as all-ones i32 lanes, spread to their channels'
+        // i16 lanes as the weights are (`PAIR`).
+        let lanes = _mm512_maskz_mov_epi32(pick, _mm512_set1_epi32(-1));
+        let channels = |h: usize| unsafe { _mm512_movepi16_mask(shuffle(lanes, &PAIR[h])) };
+        Self {
+            a: _mm512_mask_blend_epi16(channels(0), self.a, other.a),
+            b: _mm512_mask_blend_epi16(channels(1), self.b, other.b),
+        }
+    }
+
     /// The sixteen pixels rounded to RGBA8, in pixel order.
     #[inline]
     #[target_feature(enable = "avx512f,avx512bw")]

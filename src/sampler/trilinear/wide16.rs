@@ -45,7 +45,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
             // the halves as lambda8 gives them (one of them None).
             let (lo, hi) = match unsafe { lambda16(&self.lod, self.size, run, k) } {
                 Some(lam) => {
-                    if let Some(rgba) = unsafe { self.uniform16(run, k, lam) } {
+                    if let Some(rgba) = unsafe { self.uniform16(run, k, lam).or_else(|| self.two_pairs16(run, k, lam)) } {
                         unsafe { store16(&mut out[k..n], &rgba) };
                         continue;
                     }
@@ -87,6 +87,41 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
             },
         };
         Some(unsafe { texels.to_rgba8() })
+    }
+
+    /// Pixels `k..k + 16` of a linear mip filter whose clamped LODs `lam`
+    /// straddle a level: every pixel minified, reading the pair `(l, l + 1)`
+    /// or `(l + 1, l + 2)` with `l + 2` at most the last level. Three
+    /// texel filters (levels `l`, `l + 1`, `l + 2`) instead of the eight-
+    /// and four-lane groups; each pixel picks its two and lerps them by its
+    /// own weight, so it gets the scalar path's operations. Else `None`.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
+    #[inline]
+    #[target_feature(enable = "avx2,avx512f,avx512bw")]
+    unsafe fn two_pairs16(&self, run: &Run, k: usize, lam: __m512) -> Option<[u32; 16]> {
+        let last = self.texels.last_level();
+        if !LINEAR_MIP || _mm512_cmp_ps_mask::<_CMP_GT_OQ>(lam, _mm512_setzero_ps()) != 0xffff {
+            return None;
+        }
+        // As group_levels16: lam > 0, so truncation is the level.
+        let capped = _mm512_min_ps(lam, _mm512_set1_ps(last as f32));
+        let level = _mm512_cvttps_epi32(capped);
+        let l = _mm512_reduce_min_epi32(level);
+        let upper = _mm512_cmpeq_epi32_mask(level, _mm512_set1_epi32(l + 1));
+        if l < 0 || l as usize + 2 > last || (_mm512_cmpeq_epi32_mask(level, _mm512_set1_epi32(l)) | upper) != 0xffff {
+            return None;
+        }
+        let sixteen = |c: &[f32; RUN_LEN]| c.get(k..k + 16).map(|s| unsafe { _mm512_loadu_ps(s.as_ptr()) });
+        let (u, v) = (sixteen(&run.u)?, sixteen(&run.v)?);
+        let l = l as usize;
+        // SAFETY: this function runs with AVX-512 F and BW.
+        unsafe {
+            let w = weight_units16(_mm512_sub_ps(capped, _mm512_cvtepi32_ps(level)));
+            let (a, b, c) = (self.texel16(l, u, v), self.texel16(l + 1, u, v), self.texel16(l + 2, u, v));
+            Some(a.select(b, upper).lerp(b.select(c, upper), w).to_rgba8())
+        }
     }
 
     /// The texel filter of level `l` for sixteen pixels.
