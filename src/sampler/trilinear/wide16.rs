@@ -45,7 +45,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
             // the halves as lambda8 gives them (one of them None).
             let (lo, hi) = match unsafe { lambda16(&self.lod, self.size, run, k) } {
                 Some(lam) => {
-                    if let Some(rgba) = unsafe { self.uniform16(run, k, lam).or_else(|| self.two_pairs16(run, k, lam)) } {
+                    if let Some(rgba) = unsafe { self.uniform16(run, k, lam) } {
                         unsafe { store16(&mut out[k..n], &rgba) };
                         continue;
                     }
@@ -65,7 +65,12 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     }
 
     /// Pixels `k..k + 16` with clamped LODs `lam` when all read the same
-    /// levels; else `None`.
+    /// levels, or (linear mip filters) straddle one level: every pixel
+    /// minified and reading the pair `(l, l + 1)` or `(l + 1, l + 2)`. A
+    /// straddling group is three texel filters (levels `l`, `l + 1`,
+    /// `l + 2`) instead of the eight- and four-lane groups; each pixel picks
+    /// its two and lerps them by its own weight, so it gets the scalar
+    /// path's operations. Else `None`.
     ///
     /// # Safety
     /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
@@ -77,51 +82,22 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
         let levels = unsafe { group_levels16::<LINEAR_MIP>(lam, last) }?;
         let sixteen = |c: &[f32; RUN_LEN]| c.get(k..k + 16).map(|s| unsafe { _mm512_loadu_ps(s.as_ptr()) });
         let (u, v) = (sixteen(&run.u)?, sixteen(&run.v)?);
+        // A pixel's lerp weight: min(lam, last) - its first level.
+        let weight = |level: __m512| unsafe {
+            weight_units16(_mm512_sub_ps(_mm512_min_ps(lam, _mm512_set1_ps(last as f32)), level))
+        };
         // SAFETY (every block): this function runs with AVX-512 F and BW.
         let texels = match levels {
-            GroupLevels::One(l) => unsafe { self.texel16(l, u, v) },
-            GroupLevels::Pair(l) => unsafe {
-                let lam = _mm512_min_ps(lam, _mm512_set1_ps(last as f32));
-                let w = weight_units16(_mm512_sub_ps(lam, _mm512_set1_ps(l as f32)));
-                self.texel16(l, u, v).lerp(self.texel16(l + 1, u, v), w)
+            Levels16::Same(GroupLevels::One(l)) => unsafe { self.texel16(l, u, v) },
+            Levels16::Same(GroupLevels::Pair(l)) => unsafe {
+                self.texel16(l, u, v).lerp(self.texel16(l + 1, u, v), weight(_mm512_set1_ps(l as f32)))
+            },
+            Levels16::Straddle { first: l, upper, level } => unsafe {
+                let (a, b, c) = (self.texel16(l, u, v), self.texel16(l + 1, u, v), self.texel16(l + 2, u, v));
+                a.select(b, upper).lerp(b.select(c, upper), weight(_mm512_cvtepi32_ps(level)))
             },
         };
         Some(unsafe { texels.to_rgba8() })
-    }
-
-    /// Pixels `k..k + 16` of a linear mip filter whose clamped LODs `lam`
-    /// straddle a level: every pixel minified, reading the pair `(l, l + 1)`
-    /// or `(l + 1, l + 2)` with `l + 2` at most the last level. Three
-    /// texel filters (levels `l`, `l + 1`, `l + 2`) instead of the eight-
-    /// and four-lane groups; each pixel picks its two and lerps them by its
-    /// own weight, so it gets the scalar path's operations. Else `None`.
-    ///
-    /// # Safety
-    /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
-    #[inline]
-    #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    unsafe fn two_pairs16(&self, run: &Run, k: usize, lam: __m512) -> Option<[u32; 16]> {
-        let last = self.texels.last_level();
-        if !LINEAR_MIP || _mm512_cmp_ps_mask::<_CMP_GT_OQ>(lam, _mm512_setzero_ps()) != 0xffff {
-            return None;
-        }
-        // As group_levels16: lam > 0, so truncation is the level.
-        let capped = _mm512_min_ps(lam, _mm512_set1_ps(last as f32));
-        let level = _mm512_cvttps_epi32(capped);
-        let l = _mm512_reduce_min_epi32(level);
-        let upper = _mm512_cmpeq_epi32_mask(level, _mm512_set1_epi32(l + 1));
-        if l < 0 || l as usize + 2 > last || (_mm512_cmpeq_epi32_mask(level, _mm512_set1_epi32(l)) | upper) != 0xffff {
-            return None;
-        }
-        let sixteen = |c: &[f32; RUN_LEN]| c.get(k..k + 16).map(|s| unsafe { _mm512_loadu_ps(s.as_ptr()) });
-        let (u, v) = (sixteen(&run.u)?, sixteen(&run.v)?);
-        let l = l as usize;
-        // SAFETY: this function runs with AVX-512 F and BW.
-        unsafe {
-            let w = weight_units16(_mm512_sub_ps(capped, _mm512_cvtepi32_ps(level)));
-            let (a, b, c) = (self.texel16(l, u, v), self.texel16(l + 1, u, v), self.texel16(l + 2, u, v));
-            Some(a.select(b, upper).lerp(b.select(c, upper), w).to_rgba8())
-        }
     }
 
     /// The texel filter of level `l` for sixteen pixels.
@@ -139,18 +115,32 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     }
 }
 
+/// What a sixteen-pixel group reads (see [`group_levels16`]).
+#[derive(Clone, Copy)]
+enum Levels16 {
+    /// The same level (pair) for every pixel, as `group_levels` says.
+    Same(GroupLevels),
+    /// A linear mip filter's minified pixels straddling a level: pixel
+    /// `j` reads the pair `(level[j], level[j] + 1)`, which is
+    /// `(first + 1, first + 2)` where bit `j` of `upper` is set, else
+    /// `(first, first + 1)`; `first + 2` is at most the last level.
+    Straddle { first: usize, upper: __mmask16, level: __m512i },
+}
+
 /// [`group_levels`] of sixteen clamped LODs in mask form: the same rule
 /// and the same answer (lambda8's LODs are finite, so the scalar form's
-/// comparisons and truncations are these lane by lane).
+/// comparisons and truncations are these lane by lane). Where that says
+/// the pixels differ, a linear mip group that straddles one level is
+/// [`Levels16::Straddle`].
 ///
 /// # Safety
 /// The CPU must have AVX-512 F and BW.
 #[inline]
 #[target_feature(enable = "avx512f,avx512bw")]
-unsafe fn group_levels16<const LINEAR_MIP: bool>(lam: __m512, last: usize) -> Option<GroupLevels> {
+unsafe fn group_levels16<const LINEAR_MIP: bool>(lam: __m512, last: usize) -> Option<Levels16> {
     let zero = _mm512_setzero_ps();
     if _mm512_cmp_ps_mask::<_CMP_LE_OQ>(lam, zero) == 0xffff {
-        return Some(GroupLevels::One(0));
+        return Some(Levels16::Same(GroupLevels::One(0)));
     }
     if _mm512_cmp_ps_mask::<_CMP_GT_OQ>(lam, zero) != 0xffff {
         return None;
@@ -169,8 +159,22 @@ unsafe fn group_levels16<const LINEAR_MIP: bool>(lam: __m512, last: usize) -> Op
     };
     let first = _mm512_permutexvar_epi32(_mm512_setzero_si512(), level);
     if _mm512_cmpeq_epi32_mask(level, first) != 0xffff {
-        return None;
+        if !LINEAR_MIP {
+            return None;
+        }
+        // lam > 0 everywhere (checked above), so every level is >= 0.
+        let l = _mm512_reduce_min_epi32(level);
+        let lower = _mm512_cmpeq_epi32_mask(level, _mm512_set1_epi32(l));
+        let upper = _mm512_cmpeq_epi32_mask(level, _mm512_set1_epi32(l + 1));
+        let first = l as usize;
+        return ((lower | upper) == 0xffff && first + 2 <= last).then_some(Levels16::Straddle { first, upper, level });
     }
     let lvl = _mm_cvtsi128_si32(_mm512_castsi512_si128(level)) as usize;
-    Some(if LINEAR_MIP && lvl < last { GroupLevels::Pair(lvl) } else if LINEAR_MIP { GroupLevels::One(last) } else { GroupLevels::One(lvl) })
+    Some(Levels16::Same(if LINEAR_MIP && lvl < last {
+        GroupLevels::Pair(lvl)
+    } else if LINEAR_MIP {
+        GroupLevels::One(last)
+    } else {
+        GroupLevels::One(lvl)
+    }))
 }
