@@ -18,22 +18,10 @@
 use super::super::wide16::{Hex, channel_bits, weight_units16};
 use super::super::wrap::WrapAxis;
 use super::AnisoKernel;
+use super::wide16::slot_lanes;
 use super::wide8::Plans8;
 use crate::texture::TexelDecode;
 use std::arch::x86_64::*;
-
-/// Lanes a group of sixteen pixels would take in [`super::wide16`]'s
-/// slots (4, 8 or 16 per pixel), against which a line of steps of sixteen
-/// lanes is weighed.
-fn slot_lanes(probes: u32) -> u32 {
-    if probes <= 4 {
-        4
-    } else if probes <= 8 {
-        8
-    } else {
-        16
-    }
-}
 
 /// The steps of the sixteen pixels of `lo` and `hi` one lane per pixel
 /// (their largest probe count), or `None` where they go in slots instead:
@@ -47,6 +35,7 @@ pub(super) fn line_steps(lo: &Plans8, hi: &Plans8) -> Option<u32> {
         for (&l, &n) in p.level.iter().zip(&p.probes) {
             same &= l == level;
             steps = steps.max(n);
+            // The lanes the pixel would take in wide16's slots.
             slots += slot_lanes(n);
         }
     }

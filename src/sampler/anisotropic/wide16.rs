@@ -17,6 +17,18 @@ use super::AnisoKernel;
 use crate::texture::TexelDecode;
 use std::arch::x86_64::*;
 
+/// The lanes of a pixel's slot: the smallest of 4, 8 and 16 that holds its
+/// `probes`.
+pub(super) fn slot_lanes(probes: u32) -> u32 {
+    if probes <= 4 {
+        4
+    } else if probes <= 8 {
+        8
+    } else {
+        16
+    }
+}
+
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The eight pixels planned in `p` into `out` (their eight places in
     /// the run), in packed sixteen-lane groups (module docs).
@@ -26,11 +38,10 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
     pub(super) unsafe fn run_avx512(&self, p: &Plans8, out: &mut [u32]) {
-        let slot_width = |probes: u32| if probes <= 4 { 4 } else if probes <= 8 { 8 } else { 16 };
         let n = out.len().min(8);
         let mut j = 0;
         while j < n {
-            let width = slot_width(p.probes[j]);
+            let width = slot_lanes(p.probes[j]) as usize;
             let mut count = 1;
             while count < 16 / width
                 && j + count < n
