@@ -94,6 +94,13 @@ impl Hex {
         Self { a: join(la, ha), b: join(lb, hb) }
     }
 
+    /// Sixteen zero pixels.
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512bw")]
+    pub unsafe fn zero() -> Self {
+        Self { a: _mm512_setzero_si512(), b: _mm512_setzero_si512() }
+    }
+
     /// Sixteen texels in pixel order (u32 lanes) as a group, as
     /// [`Oct::from_texels`].
     #[inline]
@@ -306,6 +313,101 @@ pub unsafe fn nearest16<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
     }
 }
 
+/// The body of [`bilinear16`] as an expression of `t`, `level`, `u` and
+/// `v`, for loops that must not call it: `#[inline(always)]` cannot be
+/// combined with `#[target_feature]`, and LLVM does not inline a body this
+/// size, so each call would spill every live vector register around it
+/// (all of them are caller-saved) and redo the level's setup.
+macro_rules! bilinear16_expanded {
+    ($t:expr, $level:expr, $u:expr, $v:expr) => {{
+        let (t, level, u, v) = ($t, $level, $u, $v);
+        if !vector_wraps(t) {
+            let ((ul, uh), (vl, vh)) = (halves(u), halves(v));
+            Hex::join(bilinear8(t, level, ul, vl), bilinear8(t, level, uh, vh))
+        } else {
+            let limit = _mm512_set1_ps(INDEX_LIMIT);
+            let neg_limit = _mm512_set1_ps(-INDEX_LIMIT);
+            let texel_coord = |c: __m512, n: u32| _mm512_sub_ps(_mm512_mul_ps(c, _mm512_set1_ps(n as f32)), _mm512_set1_ps(0.5));
+            let (tu, tv) = (texel_coord(u, level.width()), texel_coord(v, level.height()));
+            let inside = |tc: __m512| _mm512_cmp_ps_mask::<_CMP_LT_OQ>(_mm512_abs_ps(tc), limit);
+            let axis = |tc: __m512| {
+                let fl = _mm512_min_ps(_mm512_max_ps(_mm512_roundscale_ps::<0x09>(tc), neg_limit), limit);
+                let i0 = _mm512_cvttps_epi32(fl);
+                let cl = _mm512_min_ps(_mm512_max_ps(tc, neg_limit), limit);
+                let w = _mm512_min_ps(
+                    _mm512_max_ps(_mm512_sub_ps(cl, _mm512_cvtepi32_ps(i0)), _mm512_setzero_ps()),
+                    _mm512_set1_ps(1.0),
+                );
+                (i0, weight_units16(w))
+            };
+            // Within +-2^30 (and not NaN) every clamp above is the identity:
+            // floor(tc) is an integer in [-2^30, tc] (so its conversion back is
+            // exact), tc - floor(tc) is exact and in [0, 1), and its weight,
+            // below 32768, truncates as the clamped one does. The common case
+            // skips the clamps.
+            let inside_axis = |tc: __m512| {
+                let fl = _mm512_roundscale_ps::<0x09>(tc);
+                let w = _mm512_mul_ps(_mm512_sub_ps(tc, fl), _mm512_set1_ps(WEIGHT_ONE));
+                (_mm512_cvttps_epi32(fl), _mm512_cvttps_epi32(w))
+            };
+            let ((i0, wx), (j0, wy)) =
+                if inside(tu) & inside(tv) == 0xffff { (inside_axis(tu), inside_axis(tv)) } else { (axis(tu), axis(tv)) };
+            let [ax, ay] = level.axes();
+            let x0 = wrap_lanes::<WU>(i0, ax);
+            let x1 = wrap_next::<WU>(x0, i0, ax);
+            let w = _mm512_set1_epi32(level.width() as i32);
+            let y0 = wrap_lanes::<WV>(j0, ay);
+            let r0 = _mm512_mullo_epi32(y0, w);
+            let r1 = _mm512_mullo_epi32(wrap_next::<WV>(y0, j0, ay), w);
+            let (i00, i01) = (_mm512_add_epi32(r0, x0), _mm512_add_epi32(r1, x0));
+            // Each footprint row as u64 texel pairs (left | right << 32) in
+            // Hex's order: 128-bit lane b of the `a` rows holds pixels 4b and
+            // 4b + 1, of the `b` rows pixels 4b + 2 and 4b + 3.
+            let texels = level.texels().as_ptr();
+            let (top, bottom) = if _mm512_cmpeq_epi32_mask(x1, _mm512_add_epi32(x0, _mm512_set1_epi32(1))) == 0xffff {
+                // Both texels of each row are adjacent: one u64 gather per
+                // eight pixels, as bilinear8. Every index is y * width + x0
+                // with wrapped y and x0 + 1 = x1 < width (checked just above),
+                // so both texels of each u64 are inside the level.
+                let order = _mm512_setr_epi32(0, 1, 4, 5, 8, 9, 12, 13, 2, 3, 6, 7, 10, 11, 14, 15);
+                let rows = |i: __m512i| {
+                    let i = _mm512_permutexvar_epi32(order, i);
+                    let gather = |i: __m256i| _mm512_i32gather_epi64::<4>(i, texels.cast::<i64>());
+                    [gather(_mm512_castsi512_si256(i)), gather(_mm512_extracti64x4_epi64::<1>(i))]
+                };
+                (rows(i00), rows(i01))
+            } else {
+                // A row wraps between its texels: gather the four corners one
+                // texel per lane (every index a wrapped y * width + wrapped x,
+                // inside the level) and interleave left and right into pairs.
+                let rows = |left: __m512i, right: __m512i| {
+                    let gather = |i: __m512i| _mm512_i32gather_epi32::<4>(i, texels.cast::<i32>());
+                    let (l, r) = (gather(left), gather(right));
+                    [_mm512_unpacklo_epi32(l, r), _mm512_unpackhi_epi32(l, r)]
+                };
+                (rows(i00, _mm512_add_epi32(r0, x1)), rows(i01, _mm512_add_epi32(r1, x1)))
+            };
+            // A row of pixels (p, q) per lane as (left texels, right texels):
+            // [p.t0 p.t1 q.t0 q.t1] -> ([p.t0 | q.t0], [p.t1 | q.t1]).
+            let split = |g: __m512i| expand(_mm512_shuffle_epi32::<0b11_01_10_00>(g));
+            let half = |h: usize| {
+                let (tl, tr) = split(top[h]);
+                let (bl, br) = split(bottom[h]);
+                let (wxp, wyp) = (shuffle(wx, &PAIR[h]), shuffle(wy, &PAIR[h]));
+                lerp16(lerp16(tl, tr, wxp), lerp16(bl, br, wxp), wyp)
+            };
+            Hex { a: half(0), b: half(1) }
+        }
+    }};
+}
+
+/// Whether both axes of `t` wrap in vector lanes (else [`bilinear16`]
+/// takes two [`bilinear8`] calls).
+#[inline(always)]
+fn vector_wraps<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(_: &Texels<'_, WU, WV, D>) -> bool {
+    WU::MODE.is_some() && WV::MODE.is_some()
+}
+
 /// The fixed-point bilinear filter of `level` at sixteen coordinates, lane
 /// by lane [`bilinear8`]. A wrap without a vector form is two
 /// [`bilinear8`] calls.
@@ -317,86 +419,40 @@ pub unsafe fn bilinear16<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
     u: __m512,
     v: __m512,
 ) -> Hex {
+    unsafe { bilinear16_expanded!(t, level, u, v) }
+}
+
+/// `steps` rounds of sixteen probes: round `i` filters the coordinates
+/// `at(i)` in the levels `level` names and hands the result to
+/// `add(i, ..)`. `level` is -1 for level 0 (magnified), else the first
+/// level `l`, read alone when it is the last, else with `l + 1` and
+/// lerped by `w` (1/32768 units per lane), as `GroupLevels::linear_mip`
+/// gives them. The filters are expanded in the loop, not called
+/// ([`bilinear16_expanded`]), so the caller's sums stay in registers.
+#[inline]
+#[target_feature(enable = "avx2,avx512f,avx512bw")]
+pub unsafe fn probe_rounds16<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+    t: &Texels<'_, WU, WV, D>,
+    level: i32,
+    w: __m512i,
+    steps: u32,
+    mut at: impl FnMut(i32) -> (__m512, __m512),
+    mut add: impl FnMut(i32, Hex),
+) {
     unsafe {
-        let split_calls = || {
-            let ((ul, uh), (vl, vh)) = (halves(u), halves(v));
-            Hex::join(bilinear8(t, level, ul, vl), bilinear8(t, level, uh, vh))
-        };
-        if WU::MODE.is_none() || WV::MODE.is_none() {
-            return split_calls();
+        for i in 0..steps as i32 {
+            let (u, v) = at(i);
+            let h = if level < 0 {
+                bilinear16_expanded!(t, t.level(0), u, v)
+            } else if level as usize >= t.last_level() {
+                bilinear16_expanded!(t, t.level(level as usize), u, v)
+            } else {
+                let l = level as usize;
+                let a = bilinear16_expanded!(t, t.level(l), u, v);
+                a.lerp(bilinear16_expanded!(t, t.level(l + 1), u, v), w)
+            };
+            add(i, h);
         }
-        let limit = _mm512_set1_ps(INDEX_LIMIT);
-        let neg_limit = _mm512_set1_ps(-INDEX_LIMIT);
-        let texel_coord = |c: __m512, n: u32| _mm512_sub_ps(_mm512_mul_ps(c, _mm512_set1_ps(n as f32)), _mm512_set1_ps(0.5));
-        let (tu, tv) = (texel_coord(u, level.width()), texel_coord(v, level.height()));
-        let inside = |tc: __m512| _mm512_cmp_ps_mask::<_CMP_LT_OQ>(_mm512_abs_ps(tc), limit);
-        let axis = |tc: __m512| {
-            let fl = _mm512_min_ps(_mm512_max_ps(_mm512_roundscale_ps::<0x09>(tc), neg_limit), limit);
-            let i0 = _mm512_cvttps_epi32(fl);
-            let cl = _mm512_min_ps(_mm512_max_ps(tc, neg_limit), limit);
-            let w = _mm512_min_ps(
-                _mm512_max_ps(_mm512_sub_ps(cl, _mm512_cvtepi32_ps(i0)), _mm512_setzero_ps()),
-                _mm512_set1_ps(1.0),
-            );
-            (i0, weight_units16(w))
-        };
-        // Within +-2^30 (and not NaN) every clamp above is the identity:
-        // floor(tc) is an integer in [-2^30, tc] (so its conversion back is
-        // exact), tc - floor(tc) is exact and in [0, 1), and its weight,
-        // below 32768, truncates as the clamped one does. The common case
-        // skips the clamps.
-        let inside_axis = |tc: __m512| {
-            let fl = _mm512_roundscale_ps::<0x09>(tc);
-            let w = _mm512_mul_ps(_mm512_sub_ps(tc, fl), _mm512_set1_ps(WEIGHT_ONE));
-            (_mm512_cvttps_epi32(fl), _mm512_cvttps_epi32(w))
-        };
-        let ((i0, wx), (j0, wy)) =
-            if inside(tu) & inside(tv) == 0xffff { (inside_axis(tu), inside_axis(tv)) } else { (axis(tu), axis(tv)) };
-        let [ax, ay] = level.axes();
-        let x0 = wrap_lanes::<WU>(i0, ax);
-        let x1 = wrap_next::<WU>(x0, i0, ax);
-        let w = _mm512_set1_epi32(level.width() as i32);
-        let y0 = wrap_lanes::<WV>(j0, ay);
-        let r0 = _mm512_mullo_epi32(y0, w);
-        let r1 = _mm512_mullo_epi32(wrap_next::<WV>(y0, j0, ay), w);
-        let (i00, i01) = (_mm512_add_epi32(r0, x0), _mm512_add_epi32(r1, x0));
-        // Each footprint row as u64 texel pairs (left | right << 32) in
-        // Hex's order: 128-bit lane b of the `a` rows holds pixels 4b and
-        // 4b + 1, of the `b` rows pixels 4b + 2 and 4b + 3.
-        let texels = level.texels().as_ptr();
-        let (top, bottom) = if _mm512_cmpeq_epi32_mask(x1, _mm512_add_epi32(x0, _mm512_set1_epi32(1))) == 0xffff {
-            // Both texels of each row are adjacent: one u64 gather per
-            // eight pixels, as bilinear8. Every index is y * width + x0
-            // with wrapped y and x0 + 1 = x1 < width (checked just above),
-            // so both texels of each u64 are inside the level.
-            let order = _mm512_setr_epi32(0, 1, 4, 5, 8, 9, 12, 13, 2, 3, 6, 7, 10, 11, 14, 15);
-            let rows = |i: __m512i| {
-                let i = _mm512_permutexvar_epi32(order, i);
-                let gather = |i: __m256i| _mm512_i32gather_epi64::<4>(i, texels.cast::<i64>());
-                [gather(_mm512_castsi512_si256(i)), gather(_mm512_extracti64x4_epi64::<1>(i))]
-            };
-            (rows(i00), rows(i01))
-        } else {
-            // A row wraps between its texels: gather the four corners one
-            // texel per lane (every index a wrapped y * width + wrapped x,
-            // inside the level) and interleave left and right into pairs.
-            let rows = |left: __m512i, right: __m512i| {
-                let gather = |i: __m512i| _mm512_i32gather_epi32::<4>(i, texels.cast::<i32>());
-                let (l, r) = (gather(left), gather(right));
-                [_mm512_unpacklo_epi32(l, r), _mm512_unpackhi_epi32(l, r)]
-            };
-            (rows(i00, _mm512_add_epi32(r0, x1)), rows(i01, _mm512_add_epi32(r1, x1)))
-        };
-        // A row of pixels (p, q) per lane as (left texels, right texels):
-        // [p.t0 p.t1 q.t0 q.t1] -> ([p.t0 | q.t0], [p.t1 | q.t1]).
-        let split = |g: __m512i| expand(_mm512_shuffle_epi32::<0b11_01_10_00>(g));
-        let half = |h: usize| {
-            let (tl, tr) = split(top[h]);
-            let (bl, br) = split(bottom[h]);
-            let (wxp, wyp) = (shuffle(wx, &PAIR[h]), shuffle(wy, &PAIR[h]));
-            lerp16(lerp16(tl, tr, wxp), lerp16(bl, br, wxp), wyp)
-        };
-        Hex { a: half(0), b: half(1) }
     }
 }
 

@@ -15,7 +15,7 @@
 //! same terms, so every pixel is bit-identical to the scalar fixed path
 //! (tests/fast_path.rs).
 
-use super::super::wide16::{Hex, channel_bits, weight_units16};
+use super::super::wide16::{Hex, channel_bits, probe_rounds16, weight_units16};
 use super::super::wrap::WrapAxis;
 use super::AnisoKernel;
 use super::wide16::slot_lanes;
@@ -81,17 +81,16 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
                 return self.probes16(level, u, v, w).to_rgba8();
             }
             let mut sums = Sums([_mm512_setzero_si512(); 4]);
-            for i in 0..steps as i32 {
-                // probe_at: uv + span * (i * step - 0.5), the index capped
-                // at each pixel's last probe as the slots cap it.
+            // probe_at: uv + span * (i * step - 0.5), the index capped at
+            // each pixel's last probe as the slots cap it.
+            let at = |i: i32| {
                 let index = _mm512_min_epi32(_mm512_set1_epi32(i), last_probe);
                 let s = _mm512_sub_ps(_mm512_mul_ps(_mm512_cvtepi32_ps(index), step), _mm512_set1_ps(0.5));
-                let pu = _mm512_add_ps(u, _mm512_mul_ps(span_u, s));
-                let pv = _mm512_add_ps(v, _mm512_mul_ps(span_v, s));
-                // Pixel j keeps probe i when i <= its last probe.
-                let keep = _mm512_cmpge_epi32_mask(last_probe, _mm512_set1_epi32(i));
-                sums.add(self.probes16(level, pu, pv, w), keep);
-            }
+                (_mm512_add_ps(u, _mm512_mul_ps(span_u, s)), _mm512_add_ps(v, _mm512_mul_ps(span_v, s)))
+            };
+            // Pixel j keeps probe i when i <= its last probe.
+            let add = |i: i32, h: Hex| sums.add(h, _mm512_cmpge_epi32_mask(last_probe, _mm512_set1_epi32(i)));
+            probe_rounds16(&self.texels, level, w, steps, at, add);
             let scale = join(&lo.scale, &hi.scale);
             sums.mean_to_rgba8(scale)
         }

@@ -10,7 +10,7 @@
 //! same order, and each slot's sum and mean are the scalar fixed path's,
 //! so every pixel is bit-identical to it (tests/fast_path.rs).
 
-use super::super::wide16::{Hex, bilinear16, weight_units16};
+use super::super::wide16::{Hex, probe_rounds16, weight_units16};
 use super::super::wrap::WrapAxis;
 use super::wide8::Plans8;
 use super::AnisoKernel;
@@ -76,18 +76,10 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
     pub(super) unsafe fn probes16(&self, level: i32, u: __m512, v: __m512, w: __m512i) -> Hex {
-        let t = &self.texels;
         // SAFETY (every block): this function runs with AVX-512 F and BW.
-        unsafe {
-            if level < 0 {
-                bilinear16(t, t.level(0), u, v)
-            } else if level as usize >= t.last_level() {
-                bilinear16(t, t.level(level as usize), u, v)
-            } else {
-                let l = level as usize;
-                bilinear16(t, t.level(l), u, v).lerp(bilinear16(t, t.level(l + 1), u, v), w)
-            }
-        }
+        let mut out = unsafe { Hex::zero() };
+        unsafe { probe_rounds16(&self.texels, level, w, 1, |_| (u, v), |_, h| out = h) };
+        out
     }
 
     /// One sixteen-lane group: slot `s` (of `count`, `width` lanes each)
