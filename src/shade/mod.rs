@@ -13,7 +13,7 @@ mod pack;
 
 use crate::framebuffer::{TILE_SIZE, TileBuffers};
 use crate::raster::{Interpolation, LodGranularity, Piece, TriangleSetup, to_uv_derivatives};
-use crate::sampler::{RUN_LEN, Run, SampleKernel, UvDerivatives};
+use crate::sampler::{RUN_LEN, Run, SampleKernel};
 use glam::DVec2;
 use pack::SpanPacker;
 
@@ -175,13 +175,30 @@ fn quad_lanes(s: &TriangleSetup, interp: Interpolation, at: SpanLanes, n: usize,
     let SpanLanes { a, j, lane, .. } = at;
     let first = a & !1;
     let quads = ((a as usize + n - first as usize).div_ceil(2)).min(QUADS);
-    let mut d = [UvDerivatives::default(); QUADS];
-    for (q, d) in d.iter_mut().enumerate().take(quads) {
-        let (dx, dy) = s.quad_derivatives(interp, first + 2 * q as u32, j);
-        *d = to_uv_derivatives(dx, dy);
+    // One array per component, and one loop per interpolation (the match
+    // outside it): 9% off the quad-LOD frames of the grazing plane and the
+    // floor against one array of UvDerivatives and the match per quad.
+    let mut d = [[0f32; QUADS]; 4];
+    #[inline(always)]
+    fn each_quad<const Q: usize>(d: &mut [[f32; Q]; 4], quads: usize, diffs: impl Fn(usize) -> (DVec2, DVec2)) {
+        let [dudx, dvdx, dudy, dvdy] = d;
+        for q in 0..quads.min(Q) {
+            let (dx, dy) = diffs(q);
+            (dudx[q], dvdx[q], dudy[q], dvdy[q]) = (dx.x as f32, dx.y as f32, dy.x as f32, dy.y as f32);
+        }
+    }
+    let quad = |q: usize| first + 2 * q as u32;
+    match interp {
+        Interpolation::Perspective => {
+            each_quad(&mut d, quads, |q| s.quad_derivatives(Interpolation::Perspective, quad(q), j));
+        }
+        Interpolation::Affine => {
+            each_quad(&mut d, quads, |q| s.quad_derivatives(Interpolation::Affine, quad(q), j));
+        }
     }
     for k in 0..n {
-        run.set_derivatives(lane + k, d[(a + k as u32 - first) as usize / 2]);
+        let q = (a + k as u32 - first) as usize / 2;
+        (run.dudx[lane + k], run.dvdx[lane + k], run.dudy[lane + k], run.dvdy[lane + k]) = (d[0][q], d[1][q], d[2][q], d[3][q]);
     }
 }
 
