@@ -13,8 +13,8 @@ mod pack;
 
 use crate::framebuffer::{TILE_SIZE, TileBuffers};
 use crate::raster::{Interpolation, LodGranularity, Piece, TriangleSetup, to_uv_derivatives};
-use crate::sampler::{RUN_LEN, Run, SampleKernel};
-use glam::DVec2;
+use crate::sampler::{RUN_LEN, Run, SampleKernel, UvDerivatives};
+use glam::{DVec2, Vec2};
 use pack::SpanPacker;
 
 /// Interpolation settings of a draw.
@@ -184,7 +184,8 @@ fn quad_lanes(s: &TriangleSetup, interp: Interpolation, at: SpanLanes, n: usize,
         let [dudx, dvdx, dudy, dvdy] = d;
         for q in 0..quads.min(Q) {
             let (dx, dy) = diffs(q);
-            (dudx[q], dvdx[q], dudy[q], dvdy[q]) = (dx.x as f32, dx.y as f32, dy.x as f32, dy.y as f32);
+            let d = to_uv_derivatives(dx, dy);
+            (dudx[q], dvdx[q], dudy[q], dvdy[q]) = (d.duv_dx.x, d.duv_dx.y, d.duv_dy.x, d.duv_dy.y);
         }
     }
     let quad = |q: usize| first + 2 * q as u32;
@@ -198,7 +199,8 @@ fn quad_lanes(s: &TriangleSetup, interp: Interpolation, at: SpanLanes, n: usize,
     }
     for k in 0..n {
         let q = (a + k as u32 - first) as usize / 2;
-        (run.dudx[lane + k], run.dvdx[lane + k], run.dudy[lane + k], run.dvdy[lane + k]) = (d[0][q], d[1][q], d[2][q], d[3][q]);
+        let (duv_dx, duv_dy) = (Vec2::new(d[0][q], d[1][q]), Vec2::new(d[2][q], d[3][q]));
+        run.set_derivatives(lane + k, UvDerivatives { duv_dx, duv_dy });
     }
 }
 
