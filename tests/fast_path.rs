@@ -270,7 +270,7 @@ static PATH_SWITCH: std::sync::Mutex<()> = std::sync::Mutex::new(());
 #[test]
 fn four_eight_and_sixteen_wide_groups_match_single_pixel_calls_bit_for_bit() {
     let _switch = PATH_SWITCH.lock().unwrap_or_else(|e| e.into_inner());
-    for path in [WidePath::Sse41, WidePath::Avx2, WidePath::Auto] {
+    for path in [WidePath::Sse41, WidePath::Avx2, WidePath::Avx512, WidePath::Auto] {
         set_wide_path(path);
         eprintln!("path {path:?}, AVX2 groups: {}, AVX-512 groups: {}", avx2_available(), avx512_available());
         groups_match_single_calls(path);
@@ -365,7 +365,7 @@ fn vector_paths_equal_the_scalar_fixed_path_bit_for_bit() {
     let _switch = PATH_SWITCH.lock().unwrap_or_else(|e| e.into_inner());
     let mut mismatches = Vec::new();
     let mut compared = 0usize;
-    for path in [WidePath::Sse41, WidePath::Avx2, WidePath::Auto] {
+    for path in [WidePath::Sse41, WidePath::Avx2, WidePath::Avx512, WidePath::Auto] {
         set_wide_path(path);
         for (ti, tex) in textures().iter().enumerate() {
             let size = size_of(tex);
@@ -432,6 +432,16 @@ struct Diff {
     worst: u8,
 }
 
+/// Whether f32 places aniso's probes around `uv` finer than the
+/// fixed-point probe line does (1/256 texel): below 2^14 texels from the
+/// origin. Farther out the f32 path's `uv + span * s` rounds the probes
+/// together (at |u| = 1e7 all of them onto one texel), while the line,
+/// moved by whole periods and stepped exactly, keeps them apart; the two
+/// are not comparable there, and the f64 reference test judges the line.
+fn f32_resolves_probes(uv: Vec2, size: Vec2) -> bool {
+    (uv * size).abs().max_element() < 16384.0
+}
+
 #[test]
 fn fixed_point_is_within_one_step_of_the_float_path() {
     // Per mode, over every texture, wrap and LOD model; UNORM and sRGB apart.
@@ -458,6 +468,9 @@ fn fixed_point_is_within_one_step_of_the_float_path() {
                         let linear = tex.encoding() == ColorEncoding::Linear;
                         let d = if linear { &mut unorm[k] } else { &mut srgb[k] };
                         for i in 0..uvs.len() {
+                            if matches!(mode, FilterMode::Aniso(_)) && !f32_resolves_probes(uvs[i], size) {
+                                continue;
+                            }
                             let step = max_step(fast[i], float[i]);
                             d.samples += 1;
                             d.differing += (step > 0) as usize;
@@ -503,10 +516,13 @@ fn fixed_point_is_within_one_step_of_the_float_path() {
             _ => {
                 assert!(u.worst <= 1, "{mode}: {u:?}");
                 // A step flips only when the f32 value lies within the
-                // fixed path's error (~1/100 step per lerp) of a rounding
-                // boundary. Measured: bilinear 1.1%, the mip and aniso
-                // modes 0.5-0.8% (point and mip_point are exact).
-                assert!(u.differing * 50 < u.samples, "{mode}: {u:?} (bound 2%)");
+                // fixed path's error of a rounding boundary: ~1/100 step
+                // per lerp, and for aniso's fixed-point probe lines also
+                // the probe position, rounded to 1/128 texel. Measured:
+                // bilinear 1.3%, the mip modes 0.6-0.9%, aniso 3.4-3.7%
+                // (point and mip_point are exact).
+                let bound = if matches!(mode, FilterMode::Aniso(_)) { 20 } else { 50 };
+                assert!(u.differing * bound < u.samples, "{mode}: {u:?} (bound {}%)", 100 / bound);
             }
         }
     }
@@ -668,7 +684,7 @@ fn renders_are_the_same_on_every_vector_path() {
         images
     };
     let sse = render_all(WidePath::Sse41);
-    for path in [WidePath::Avx2, WidePath::Auto] {
+    for path in [WidePath::Avx2, WidePath::Avx512, WidePath::Auto] {
         for ((name, mode, a), (_, _, b)) in sse.iter().zip(&render_all(path)) {
             let differing = a.chunks(4).zip(b.chunks(4)).filter(|(p, q)| p != q).count();
             assert_eq!(differing, 0, "{name} {mode}: {differing} pixels differ between SSE4.1 and {path:?}");

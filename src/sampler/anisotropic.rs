@@ -10,6 +10,12 @@
 //! equal parts of the major axis; between integers they slide continuously,
 //! so nothing jumps as `eta` crosses an integer. An isotropic footprint is
 //! plain trilinear. Up to 16 probes = 32 bilinear lookups = 128 texels.
+//!
+//! The RGBA8 path (UNORM textures) sums the probes of more than one as a
+//! fixed-point line per level ([`fixed_line`]: 16.16 coordinates stepped
+//! by integer adds, 7-bit sub-texel weights, one integer sum per level);
+//! the f32 path and lines out of the fixed-point range use the
+//! float-addressed probes of `filter_planned`.
 
 use super::LodParams;
 use super::SampleKernel;
@@ -22,6 +28,9 @@ use super::wrap::WrapAxis;
 use crate::texture::TexelDecode;
 use glam::{Vec2, Vec4};
 
+pub mod fixed_line;
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+mod fixed_line16;
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
 mod lines16;
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
@@ -79,7 +88,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for AnisoKernel<'_
     #[inline(always)]
     fn shade_run_scalar(&self, run: &Run, out: &mut [u32]) {
         if D::BYTES_ARE_LINEAR {
-            each_pixel(run, out, |uv, d| self.filter::<FixedArith>(uv, d));
+            each_pixel(run, out, |uv, d| self.filter_fixed(uv, d));
         } else {
             super::shade_run_f32(self, run, out);
         }
@@ -129,6 +138,50 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         self.filter_planned::<A>(uv, &p, lambda)
     }
 
+    /// The RGBA8 filter on UNORM bytes: the fixed-point probe line where
+    /// it applies ([`fixed_line`]), else the float-addressed probes.
+    #[inline(always)]
+    fn filter_fixed(&self, uv: Vec2, d: &UvDerivatives) -> u32 {
+        let (p, lambda) = self.plan_for(d);
+        self.fixed_line(uv, &p, lambda).unwrap_or_else(|| self.filter_planned::<FixedArith>(uv, &p, lambda))
+    }
+
+    /// The levels the probes of clamped LOD `lambda` read: the first, and
+    /// the second with its lerp weight (as `Texels::trilinear_in` picks them).
+    #[inline(always)]
+    fn line_levels(&self, lambda: f32) -> (usize, Option<(usize, f32)>) {
+        let last = self.texels.last_level();
+        if lambda <= 0.0 {
+            return (0, None);
+        }
+        let lam = lambda.min(last as f32);
+        let d = lam as usize;
+        if d >= last { (last, None) } else { (d, Some((d + 1, lam - d as f32))) }
+    }
+
+    /// Plan `p` at clamped LOD `lambda` as a fixed-point probe line
+    /// ([`fixed_line`]), or `None` for one probe or a line out of range.
+    #[inline(always)]
+    fn fixed_line(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> Option<u32> {
+        use fixed_line::{line_in, line_mean, line_sums};
+        if p.probes < 2 {
+            return None;
+        }
+        let t = &self.texels;
+        let step = 1.0 / (p.probes - 1) as f32;
+        let (first, second) = self.line_levels(lambda);
+        let sums = |l: usize| {
+            let level = t.level(l);
+            line_in(t, level, uv, p.span, step).map(|line| line_sums(t, level, &line, p.probes))
+        };
+        let a = sums(first)?;
+        let b = match second {
+            Some((l, w)) => Some((sums(l)?, w)),
+            None => None,
+        };
+        Some(line_mean(a, b, p.probes))
+    }
+
     /// The mean of the probes of plan `p` at clamped LOD `lambda`.
     #[inline(always)]
     fn filter_planned<A: Arith>(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> A::Out {
@@ -167,6 +220,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         use super::fixed::Accum;
         use super::wide::{bilinear4, weight_units4};
         let p = *p;
+        if let Some(rgba) = self.fixed_line(uv, &p, lambda) {
+            return rgba;
+        }
         if p.probes < 3 {
             return self.filter_planned::<FixedArith>(uv, &p, lambda);
         }

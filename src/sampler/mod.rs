@@ -343,6 +343,9 @@ pub enum WidePath {
     Avx2,
     /// Four-lane SSE4.1 groups even where AVX2 exists.
     Sse41,
+    /// Sixteen-lane AVX-512 groups without AVX-512 VNNI, even where the
+    /// CPU has it.
+    Avx512,
 }
 
 static WIDE_PATH: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(0);
@@ -357,6 +360,7 @@ pub fn wide_path() -> WidePath {
     match WIDE_PATH.load(std::sync::atomic::Ordering::Relaxed) {
         1 => WidePath::Avx2,
         2 => WidePath::Sse41,
+        3 => WidePath::Avx512,
         _ => WidePath::Auto,
     }
 }

@@ -31,7 +31,7 @@ use std::arch::x86_64::*;
 /// allowed, see [`super::set_wide_path`]).
 #[inline]
 pub fn avx512_available() -> bool {
-    super::wide_path() == super::WidePath::Auto
+    matches!(super::wide_path(), super::WidePath::Auto | super::WidePath::Avx512)
         && std::arch::is_x86_feature_detected!("avx512f")
         && std::arch::is_x86_feature_detected!("avx512bw")
 }
@@ -50,7 +50,7 @@ pub struct Hex {
 const PAIR: [[i8; 64]; 2] = [four_lanes(super::wide::PAIR[0]), four_lanes(super::wide::PAIR[1])];
 
 /// A 16-byte mask repeated in the four lanes of a 64-byte one.
-const fn four_lanes(m: [i8; 16]) -> [i8; 64] {
+pub(super) const fn four_lanes(m: [i8; 16]) -> [i8; 64] {
     let mut out = [0i8; 64];
     let mut b = 0;
     while b < 64 {
@@ -62,7 +62,7 @@ const fn four_lanes(m: [i8; 16]) -> [i8; 64] {
 
 #[inline]
 #[target_feature(enable = "avx512f,avx512bw")]
-unsafe fn shuffle(w: __m512i, mask: &[i8; 64]) -> __m512i {
+pub(super) unsafe fn shuffle(w: __m512i, mask: &[i8; 64]) -> __m512i {
     unsafe { _mm512_shuffle_epi8(w, _mm512_loadu_si512(mask.as_ptr().cast())) }
 }
 
@@ -460,7 +460,7 @@ pub unsafe fn probe_rounds16<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
 /// (the caller handles `MODE == None`).
 #[inline]
 #[target_feature(enable = "avx512f,avx512bw")]
-unsafe fn wrap_lanes<W: WrapAxis>(i: __m512i, a: &AxisSize) -> __m512i {
+pub(super) unsafe fn wrap_lanes<W: WrapAxis>(i: __m512i, a: &AxisSize) -> __m512i {
     let n = a.len() as i32;
     let pot = a.len().is_power_of_two();
     let mirror = |m: __m512i| _mm512_min_epi32(m, _mm512_sub_epi32(_mm512_set1_epi32(2 * n - 1), m));
@@ -479,7 +479,7 @@ unsafe fn wrap_lanes<W: WrapAxis>(i: __m512i, a: &AxisSize) -> __m512i {
 /// The wrapped `i + 1` given `x = wrap(i)`, as `wide8::wrap_next`.
 #[inline]
 #[target_feature(enable = "avx512f,avx512bw")]
-unsafe fn wrap_next<W: WrapAxis>(x: __m512i, i: __m512i, a: &AxisSize) -> __m512i {
+pub(super) unsafe fn wrap_next<W: WrapAxis>(x: __m512i, i: __m512i, a: &AxisSize) -> __m512i {
     let one = _mm512_set1_epi32(1);
     if W::MODE == Some(WrapMode::Repeat) && !a.len().is_power_of_two() {
         let next = _mm512_add_epi32(x, one);

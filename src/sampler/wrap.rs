@@ -157,6 +157,20 @@ pub trait WrapAxis: Copy + Send + Sync + sealed::Sealed {
     /// so vector code can pick its form at compile time.
     const MODE: Option<WrapMode>;
 
+    /// The mode (known at draw time for every type).
+    fn mode(&self) -> WrapMode;
+
+    /// The period of the wrapped texel pattern along an axis of `n`
+    /// texels: `n` for repeat, `2n` for mirror, none for clamp.
+    #[inline(always)]
+    fn period(&self, n: u32) -> Option<u32> {
+        match self.mode() {
+            WrapMode::Repeat => Some(n),
+            WrapMode::Mirror => Some(2 * n),
+            WrapMode::Clamp => None,
+        }
+    }
+
     /// [`Self::wrap`] on four indices (written so the compiler can keep
     /// them in one vector register where the mode allows).
     #[inline(always)]
@@ -199,6 +213,10 @@ fn mirror(i: i32, a: &AxisSize) -> u32 {
 impl WrapAxis for RepeatWrap {
     const MODE: Option<WrapMode> = Some(WrapMode::Repeat);
     #[inline(always)]
+    fn mode(&self) -> WrapMode {
+        WrapMode::Repeat
+    }
+    #[inline(always)]
     fn wrap(&self, i: i32, a: &AxisSize) -> u32 {
         repeat(i, a)
     }
@@ -206,6 +224,10 @@ impl WrapAxis for RepeatWrap {
 
 impl WrapAxis for ClampWrap {
     const MODE: Option<WrapMode> = Some(WrapMode::Clamp);
+    #[inline(always)]
+    fn mode(&self) -> WrapMode {
+        WrapMode::Clamp
+    }
     #[inline(always)]
     fn wrap(&self, i: i32, a: &AxisSize) -> u32 {
         clamp(i, a)
@@ -215,6 +237,10 @@ impl WrapAxis for ClampWrap {
 impl WrapAxis for MirrorWrap {
     const MODE: Option<WrapMode> = Some(WrapMode::Mirror);
     #[inline(always)]
+    fn mode(&self) -> WrapMode {
+        WrapMode::Mirror
+    }
+    #[inline(always)]
     fn wrap(&self, i: i32, a: &AxisSize) -> u32 {
         mirror(i, a)
     }
@@ -222,6 +248,10 @@ impl WrapAxis for MirrorWrap {
 
 impl WrapAxis for MixedWrap {
     const MODE: Option<WrapMode> = None;
+    #[inline(always)]
+    fn mode(&self) -> WrapMode {
+        self.0
+    }
     #[inline(always)]
     fn wrap(&self, i: i32, a: &AxisSize) -> u32 {
         match self.0 {

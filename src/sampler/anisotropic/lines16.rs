@@ -10,14 +10,17 @@
 //! its lane, and the sums are plain lane-wise additions. The per-pixel
 //! work then happens once per sixteen pixels.
 //!
-//! Each lane does the operations of `probe_at`, the probe and
-//! `Accum::mean_to_rgba8` in the same order, and a pixel's sum has the
-//! same terms, so every pixel is bit-identical to the scalar fixed path
-//! (tests/fast_path.rs).
+//! Pixels of more than one probe are fixed-point lines
+//! ([`super::fixed_line16`]); the others (one probe, or a line out of the
+//! fixed-point range) take the float probes, where each lane does the
+//! operations of `probe_at`, the probe and `Accum::mean_to_rgba8` in the
+//! same order. Either way every pixel is bit-identical to the scalar fixed
+//! path (tests/fast_path.rs).
 
 use super::super::wide16::{Hex, channel_bits, probe_rounds16, weight_units16};
 use super::super::wrap::WrapAxis;
 use super::AnisoKernel;
+use super::fixed_line16::{lane_means16, line_rounds16, lines16};
 use super::wide16::slot_lanes;
 use super::wide8::Plans8;
 use crate::texture::TexelDecode;
@@ -80,6 +83,35 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
                 // the rounding (x + 64) >> 7 of to_rgba8.
                 return self.probes16(level, u, v, w).to_rgba8();
             }
+            // Pixels of more than one probe are fixed-point lines, unless a
+            // line leaves the limits; the others take the float probes
+            // below, as the scalar path does.
+            let t = &self.texels;
+            let line = |l: usize| {
+                let level = t.level(l);
+                (level, lines16(t, level, u, v, span_u, span_v, step))
+            };
+            let (first, second) = if level < 0 {
+                (line(0), None)
+            } else if level as usize >= t.last_level() {
+                (line(level as usize), None)
+            } else {
+                (line(level as usize), Some(line(level as usize + 1)))
+            };
+            let several = _mm512_cmpgt_epi32_mask(last_probe, _mm512_setzero_si512());
+            let lines = several & first.1.inside & second.map_or(0xffff, |s| s.1.inside);
+            let mut fixed = [0; 16];
+            if lines != 0 {
+                let keep = |i: i32| lines & _mm512_cmpge_epi32_mask(last_probe, _mm512_set1_epi32(i));
+                let (a, b) = line_rounds16(t, first, second, steps, keep);
+                // line_mean's factor 1 / (N * 2^14): the plan's 1 / (N * 128)
+                // times 2^-7, exactly.
+                let scale = _mm512_mul_ps(join(&lo.scale, &hi.scale), _mm512_set1_ps(1.0 / 128.0));
+                fixed = lane_means16(&a, &b, join(&lo.weight, &hi.weight), scale);
+                if lines == 0xffff {
+                    return fixed;
+                }
+            }
             let mut sums = Sums([_mm512_setzero_si512(); 4]);
             // probe_at: uv + span * (i * step - 0.5), the index capped at
             // each pixel's last probe as the slots cap it.
@@ -91,8 +123,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             // Pixel j keeps probe i when i <= its last probe.
             let add = |i: i32, h: Hex| sums.add(h, _mm512_cmpge_epi32_mask(last_probe, _mm512_set1_epi32(i)));
             probe_rounds16(&self.texels, level, w, steps, at, add);
-            let scale = join(&lo.scale, &hi.scale);
-            sums.mean_to_rgba8(scale)
+            let float = sums.mean_to_rgba8(join(&lo.scale, &hi.scale));
+            std::array::from_fn(|k| if lines & (1 << k) != 0 { fixed[k] } else { float[k] })
         }
     }
 }

@@ -6,11 +6,15 @@
 //! share one sixteen-lane group: four pixels of up to four probes, two of
 //! up to eight, or one of up to sixteen. So the near, nearly isotropic
 //! part of a surface costs a quarter of a group per pixel, not a group.
-//! Each lane does the operations of `probe_at` and the scalar probe in the
-//! same order, and each slot's sum and mean are the scalar fixed path's,
-//! so every pixel is bit-identical to it (tests/fast_path.rs).
+//! Pixels of more than one probe fill their slots with fixed-point lines
+//! ([`super::fixed_line16`], `line_group`); one-probe pixels (plain
+//! trilinear) take float probes, each lane doing the operations of
+//! `probe_at` and the scalar probe in the same order. Each slot's sum and
+//! mean are the scalar fixed path's, so every pixel is bit-identical to it
+//! (tests/fast_path.rs).
 
 use super::super::wide16::{Hex, probe_rounds16, weight_units16};
+use super::fixed_line16::{block_sums16, line_rounds16, lines16, slot_means16};
 use super::super::wrap::WrapAxis;
 use super::wide8::Plans8;
 use super::AnisoKernel;
@@ -47,11 +51,16 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
                 && j + count < n
                 && p.probes[j + count] as usize <= width
                 && p.level[j + count] == p.level[j]
+                && (p.probes[j + count] > 1) == (p.probes[j] > 1)
             {
                 count += 1;
             }
             // SAFETY: this function runs with AVX-512 F and BW.
-            let rgba = unsafe { self.probe_group(p, j, count, width) };
+            // (A slot of one probe is plain trilinear, of more a fixed-point
+            // line: the groups do not mix the two.)
+            let rgba = unsafe {
+                if p.probes[j] > 1 { self.line_group(p, j, count, width) } else { self.probe_group(p, j, count, width) }
+            };
             // Four at once where they fit (the slots past `count` are the
             // next pixels', rewritten by the next groups); a variable-length
             // copy would be a memmove call.
@@ -80,6 +89,55 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         let mut out = unsafe { Hex::zero() };
         unsafe { probe_rounds16(&self.texels, level, w, 1, |_| (u, v), |_, h| out = h) };
         out
+    }
+
+    /// [`Self::probe_group`] for pixels of more than one probe, as
+    /// fixed-point lines (`fixed_line`): lane l is probe l % width of slot
+    /// l / width. A slot whose line leaves the limits takes the float
+    /// probes of [`Self::probe_group`] instead, as the scalar path does.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
+    #[inline]
+    #[target_feature(enable = "avx2,avx512f,avx512bw")]
+    unsafe fn line_group(&self, p: &Plans8, j: usize, count: usize, width: usize) -> [u32; 4] {
+        let lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        let slot = _mm512_srlv_epi32(lane, _mm512_set1_epi32(width.trailing_zeros() as i32));
+        let within = _mm512_and_si512(lane, _mm512_set1_epi32(width as i32 - 1));
+        // SAFETY (every block): this function runs with AVX-512 F and BW,
+        // and the arrays hold twelve values, of which `four` reads j..j + 4.
+        let four = |c: &[f32; 12]| unsafe { _mm_loadu_ps(c[j..j + 4].as_ptr()) };
+        let spread = |c: &[f32; 12]| _mm512_permutexvar_ps(slot, _mm512_castps128_ps512(four(c)));
+        let (u, v, span_u, span_v, step) = (spread(&p.u), spread(&p.v), spread(&p.span_u), spread(&p.span_v), spread(&p.step));
+        let t = &self.texels;
+        let line = |l: usize| unsafe {
+            let level = t.level(l);
+            (level, lines16(t, level, u, v, span_u, span_v, step).advanced(within))
+        };
+        let level = p.level[j];
+        let (first, second) = if level < 0 {
+            (line(0), None)
+        } else if level as usize >= t.last_level() {
+            (line(level as usize), None)
+        } else {
+            (line(level as usize), Some(line(level as usize + 1)))
+        };
+        let inside = first.1.inside & second.map_or(0xffff, |s| s.1.inside);
+        let keep = (0..count).fold(0u32, |m, s| m | (((1u32 << p.probes[j + s]) - 1) << (s * width))) as u16;
+        let (a, b) = unsafe { line_rounds16(t, first, second, 1, |_| keep & inside) };
+        let total = |s| unsafe { slot_totals(block_sums16(&s), width) };
+        // line_mean's factor 1 / (N * 2^14) is the plan's 1 / (N * 128)
+        // times 2^-7, exactly.
+        let scale = _mm_mul_ps(four(&p.scale), _mm_set1_ps(1.0 / 128.0));
+        let rgba = unsafe { slot_means16(total(a), total(b), four(&p.weight), scale) };
+        // Slot s's lanes share its pixel's line, so lane s * width says
+        // whether that line is inside.
+        let outside = (0..count).filter(|&s| inside & (1 << (s * width)) == 0).fold(0u32, |m, s| m | 1 << s);
+        if outside == 0 {
+            return rgba;
+        }
+        let float = unsafe { self.probe_group(p, j, count, width) };
+        std::array::from_fn(|s| if outside & (1 << s) != 0 { float[s] } else { rgba[s] })
     }
 
     /// One sixteen-lane group: slot `s` (of `count`, `width` lanes each)
@@ -111,15 +169,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         let keep = (0..count).fold(0u32, |m, s| m | (((1u32 << p.probes[j + s]) - 1) << (s * width))) as u16;
         // Per 128-bit lane the sum of a block of four lanes; slot s's sum
         // gathered into 128-bit lane s (the blocks of a wider slot added).
-        let mut sums = unsafe { probes.block_sums(keep) };
-        if width >= 8 {
-            sums = _mm512_add_epi32(sums, _mm512_shuffle_i64x2::<0b10_11_00_01>(sums, sums));
-            if width == 16 {
-                sums = _mm512_add_epi32(sums, _mm512_shuffle_i64x2::<0b01_00_11_10>(sums, sums));
-            }
-            // Slots at lanes 0 and 2 (width 8) or 0 (width 16) move to 0, 1.
-            sums = _mm512_shuffle_i64x2::<0b00_00_10_00>(sums, sums);
-        }
+        let sums = slot_totals(unsafe { probes.block_sums(keep) }, width);
         // Accum::mean_to_rgba8 on the four slots at once: the same
         // factor per slot, the same operations per channel.
         let scale = _mm512_permutexvar_ps(
@@ -135,4 +185,20 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         unsafe { _mm_storeu_si128(rgba.as_mut_ptr().cast(), _mm512_castsi512_si128(px)) };
         rgba
     }
+}
+
+/// Block sums (128-bit lane s: lanes 4s..4s + 4) as slot totals: slot s
+/// of `width` lanes in 128-bit lane s.
+#[inline]
+#[target_feature(enable = "avx512f")]
+fn slot_totals(mut sums: __m512i, width: usize) -> __m512i {
+    if width >= 8 {
+        sums = _mm512_add_epi32(sums, _mm512_shuffle_i64x2::<0b10_11_00_01>(sums, sums));
+        if width == 16 {
+            sums = _mm512_add_epi32(sums, _mm512_shuffle_i64x2::<0b01_00_11_10>(sums, sums));
+        }
+        // Slots at lanes 0 and 2 (width 8) or 0 (width 16) move to 0, 1.
+        sums = _mm512_shuffle_i64x2::<0b00_00_10_00>(sums, sums);
+    }
+    sums
 }

@@ -233,6 +233,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     #[inline]
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn probes_wide8(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
+        if let Some(rgba) = self.fixed_line(uv, p, lambda) {
+            return rgba;
+        }
         if p.probes <= 4 {
             return self.probes_fixed4(uv, p, lambda);
         }
