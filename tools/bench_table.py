@@ -84,6 +84,17 @@ def raster_table(res):
     return lines
 
 
+def paths_table(res):
+    lines = ["| scene | path | trilinear ms | aniso16 ms | aniso16 / trilinear |", "| --- | --- | ---: | ---: | ---: |"]
+    groups = sorted({k[0] for k in res if k[0].startswith("paths/") and len(k) == 3})
+    for g in groups:
+        for path in ["sse41", "avx2", "avx512", "auto"]:
+            tri, ani = res.get((g, "trilinear", path)), res.get((g, "aniso16", path))
+            if tri and ani:
+                lines.append(f"| {g.split('/', 1)[1]} | {path} | {tri[0] / 1e6:.2f} | {ani[0] / 1e6:.2f} | {ani[0] / tri[0]:.1f}x |")
+    return lines
+
+
 MODE_ORDER = ["point", "bilinear", "mip_point", "mip_bilinear", "mip_linear", "trilinear",
               "aniso2", "aniso4", "aniso8", "aniso16", "ewa"]
 
@@ -128,6 +139,14 @@ def main():
         "Whole frames (clear + draw) of the bench's procedural scenes, 256x256 grid texture.",
         "",
         *raster_table(res),
+        "",
+        "## vector paths",
+        "",
+        "The grazing plane at one thread with the vector path forced (`texrast::sampler::set_wide_path`): "
+        "`sse41` four lanes, `avx2` eight, `avx512` sixteen without VNNI, `auto` the widest this CPU has. "
+        "Without AVX-512, aniso's fixed-point probe lines run one pixel at a time.",
+        "",
+        *paths_table(res),
         "",
     ]
     pathlib.Path(a.out).write_text("\n".join(text))
