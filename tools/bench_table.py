@@ -144,7 +144,7 @@ def main():
         "",
         "The grazing plane at one thread with the vector path forced (`texrast::sampler::set_wide_path`): "
         "`sse41` four lanes, `avx2` eight, `avx512` sixteen without VNNI, `auto` the widest this CPU has. "
-        "Without AVX-512, aniso's fixed-point probe lines run one pixel at a time.",
+        "Without AVX-512, aniso's fixed-point probe lines run one pixel at a time (eight probes per round with AVX2).",
         "",
         *paths_table(res),
         "",

@@ -25,12 +25,14 @@ use super::texels::{Arith, FixedArith, FloatArith, Texels};
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
 use super::trilinear::GroupLevels;
 use super::wrap::WrapAxis;
-use crate::texture::TexelDecode;
+use crate::texture::{Level, TexelDecode};
 use glam::{Vec2, Vec4};
 
 pub mod fixed_line;
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
 mod fixed_line16;
+#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+mod fixed_line8;
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
 mod lines16;
 #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
@@ -163,7 +165,20 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// ([`fixed_line`]), or `None` for one probe or a line out of range.
     #[inline(always)]
     fn fixed_line(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> Option<u32> {
-        use fixed_line::{line_in, line_mean, line_sums};
+        self.fixed_line_with(uv, p, lambda, |level, line, n| fixed_line::line_sums(&self.texels, level, line, n))
+    }
+
+    /// [`Self::fixed_line`] with each level's sums from `line_sums`
+    /// (the scalar `fixed_line::line_sums` or a vector form of it).
+    #[inline(always)]
+    fn fixed_line_with(
+        &self,
+        uv: Vec2,
+        p: &AnisoPlan,
+        lambda: f32,
+        line_sums: impl Fn(&Level, &fixed_line::Line, u32) -> [i32; 4],
+    ) -> Option<u32> {
+        use fixed_line::{line_in, line_mean};
         if p.probes < 2 {
             return None;
         }
@@ -172,7 +187,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         let (first, second) = self.line_levels(lambda);
         let sums = |l: usize| {
             let level = t.level(l);
-            line_in(t, level, uv, p.span, step).map(|line| line_sums(t, level, &line, p.probes))
+            line_in(t, level, uv, p.span, step).map(|line| line_sums(level, &line, p.probes))
         };
         let a = sums(first)?;
         let b = match second {

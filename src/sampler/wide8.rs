@@ -59,7 +59,7 @@ const SPLAT: [[i8; 32]; 4] = [
 const PAIR: [[i8; 32]; 2] = [both_halves(super::wide::PAIR[0]), both_halves(super::wide::PAIR[1])];
 
 /// A 16-byte mask repeated in both halves of a 32-byte one.
-const fn both_halves(m: [i8; 16]) -> [i8; 32] {
+pub(super) const fn both_halves(m: [i8; 16]) -> [i8; 32] {
     let mut out = [0i8; 32];
     let mut b = 0;
     while b < 32 {
@@ -71,7 +71,7 @@ const fn both_halves(m: [i8; 16]) -> [i8; 32] {
 
 #[inline]
 #[target_feature(enable = "avx2")]
-unsafe fn shuffle(w: __m256i, mask: &[i8; 32]) -> __m256i {
+pub(super) unsafe fn shuffle(w: __m256i, mask: &[i8; 32]) -> __m256i {
     unsafe { _mm256_shuffle_epi8(w, _mm256_loadu_si256(mask.as_ptr().cast())) }
 }
 
@@ -307,7 +307,7 @@ pub unsafe fn bilinear8<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
 /// [`WrapAxis::wrap`] on eight lanes, as the four-lane `wrap_lanes`.
 #[inline]
 #[target_feature(enable = "avx2")]
-unsafe fn wrap_lanes<W: WrapAxis>(w: &W, i: __m256i, a: &AxisSize) -> __m256i {
+pub(super) unsafe fn wrap_lanes<W: WrapAxis>(w: &W, i: __m256i, a: &AxisSize) -> __m256i {
     let n = a.len() as i32;
     let pot = a.len().is_power_of_two();
     unsafe {
@@ -340,7 +340,7 @@ unsafe fn wrap_lanes<W: WrapAxis>(w: &W, i: __m256i, a: &AxisSize) -> __m256i {
 /// The wrapped `i + 1` given `x = wrap(i)`, as the four-lane `wrap_next`.
 #[inline]
 #[target_feature(enable = "avx2")]
-unsafe fn wrap_next<W: WrapAxis>(w: &W, x: __m256i, i: __m256i, a: &AxisSize) -> __m256i {
+pub(super) unsafe fn wrap_next<W: WrapAxis>(w: &W, x: __m256i, i: __m256i, a: &AxisSize) -> __m256i {
     if W::MODE == Some(WrapMode::Repeat) && !a.len().is_power_of_two() {
         let next = _mm256_add_epi32(x, _mm256_set1_epi32(1));
         return _mm256_andnot_si256(_mm256_cmpeq_epi32(next, _mm256_set1_epi32(a.len() as i32)), next);

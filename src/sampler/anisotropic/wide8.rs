@@ -233,7 +233,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     #[inline]
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn probes_wide8(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
-        if let Some(rgba) = self.fixed_line(uv, p, lambda) {
+        // SAFETY: this function runs with AVX2.
+        let line_sums8 = |level: &_, line: &_, n| unsafe { super::fixed_line8::line_sums8(&self.texels, level, line, n) };
+        if let Some(rgba) = self.fixed_line_with(uv, p, lambda, line_sums8) {
             return rgba;
         }
         if p.probes <= 4 {
