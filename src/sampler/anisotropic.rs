@@ -71,6 +71,9 @@ pub fn plan(rho_max: f32, rho_min: f32, major: Vec2, max_aniso: f32, bias: f32, 
     AnisoPlan { eta, probes, lambda, span }
 }
 
+/// A level and the probe line on it.
+type LevelLine<'a> = (&'a Level, fixed_line::Line);
+
 /// N trilinear probes at one LOD along the major axis.
 pub struct AnisoKernel<'a, WU, WV, D> {
     pub(crate) texels: Texels<'a, WU, WV, D>,
@@ -165,19 +168,18 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// ([`fixed_line`]), or `None` for one probe or a line out of range.
     #[inline(always)]
     fn fixed_line(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> Option<u32> {
-        self.fixed_line_with(uv, p, lambda, |level, line, n| fixed_line::line_sums(&self.texels, level, line, n))
+        use fixed_line::line_sums;
+        let t = &self.texels;
+        self.fixed_line_with(uv, p, lambda, |(la, a), second, n| {
+            (line_sums(t, la, &a, n), second.map_or([0; 4], |(lb, b)| line_sums(t, lb, &b, n)))
+        })
     }
 
-    /// [`Self::fixed_line`] with each level's sums from `line_sums`
-    /// (the scalar `fixed_line::line_sums` or a vector form of it).
+    /// [`Self::fixed_line`] with the levels' sums from `line_sums` (of the
+    /// first level's line, the second's if any, and the probe count; the
+    /// scalar `fixed_line::line_sums` per level or a vector form).
     #[inline(always)]
-    fn fixed_line_with(
-        &self,
-        uv: Vec2,
-        p: &AnisoPlan,
-        lambda: f32,
-        line_sums: impl Fn(&Level, &fixed_line::Line, u32) -> [i32; 4],
-    ) -> Option<u32> {
+    fn fixed_line_with(&self, uv: Vec2, p: &AnisoPlan, lambda: f32, line_sums: impl Fn(LevelLine, Option<LevelLine>, u32) -> ([i32; 4], [i32; 4])) -> Option<u32> {
         use fixed_line::{line_in, line_mean};
         if p.probes < 2 {
             return None;
@@ -185,16 +187,17 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         let t = &self.texels;
         let step = 1.0 / (p.probes - 1) as f32;
         let (first, second) = self.line_levels(lambda);
-        let sums = |l: usize| {
+        let line = |l: usize| {
             let level = t.level(l);
-            line_in(t, level, uv, p.span, step).map(|line| line_sums(level, &line, p.probes))
+            line_in(t, level, uv, p.span, step).map(|line| (level, line))
         };
-        let a = sums(first)?;
+        let a = line(first)?;
         let b = match second {
-            Some((l, w)) => Some((sums(l)?, w)),
+            Some((l, w)) => Some((line(l)?, w)),
             None => None,
         };
-        Some(line_mean(a, b, p.probes))
+        let (sa, sb) = line_sums(a, b.map(|(b, _)| b), p.probes);
+        Some(line_mean(sa, b.map(|(_, w)| (sb, w)), p.probes))
     }
 
     /// The mean of the probes of plan `p` at clamped LOD `lambda`.

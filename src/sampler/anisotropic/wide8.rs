@@ -234,7 +234,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn probes_wide8(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
         // SAFETY: this function runs with AVX2.
-        let line_sums8 = |level: &_, line: &_, n| unsafe { super::fixed_line8::line_sums8(&self.texels, level, line, n) };
+        let line_sums8 = |a: super::LevelLine<'_>, b: Option<super::LevelLine<'_>>, n: u32| unsafe {
+            super::fixed_line8::line_sums8(&self.texels, a, b, n)
+        };
         if let Some(rgba) = self.fixed_line_with(uv, p, lambda, line_sums8) {
             return rgba;
         }
