@@ -71,6 +71,31 @@ pub(super) unsafe fn lines16<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
     Lines16 { start: [su, sv], step: [du, dv], inside: iu & iv }
 }
 
+/// A level and sixteen lanes' lines on it.
+pub(super) type LevelLines16<'a> = (&'a Level, Lines16);
+
+/// The levels that `level` names (as `Plans8::level`: -1 for level 0,
+/// else `level` alone if it is the last, else it and the next) with
+/// `lines(level)` on each.
+#[inline(always)]
+pub(super) fn level_lines16<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+    t: &Texels<'a, WU, WV, D>,
+    level: i32,
+    lines: impl Fn(&Level) -> Lines16,
+) -> (LevelLines16<'a>, Option<LevelLines16<'a>>) {
+    let at = |l: usize| {
+        let level = t.level(l);
+        (level, lines(level))
+    };
+    if level < 0 {
+        (at(0), None)
+    } else if level as usize >= t.last_level() {
+        (at(level as usize), None)
+    } else {
+        (at(level as usize), Some(at(level as usize + 1)))
+    }
+}
+
 impl Lines16 {
     /// The lines moved on by `probes` steps (lane by lane, an index per lane).
     #[inline]

@@ -20,7 +20,7 @@
 use super::super::wide16::{Hex, channel_bits, probe_rounds16, weight_units16};
 use super::super::wrap::WrapAxis;
 use super::AnisoKernel;
-use super::fixed_line16::{lane_means16, line_rounds16, lines16};
+use super::fixed_line16::{lane_means16, level_lines16, line_rounds16, lines16};
 use super::wide16::slot_lanes;
 use super::wide8::Plans8;
 use crate::texture::TexelDecode;
@@ -87,17 +87,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             // line leaves the limits; the others take the float probes
             // below, as the scalar path does.
             let t = &self.texels;
-            let line = |l: usize| {
-                let level = t.level(l);
-                (level, lines16(t, level, u, v, span_u, span_v, step))
-            };
-            let (first, second) = if level < 0 {
-                (line(0), None)
-            } else if level as usize >= t.last_level() {
-                (line(level as usize), None)
-            } else {
-                (line(level as usize), Some(line(level as usize + 1)))
-            };
+            let (first, second) = level_lines16(t, level, |l| lines16(t, l, u, v, span_u, span_v, step));
             let several = _mm512_cmpgt_epi32_mask(last_probe, _mm512_setzero_si512());
             let lines = several & first.1.inside & second.map_or(0xffff, |s| s.1.inside);
             let mut fixed = [0; 16];

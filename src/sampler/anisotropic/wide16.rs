@@ -14,7 +14,7 @@
 //! (tests/fast_path.rs).
 
 use super::super::wide16::{Hex, probe_rounds16, weight_units16};
-use super::fixed_line16::{block_sums16, line_rounds16, lines16, slot_means16};
+use super::fixed_line16::{block_sums16, level_lines16, line_rounds16, lines16, slot_means16};
 use super::super::wrap::WrapAxis;
 use super::wide8::Plans8;
 use super::AnisoKernel;
@@ -110,18 +110,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         let spread = |c: &[f32; 12]| _mm512_permutexvar_ps(slot, _mm512_castps128_ps512(four(c)));
         let (u, v, span_u, span_v, step) = (spread(&p.u), spread(&p.v), spread(&p.span_u), spread(&p.span_v), spread(&p.step));
         let t = &self.texels;
-        let line = |l: usize| unsafe {
-            let level = t.level(l);
-            (level, lines16(t, level, u, v, span_u, span_v, step).advanced(within))
-        };
-        let level = p.level[j];
-        let (first, second) = if level < 0 {
-            (line(0), None)
-        } else if level as usize >= t.last_level() {
-            (line(level as usize), None)
-        } else {
-            (line(level as usize), Some(line(level as usize + 1)))
-        };
+        let (first, second) =
+            level_lines16(t, p.level[j], |l| unsafe { lines16(t, l, u, v, span_u, span_v, step).advanced(within) });
         let inside = first.1.inside & second.map_or(0xffff, |s| s.1.inside);
         let keep = (0..count).fold(0u32, |m, s| m | (((1u32 << p.probes[j + s]) - 1) << (s * width))) as u16;
         let (a, b) = unsafe { line_rounds16(t, first, second, 1, |_| keep & inside) };
