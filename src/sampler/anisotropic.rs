@@ -22,7 +22,6 @@ use super::SampleKernel;
 use super::lod::UvDerivatives;
 use super::run::{Run, each_pixel};
 use super::texels::{Arith, FixedArith, FloatArith, Texels};
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
 use super::trilinear::GroupLevels;
 use super::wrap::WrapAxis;
 use crate::texture::{Level, TexelDecode};
@@ -151,19 +150,6 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         self.fixed_line(uv, &p, lambda).unwrap_or_else(|| self.filter_planned::<FixedArith>(uv, &p, lambda))
     }
 
-    /// The levels the probes of clamped LOD `lambda` read: the first, and
-    /// the second with its lerp weight (as `Texels::trilinear_in` picks them).
-    #[inline(always)]
-    fn line_levels(&self, lambda: f32) -> (usize, Option<(usize, f32)>) {
-        let last = self.texels.last_level();
-        if lambda <= 0.0 {
-            return (0, None);
-        }
-        let lam = lambda.min(last as f32);
-        let d = lam as usize;
-        if d >= last { (last, None) } else { (d, Some((d + 1, lam - d as f32))) }
-    }
-
     /// Plan `p` at clamped LOD `lambda` as a fixed-point probe line
     /// ([`fixed_line`]), or `None` for one probe or a line out of range.
     #[inline(always)]
@@ -186,7 +172,10 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         }
         let t = &self.texels;
         let step = 1.0 / (p.probes - 1) as f32;
-        let (first, second) = self.line_levels(lambda);
+        let (first, second) = match GroupLevels::linear_mip(lambda, t.last_level()) {
+            (GroupLevels::One(l), _) => (l, None),
+            (GroupLevels::Pair(l), w) => (l, Some((l + 1, w))),
+        };
         let line = |l: usize| {
             let level = t.level(l);
             line_in(t, level, uv, p.span, step).map(|line| (level, line))
@@ -231,16 +220,22 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         self.probes_fixed4(uv, &p, lambda)
     }
 
-    /// The probes of plan `p` at clamped LOD `lambda`, four at a time.
+    /// The probes of plan `p` at clamped LOD `lambda`: the fixed-point
+    /// line where it applies, else the float probes four at a time.
     #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
     #[inline(always)]
     fn probes_fixed4(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
+        self.fixed_line(uv, p, lambda).unwrap_or_else(|| self.float_probes4(uv, p, lambda))
+    }
+
+    /// The float-addressed probes of plan `p` (the fallback of the
+    /// fixed-point line) four at a time.
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[inline(always)]
+    fn float_probes4(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
         use super::fixed::Accum;
         use super::wide::{bilinear4, weight_units4};
         let p = *p;
-        if let Some(rgba) = self.fixed_line(uv, &p, lambda) {
-            return rgba;
-        }
         if p.probes < 3 {
             return self.filter_planned::<FixedArith>(uv, &p, lambda);
         }

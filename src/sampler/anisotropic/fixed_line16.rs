@@ -96,6 +96,12 @@ pub(super) fn level_lines16<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
     }
 }
 
+/// The lanes whose lines are inside the limits on every level read.
+#[inline(always)]
+pub(super) fn lines_inside(first: &LevelLines16<'_>, second: &Option<LevelLines16<'_>>) -> __mmask16 {
+    first.1.inside & second.map_or(0xffff, |s| s.1.inside)
+}
+
 impl Lines16 {
     /// The lines moved on by `probes` steps (lane by lane, an index per lane).
     #[inline]

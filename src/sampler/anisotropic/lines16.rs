@@ -20,7 +20,7 @@
 use super::super::wide16::{Hex, channel_bits, probe_rounds16, weight_units16};
 use super::super::wrap::WrapAxis;
 use super::AnisoKernel;
-use super::fixed_line16::{lane_means16, level_lines16, line_rounds16, lines16};
+use super::fixed_line16::{lane_means16, level_lines16, line_rounds16, lines16, lines_inside};
 use super::wide16::slot_lanes;
 use super::wide8::Plans8;
 use crate::texture::TexelDecode;
@@ -89,7 +89,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             let t = &self.texels;
             let (first, second) = level_lines16(t, level, |l| lines16(t, l, u, v, span_u, span_v, step));
             let several = _mm512_cmpgt_epi32_mask(last_probe, _mm512_setzero_si512());
-            let lines = several & first.1.inside & second.map_or(0xffff, |s| s.1.inside);
+            let lines = several & lines_inside(&first, &second);
             let mut fixed = [0; 16];
             if lines != 0 {
                 let keep = |i: i32| lines & _mm512_cmpge_epi32_mask(last_probe, _mm512_set1_epi32(i));

@@ -14,7 +14,7 @@
 //! (tests/fast_path.rs).
 
 use super::super::wide16::{Hex, probe_rounds16, weight_units16};
-use super::fixed_line16::{block_sums16, level_lines16, line_rounds16, lines16, slot_means16};
+use super::fixed_line16::{block_sums16, level_lines16, line_rounds16, lines16, lines_inside, slot_means16};
 use super::super::wrap::WrapAxis;
 use super::wide8::Plans8;
 use super::AnisoKernel;
@@ -101,19 +101,16 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
     unsafe fn line_group(&self, p: &Plans8, j: usize, count: usize, width: usize) -> [u32; 4] {
-        let lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-        let slot = _mm512_srlv_epi32(lane, _mm512_set1_epi32(width.trailing_zeros() as i32));
-        let within = _mm512_and_si512(lane, _mm512_set1_epi32(width as i32 - 1));
-        // SAFETY (every block): this function runs with AVX-512 F and BW,
-        // and the arrays hold twelve values, of which `four` reads j..j + 4.
-        let four = |c: &[f32; 12]| unsafe { _mm_loadu_ps(c[j..j + 4].as_ptr()) };
-        let spread = |c: &[f32; 12]| _mm512_permutexvar_ps(slot, _mm512_castps128_ps512(four(c)));
+        let (slot, within) = slot_lanes16(width);
+        // SAFETY (every block): this function runs with AVX-512 F and BW.
+        let four = |c: &[f32; 12]| unsafe { four_pixels(c, j) };
+        let spread = |c: &[f32; 12]| unsafe { spread_slots(c, j, slot) };
         let (u, v, span_u, span_v, step) = (spread(&p.u), spread(&p.v), spread(&p.span_u), spread(&p.span_v), spread(&p.step));
         let t = &self.texels;
         let (first, second) =
             level_lines16(t, p.level[j], |l| unsafe { lines16(t, l, u, v, span_u, span_v, step).advanced(within) });
-        let inside = first.1.inside & second.map_or(0xffff, |s| s.1.inside);
-        let keep = (0..count).fold(0u32, |m, s| m | (((1u32 << p.probes[j + s]) - 1) << (s * width))) as u16;
+        let inside = lines_inside(&first, &second);
+        let keep = slot_keep(p, j, count, width);
         let (a, b) = unsafe { line_rounds16(t, first, second, 1, |_| keep & inside) };
         let total = |s| unsafe { slot_totals(block_sums16(&s), width) };
         // line_mean's factor 1 / (N * 2^14) is the plan's 1 / (N * 128)
@@ -141,13 +138,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
     unsafe fn probe_group(&self, p: &Plans8, j: usize, count: usize, width: usize) -> [u32; 4] {
-        // Lane l serves slot l / width as its probe l % width.
-        let lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-        let slot = _mm512_srlv_epi32(lane, _mm512_set1_epi32(width.trailing_zeros() as i32));
-        let within = _mm512_and_si512(lane, _mm512_set1_epi32(width as i32 - 1));
-        // Four consecutive pixels' values, slot s's in the lanes of slot s.
-        let four = |c: &[f32; 12]| unsafe { _mm_loadu_ps(c[j..j + 4].as_ptr()) };
-        let spread = |c: &[f32; 12]| _mm512_permutexvar_ps(slot, _mm512_castps128_ps512(four(c)));
+        let (slot, within) = slot_lanes16(width);
+        let four = |c: &[f32; 12]| unsafe { four_pixels(c, j) };
+        let spread = |c: &[f32; 12]| unsafe { spread_slots(c, j, slot) };
         // probe_at: uv + span * (i * step - 0.5), per component, same order.
         let i = _mm512_cvtepi32_ps(_mm512_min_epi32(within, _mm512_cvttps_epi32(spread(&p.last_probe))));
         let s = _mm512_sub_ps(_mm512_mul_ps(i, spread(&p.step)), _mm512_set1_ps(0.5));
@@ -155,8 +148,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         let v = _mm512_add_ps(spread(&p.v), _mm512_mul_ps(spread(&p.span_v), s));
         // SAFETY (every block below): this function runs with AVX-512 F and BW.
         let probes = unsafe { self.probes16(p.level[j], u, v, weight_units16(spread(&p.weight))) };
-        // Lane l counts when l % width < its pixel's probe count.
-        let keep = (0..count).fold(0u32, |m, s| m | (((1u32 << p.probes[j + s]) - 1) << (s * width))) as u16;
+        let keep = slot_keep(p, j, count, width);
         // Per 128-bit lane the sum of a block of four lanes; slot s's sum
         // gathered into 128-bit lane s (the blocks of a wider slot added).
         let sums = slot_totals(unsafe { probes.block_sums(keep) }, width);
@@ -191,4 +183,36 @@ fn slot_totals(mut sums: __m512i, width: usize) -> __m512i {
         sums = _mm512_shuffle_i64x2::<0b00_00_10_00>(sums, sums);
     }
     sums
+}
+
+/// Per lane, the slot it serves and its probe there: lane l is probe
+/// l % width of slot l / width.
+#[inline]
+#[target_feature(enable = "avx512f")]
+fn slot_lanes16(width: usize) -> (__m512i, __m512i) {
+    let lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    let slot = _mm512_srlv_epi32(lane, _mm512_set1_epi32(width.trailing_zeros() as i32));
+    (slot, _mm512_and_si512(lane, _mm512_set1_epi32(width as i32 - 1)))
+}
+
+/// The values of pixels `j..j + 4` (the arrays hold twelve, `j < 8`).
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn four_pixels(c: &[f32; 12], j: usize) -> __m128 {
+    // SAFETY: c[j..j + 4] is in bounds and four f32 long.
+    unsafe { _mm_loadu_ps(c[j..j + 4].as_ptr()) }
+}
+
+/// Pixel j + s's value in the lanes of slot s (`slot` from [`slot_lanes16`]).
+#[inline]
+#[target_feature(enable = "avx512f")]
+unsafe fn spread_slots(c: &[f32; 12], j: usize, slot: __m512i) -> __m512 {
+    // SAFETY: this function runs with AVX-512 F.
+    _mm512_permutexvar_ps(slot, _mm512_castps128_ps512(unsafe { four_pixels(c, j) }))
+}
+
+/// The lanes that count: lane l when l % width is below the probe count
+/// of its slot's pixel (slots `0..count` of pixels `j..`).
+fn slot_keep(p: &Plans8, j: usize, count: usize, width: usize) -> u16 {
+    (0..count).fold(0u32, |m, s| m | (((1u32 << p.probes[j + s]) - 1) << (s * width))) as u16
 }

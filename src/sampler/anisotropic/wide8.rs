@@ -222,8 +222,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         unsafe { self.probes_wide8(uv, &p, lambda) }
     }
 
-    /// The probes of plan `p` at clamped LOD `lambda` (more than four of
-    /// them eight at a time): probe positions as `probe_at` computes them,
+    /// The probes of plan `p` at clamped LOD `lambda`: the fixed-point
+    /// line eight probes at a time where it applies, else the float probes
+    /// (more than four of them eight at a time): positions as `probe_at` computes them,
     /// lane by lane, the eight-lane bilinear and level lerp, and the unused
     /// lanes of a short group masked out of the sum. Same bits as the
     /// scalar fixed path.
@@ -241,7 +242,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             return rgba;
         }
         if p.probes <= 4 {
-            return self.probes_fixed4(uv, p, lambda);
+            return self.float_probes4(uv, p, lambda);
         }
         let t = &self.texels;
         let levels = GroupLevels::linear_mip(lambda, t.last_level());
