@@ -5,8 +5,8 @@
 //! renderers of 1 and 2 threads built outside the timing loop. The texture
 //! is a 256x256 grid with its mip chain.
 //!
-//! Then the grazing plane's trilinear and aniso16 on each vector path
-//! (`paths/`), one thread.
+//! Then the grazing plane's and the floor's point, trilinear and aniso16
+//! on each instruction set this CPU runs (`paths/`), one thread.
 //!
 //! `cargo bench --bench raster` takes a few minutes (10 samples, 2 s each);
 //! `cargo test --benches` renders each case once.
@@ -15,7 +15,7 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use std::hint::black_box;
 use std::time::Duration;
 use texrast::scenes::{floor_plane, grazing_plane, grid_texture, tunnel};
-use texrast::{FilterMode, RenderOptions, Renderer, Scene, Wrap, WrapMode};
+use texrast::{FilterMode, InstructionSet, RenderOptions, Renderer, Scene, Wrap, WrapMode};
 
 const MODES: [&str; 5] = ["point", "bilinear", "trilinear", "aniso16", "ewa"];
 const THREADS: [usize; 2] = [1, 2];
@@ -56,30 +56,34 @@ fn raster(c: &mut Criterion) {
     vector_paths(c, &texture, &renderers[0]);
 }
 
-/// The grazing plane's trilinear and aniso16 frames on each vector path
-/// at one thread, for CPUs without AVX-512 (or VNNI): `avx512` is the
-/// sixteen-lane path without VNNI, `auto` the widest this CPU runs.
+/// The grazing plane's and the floor's point, trilinear and aniso16
+/// frames on each instruction set the CPU runs (forced through
+/// `RenderOptions::isa`), one thread; the sets it lacks are skipped by name.
 fn vector_paths(c: &mut Criterion, texture: &texrast::Texture, r: &Renderer) {
-    use texrast::sampler::{WidePath, set_wide_path};
-    let scene = &scenes()[0];
-    let mut g = c.benchmark_group(format!("paths/{}_{}x{}", scene.name(), scene.width(), scene.height()));
-    g.throughput(Throughput::Elements(u64::from(scene.width()) * u64::from(scene.height())));
-    g.sample_size(10).measurement_time(Duration::from_secs(2)).warm_up_time(Duration::from_millis(500));
-    for mode in ["trilinear", "aniso16"] {
-        let opts = RenderOptions::with_mode(mode.parse().expect("mode name"));
-        let mut image = r.render(scene, texture, &opts).expect("render");
-        for (name, path) in [("sse41", WidePath::Sse41), ("avx2", WidePath::Avx2), ("avx512", WidePath::Avx512), ("auto", WidePath::Auto)] {
-            set_wide_path(path);
-            g.bench_function(BenchmarkId::new(mode, name), |b| {
-                b.iter(|| {
-                    r.render_into(black_box(scene), black_box(texture), black_box(&opts), &mut image).expect("render");
-                    black_box(image.as_bytes()[0])
-                })
-            });
+    let all = scenes();
+    for scene in [&all[0], &all[2]] {
+        let mut g = c.benchmark_group(format!("paths/{}_{}x{}", scene.name(), scene.width(), scene.height()));
+        g.throughput(Throughput::Elements(u64::from(scene.width()) * u64::from(scene.height())));
+        g.sample_size(10).measurement_time(Duration::from_secs(2)).warm_up_time(Duration::from_millis(500));
+        for mode in ["point", "trilinear", "aniso16"] {
+            for isa in InstructionSet::CONCRETE {
+                if !isa.is_available() {
+                    eprintln!("paths/{}: {isa} skipped (this CPU lacks it)", scene.name());
+                    continue;
+                }
+                let opts = RenderOptions { isa, ..RenderOptions::with_mode(mode.parse().expect("mode name")) };
+                let mut image = r.render(scene, texture, &opts).expect("render");
+                g.bench_function(BenchmarkId::new(mode, isa.to_string()), |b| {
+                    b.iter(|| {
+                        r.render_into(black_box(scene), black_box(texture), black_box(&opts), &mut image)
+                            .expect("render");
+                        black_box(image.as_bytes()[0])
+                    })
+                });
+            }
         }
-        set_wide_path(WidePath::Auto);
+        g.finish();
     }
-    g.finish();
 }
 
 criterion_group!(benches, raster);

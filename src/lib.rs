@@ -50,6 +50,7 @@ pub mod scene;
 pub mod scene_file;
 pub mod scenes;
 pub mod shade;
+pub mod simd;
 pub mod texture;
 
 pub use aa::AaMode;
@@ -61,4 +62,5 @@ pub use raster::{Interpolation, LodGranularity};
 pub use render::{RenderOptions, Renderer, render};
 pub use sampler::{FilterMode, LodModel, Sampler, SamplerDesc, UvDerivatives, Wrap, WrapMode};
 pub use scene::{Scene, Triangle, Vertex};
+pub use simd::InstructionSet;
 pub use texture::{ColorEncoding, Texture, TextureSize};

@@ -9,6 +9,7 @@ use crate::raster::{Interpolation, LodGranularity, Piece, prepare_range};
 use crate::sampler::{FilterMode, KernelVisitor, LodModel, SampleKernel, Sampler, SamplerDesc};
 use crate::scene::Scene;
 use crate::shade::{ShadeParams, shade_tile};
+use crate::simd::{InstructionSet, Lanes};
 use crate::texture::Texture;
 use glam::Vec4;
 
@@ -32,6 +33,9 @@ pub struct RenderOptions {
     pub granularity: LodGranularity,
     /// Perspective-correct or affine uv.
     pub interp: Interpolation,
+    /// The instruction set the fast paths run on (`Auto`: the widest the
+    /// CPU has; a forced set the CPU lacks makes the render an error).
+    pub isa: InstructionSet,
 }
 
 impl Default for RenderOptions {
@@ -43,6 +47,7 @@ impl Default for RenderOptions {
             aa: AaMode::None,
             granularity: LodGranularity::Pixel,
             interp: Interpolation::Perspective,
+            isa: InstructionSet::Auto,
         }
     }
 }
@@ -141,8 +146,10 @@ impl Renderer {
             wrap: scene.wrap(),
             lod_model: opts.lod_model,
             lod_bias: opts.lod_bias,
+            isa: opts.isa,
             ..SamplerDesc::default()
         })?;
+        let lanes = opts.isa.resolve()?;
         // Setup and the depth plan run on the workers too (in order-keeping
         // chunks, so the pieces and the plan are the serial ones): on a
         // scene of thousands of small triangles they were the serial part
@@ -168,6 +175,7 @@ impl Renderer {
         sampler.dispatch(
             texture,
             DrawTiles {
+                lanes,
                 renderer: self,
                 pieces,
                 bins: &bins,
@@ -215,6 +223,7 @@ impl Renderer {
 }
 
 struct DrawTiles<'a> {
+    lanes: Lanes,
     renderer: &'a Renderer,
     pieces: &'a [Piece],
     bins: &'a [Vec<u32>],
@@ -252,9 +261,9 @@ impl KernelVisitor for DrawTiles<'_> {
             buf.reset(grid.rect(*t), self.clear, self.plan.depth_tiles[*t]);
             let bin = &self.bins[*t];
             if derivs {
-                shade_tile::<K, true>(kernel, self.pieces, bin, self.params, buf);
+                shade_tile::<K, true>(self.lanes, kernel, self.pieces, bin, self.params, buf);
             } else {
-                shade_tile::<K, false>(kernel, self.pieces, bin, self.params, buf);
+                shade_tile::<K, false>(self.lanes, kernel, self.pieces, bin, self.params, buf);
             }
             buf.copy_to_rows(rows);
         });

@@ -18,9 +18,11 @@
 
 use glam::{DVec2, Vec2, Vec4};
 use texrast::framebuffer::pack_unorm8;
-use texrast::sampler::{ReferenceSampler, WidePath, avx2_available, avx512_available, set_wide_path};
+use texrast::sampler::ReferenceSampler;
 use texrast::texture::LinearImage;
-use texrast::{ColorEncoding, FilterMode, LodModel, Sampler, SamplerDesc, Texture, UvDerivatives, Wrap, WrapMode};
+use texrast::{
+    ColorEncoding, FilterMode, InstructionSet, LodModel, Sampler, SamplerDesc, Texture, UvDerivatives, Wrap, WrapMode,
+};
 
 #[path = "common/rng.rs"]
 mod rng;
@@ -185,10 +187,33 @@ fn extreme_batch(rng: &mut Rng, size: Vec2) -> (Vec<Vec2>, Vec<UvDerivatives>) {
     (uvs, ds)
 }
 
+/// The fast path on the sampler's instruction set, which must be the one
+/// that ran (a forced set is never silently replaced).
 fn rgba8(sampler: &Sampler, tex: &Texture, uvs: &[Vec2], ds: &[UvDerivatives]) -> Vec<u32> {
     let mut out = vec![0u32; uvs.len()];
-    sampler.sample_batch_rgba8(tex, uvs, ds, &mut out).unwrap();
+    let ran = sampler.sample_batch_rgba8(tex, uvs, ds, &mut out).unwrap();
+    assert_eq!(ran, sampler.desc().isa.resolved().unwrap(), "the batch ran on another set than asked");
     out
+}
+
+/// The instruction sets this CPU runs; the others are reported as skipped
+/// by name (and must be refused, never substituted).
+fn available_sets() -> Vec<InstructionSet> {
+    InstructionSet::CONCRETE
+        .into_iter()
+        .filter(|&set| {
+            let ok = set.is_available();
+            if !ok {
+                eprintln!("skipped: {set} (this CPU lacks it)");
+                let tex = Texture::from_fn(2, 2, ColorEncoding::Linear, |_, _| [0; 4]).unwrap();
+                let desc = SamplerDesc { isa: set, ..SamplerDesc::default() };
+                let mut out = [0u32];
+                let err = Sampler::new(desc).unwrap().sample_batch_rgba8(&tex, &[Vec2::ZERO], &[UvDerivatives::default()], &mut out);
+                assert!(err.unwrap_err().to_string().contains(&set.to_string()));
+            }
+            ok
+        })
+        .collect()
 }
 
 fn float_quantised(sampler: &Sampler, tex: &Texture, uvs: &[Vec2], ds: &[UvDerivatives]) -> Vec<u32> {
@@ -259,26 +284,18 @@ fn census(sampler: &Sampler, tex: &Texture, ds: &[UvDerivatives]) -> Census {
     c
 }
 
-/// Held by the tests that switch the (process-wide) vector path, so they
-/// do not switch it under each other; the other tests run on whichever
-/// path is set, which gives the same bits.
-static PATH_SWITCH: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
 /// Every vector path (SSE4.1 groups of four; AVX2 groups of eight and
 /// AVX-512 probe groups of sixteen where the CPU has them) against single
 /// calls.
 #[test]
 fn four_eight_and_sixteen_wide_groups_match_single_pixel_calls_bit_for_bit() {
-    let _switch = PATH_SWITCH.lock().unwrap_or_else(|e| e.into_inner());
-    for path in [WidePath::Sse41, WidePath::Avx2, WidePath::Avx512, WidePath::Auto] {
-        set_wide_path(path);
-        eprintln!("path {path:?}, AVX2 groups: {}, AVX-512 groups: {}", avx2_available(), avx512_available());
+    for path in available_sets() {
+        eprintln!("instruction set {path}");
         groups_match_single_calls(path);
     }
-    set_wide_path(WidePath::Auto);
 }
 
-fn groups_match_single_calls(path: WidePath) {
+fn groups_match_single_calls(path: InstructionSet) {
     let mut mismatches = Vec::new();
     let mut compared = 0usize;
     let mut wide = Census::default();
@@ -288,8 +305,14 @@ fn groups_match_single_calls(path: WidePath) {
             for (wi, wrap) in wraps().into_iter().enumerate() {
                 for (mi, model) in LodModel::all().into_iter().enumerate() {
                     for (li, &(lod_bias, min_lod, max_lod)) in LOD_SETTINGS.iter().enumerate() {
-                        let desc =
-                            SamplerDesc { lod_model: model, lod_bias, min_lod, max_lod, ..SamplerDesc::new(mode, wrap) };
+                        let desc = SamplerDesc {
+                            lod_model: model,
+                            lod_bias,
+                            min_lod,
+                            max_lod,
+                            isa: path,
+                            ..SamplerDesc::new(mode, wrap)
+                        };
                         let sampler = Sampler::new(desc).unwrap();
                         let mut rng = Rng(10_000 * ti as u64 + 1000 * wi as u64 + 100 * mi as u64 + 10 * li as u64);
                         let coherent = coherent_batch(&mut rng, size, last_level(tex));
@@ -362,11 +385,10 @@ fn anisotropic_batch(rng: &mut Rng, size: Vec2, n: usize) -> (Vec<Vec2>, Vec<UvD
 /// and strongly anisotropic batches.
 #[test]
 fn vector_paths_equal_the_scalar_fixed_path_bit_for_bit() {
-    let _switch = PATH_SWITCH.lock().unwrap_or_else(|e| e.into_inner());
     let mut mismatches = Vec::new();
     let mut compared = 0usize;
-    for path in [WidePath::Sse41, WidePath::Avx2, WidePath::Avx512, WidePath::Auto] {
-        set_wide_path(path);
+    let sets = available_sets();
+    for &path in &sets {
         for (ti, tex) in textures().iter().enumerate() {
             let size = size_of(tex);
             for mode in FilterMode::all() {
@@ -378,6 +400,7 @@ fn vector_paths_equal_the_scalar_fixed_path_bit_for_bit() {
                                 lod_bias,
                                 min_lod,
                                 max_lod,
+                                isa: path,
                                 ..SamplerDesc::new(mode, wrap)
                             };
                             let sampler = Sampler::new(desc).unwrap();
@@ -410,12 +433,7 @@ fn vector_paths_equal_the_scalar_fixed_path_bit_for_bit() {
             }
         }
     }
-    set_wide_path(WidePath::Auto);
-    eprintln!(
-        "{compared} samples compared with the scalar path (AVX2 present: {}, AVX-512: {})",
-        avx2_available(),
-        avx512_available()
-    );
+    eprintln!("{compared} samples compared with the scalar path on {sets:?}");
     assert!(
         mismatches.is_empty(),
         "{} of {compared} samples differ from the scalar path; first ones:\n{}",
@@ -671,24 +689,26 @@ fn renders_are_the_same_on_every_vector_path() {
         (tunnel(160, 120, 24, 10, 20.0).unwrap(), &tunnel_tex),
     ];
     let renderer = Renderer::new(1).unwrap();
-    let _switch = PATH_SWITCH.lock().unwrap_or_else(|e| e.into_inner());
-    let render_all = |path| {
-        set_wide_path(path);
+    let render_all = |isa| {
         let mut images = Vec::new();
         for (scene, tex) in &scenes {
             for mode in FilterMode::all() {
-                let image = renderer.render(scene, tex, &RenderOptions::with_mode(mode)).unwrap();
+                let image = renderer.render(scene, tex, &RenderOptions { isa, ..RenderOptions::with_mode(mode) }).unwrap();
                 images.push((scene.name().to_string(), mode, image.as_bytes().to_vec()));
             }
         }
         images
     };
-    let sse = render_all(WidePath::Sse41);
-    for path in [WidePath::Avx2, WidePath::Avx512, WidePath::Auto] {
-        for ((name, mode, a), (_, _, b)) in sse.iter().zip(&render_all(path)) {
+    let portable = render_all(InstructionSet::Portable);
+    for path in available_sets().into_iter().skip(1).chain([InstructionSet::Auto]) {
+        for ((name, mode, a), (_, _, b)) in portable.iter().zip(&render_all(path)) {
             let differing = a.chunks(4).zip(b.chunks(4)).filter(|(p, q)| p != q).count();
-            assert_eq!(differing, 0, "{name} {mode}: {differing} pixels differ between SSE4.1 and {path:?}");
+            assert_eq!(differing, 0, "{name} {mode}: {differing} pixels differ between portable and {path}");
         }
     }
-    set_wide_path(WidePath::Auto);
+    // A set the CPU lacks is refused by name, not rendered on another.
+    for isa in InstructionSet::CONCRETE.into_iter().filter(|s| !s.is_available()) {
+        let err = renderer.render(&scenes[0].0, &plane_tex, &RenderOptions { isa, ..RenderOptions::default() });
+        assert!(err.unwrap_err().to_string().contains(&isa.to_string()));
+    }
 }

@@ -3,7 +3,7 @@
 
 use glam::{DVec2, Vec2, Vec4};
 use proptest::prelude::*;
-use texrast::sampler::{EWA_TEXEL_BUDGET, Jacobian, KernelVisitor, ReferenceSampler, SampleKernel};
+use texrast::sampler::{EWA_TEXEL_BUDGET, Jacobian, ReferenceSampler};
 use texrast::texture::{TexelDecode, UnormDecode, pack_rgba8};
 use texrast::{ColorEncoding, FilterMode, LodModel, Sampler, SamplerDesc, Texture, UvDerivatives, Wrap, WrapMode};
 
@@ -276,14 +276,6 @@ proptest! {
     }
 }
 
-struct TexelsRead(Vec<(Vec2, UvDerivatives)>);
-impl KernelVisitor for TexelsRead {
-    type Output = Vec<usize>;
-    fn visit<K: SampleKernel>(self, k: &K) -> Vec<usize> {
-        self.0.iter().map(|(uv, d)| k.texels_read(*uv, d).unwrap_or(0)).collect()
-    }
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(128))]
 
@@ -308,7 +300,8 @@ proptest! {
 
 fn ewa_texels_read(tex: &Texture, model: LodModel, bias: f32, inputs: Vec<(Vec2, UvDerivatives)>) -> Vec<usize> {
     let desc = SamplerDesc { lod_model: model, lod_bias: bias, ..SamplerDesc::new(FilterMode::Ewa, Wrap::both(WrapMode::Repeat)) };
-    Sampler::new(desc).unwrap().dispatch(tex, TexelsRead(inputs)).unwrap()
+    let sampler = Sampler::new(desc).unwrap();
+    inputs.into_iter().map(|(uv, d)| sampler.texels_read(tex, uv, d).unwrap().expect("EWA counts its texels")).collect()
 }
 
 /// KNOWN BUG (fast path, reported): on a non-square texture the last-level

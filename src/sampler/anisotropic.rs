@@ -24,19 +24,22 @@ use super::run::{Run, each_pixel};
 use super::texels::{Arith, FixedArith, FloatArith, Texels};
 use super::trilinear::GroupLevels;
 use super::wrap::WrapAxis;
+use crate::simd::Simd;
+#[cfg(target_arch = "x86_64")]
+use crate::simd::Sse41;
 use crate::texture::{Level, TexelDecode};
 use glam::{Vec2, Vec4};
 
 pub mod fixed_line;
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[cfg(target_arch = "x86_64")]
 mod fixed_line16;
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[cfg(target_arch = "x86_64")]
 mod fixed_line8;
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[cfg(target_arch = "x86_64")]
 mod lines16;
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[cfg(target_arch = "x86_64")]
 mod wide16;
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[cfg(target_arch = "x86_64")]
 mod wide8;
 
 /// How far `eta` may sit above an integer and still count as it (SCENES.md).
@@ -99,23 +102,17 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for AnisoKernel<'_
     }
 
     #[inline(always)]
-    fn shade_run(&self, run: &Run, out: &mut [u32]) {
-        #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-        if D::BYTES_ARE_LINEAR {
-            return each_pixel(run, out, |uv, d| self.filter_fixed_wide(uv, d));
+    fn shade_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [u32]) {
+        #[cfg(target_arch = "x86_64")]
+        if let (true, Some(sse)) = (D::BYTES_ARE_LINEAR, simd.sse41()) {
+            if simd.avx2().is_some() {
+                // SAFETY: the Avx2 token proves the CPU has AVX2.
+                return unsafe { self.run_avx2(simd, sse, run, out) };
+            }
+            return each_pixel(run, out, |uv, d| self.filter_fixed_wide(sse, uv, d));
         }
+        let _ = simd;
         self.shade_run_scalar(run, out);
-    }
-
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-    #[inline(always)]
-    unsafe fn shade_run_avx2(&self, run: &Run, out: &mut [u32]) {
-        if D::BYTES_ARE_LINEAR {
-            // SAFETY: the caller runs with AVX2 (the trait's contract).
-            unsafe { self.run_avx2(run, out) };
-        } else {
-            super::shade_run_f32(self, run, out);
-        }
     }
 }
 
@@ -213,26 +210,26 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// [`Self::filter`] in fixed point with the probes four at a time: the
     /// probes of one pixel share their LOD, so each group of four is two
     /// [`wide::bilinear4`] calls. Same bits as the scalar fixed path.
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    fn filter_fixed_wide(&self, uv: Vec2, d: &UvDerivatives) -> u32 {
+    fn filter_fixed_wide(&self, sse: Sse41, uv: Vec2, d: &UvDerivatives) -> u32 {
         let (p, lambda) = self.plan_for(d);
-        self.probes_fixed4(uv, &p, lambda)
+        self.probes_fixed4(sse, uv, &p, lambda)
     }
 
     /// The probes of plan `p` at clamped LOD `lambda`: the fixed-point
     /// line where it applies, else the float probes four at a time.
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    fn probes_fixed4(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
-        self.fixed_line(uv, p, lambda).unwrap_or_else(|| self.float_probes4(uv, p, lambda))
+    fn probes_fixed4(&self, sse: Sse41, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
+        self.fixed_line(uv, p, lambda).unwrap_or_else(|| self.float_probes4(sse, uv, p, lambda))
     }
 
     /// The float-addressed probes of plan `p` (the fallback of the
     /// fixed-point line) four at a time.
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    fn float_probes4(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
+    fn float_probes4(&self, sse: Sse41, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
         use super::fixed::Accum;
         use super::wide::{bilinear4, weight_units4};
         let p = *p;
@@ -242,10 +239,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         let t = &self.texels;
         let levels = GroupLevels::linear_mip(lambda, t.last_level());
         let probe4 = |u, v| match levels {
-            (GroupLevels::One(l), _) => bilinear4(t, t.level(l), u, v),
-            (GroupLevels::Pair(l), w) => {
-                bilinear4(t, t.level(l), u, v).lerp(bilinear4(t, t.level(l + 1), u, v), weight_units4([w; 4]))
-            }
+            (GroupLevels::One(l), _) => bilinear4(sse, t, t.level(l), u, v),
+            (GroupLevels::Pair(l), w) => bilinear4(sse, t, t.level(l), u, v)
+                .lerp(bilinear4(sse, t, t.level(l + 1), u, v), weight_units4(sse, [w; 4])),
         };
         let mut sum = Accum::zero();
         for g in (0..p.probes).step_by(4) {

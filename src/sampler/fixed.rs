@@ -10,10 +10,12 @@
 //! (lp_bld_sample.c lerps 8.8 fixed point). The f32 kernels stay the
 //! reference the fast path is tested against (tests/fast_path.rs).
 //!
-//! Lanes are `[r0 g0 b0 a0 | r1 g1 b1 a1]`: two texels per value. With
-//! SSSE3 enabled at compile time (x86-64-v2, set in .cargo/config.toml) the
-//! value is one `__m128i`; otherwise a portable `[i16; 8]` with the same
-//! integer semantics, so results are bit-identical on every target.
+//! Lanes are `[r0 g0 b0 a0 | r1 g1 b1 a1]`: two texels per value. On
+//! x86_64 the value is one `__m128i` and every operation is SSE2 (the
+//! x86_64 baseline, so no run-time check is needed): `pmulhrsw` itself
+//! where the build enables SSSE3, else its exact SSE2 form ([`mulhrs`]).
+//! Elsewhere a portable `[i16; 8]` with the same integer semantics, so
+//! results are bit-identical on every target.
 
 /// Fixed-point scale of one texel byte.
 pub const BYTE_SHIFT: i32 = 7;
@@ -32,10 +34,32 @@ pub fn weight_units(w: f32) -> i16 {
     unsafe { c.to_int_unchecked::<i32>() as i16 }
 }
 
-#[cfg(all(target_arch = "x86_64", target_feature = "ssse3"))]
+#[cfg(target_arch = "x86_64")]
 mod imp {
     use super::BYTE_SHIFT;
     use std::arch::x86_64::*;
+
+    /// `pmulhrsw`: `(x * w + 2^14) >> 15` per i16 lane, wrapping to 16 bits.
+    /// Without SSSE3 at compile time, from SSE2's high and low products:
+    /// with `p = hi * 2^16 + lo` (`lo` unsigned), `(p + 2^14) >> 15` is
+    /// `2 hi + ((lo + 2^14) >> 15)`, and the carry term is
+    /// `((lo >> 14) + 1) >> 1` (0, 1, 1, 2 for the four quarters of `lo`).
+    #[inline(always)]
+    pub(super) fn mulhrs(x: __m128i, w: __m128i) -> __m128i {
+        // SAFETY (both forms): value operations of the compile-time
+        // features (SSE2 is the x86_64 baseline).
+        #[cfg(target_feature = "ssse3")]
+        unsafe {
+            _mm_mulhrs_epi16(x, w)
+        }
+        #[cfg(not(target_feature = "ssse3"))]
+        unsafe {
+            let hi = _mm_mulhi_epi16(x, w);
+            let quarter = _mm_srli_epi16(_mm_mullo_epi16(x, w), 14);
+            let carry = _mm_srli_epi16(_mm_add_epi16(quarter, _mm_set1_epi16(1)), 1);
+            _mm_add_epi16(_mm_add_epi16(hi, hi), carry)
+        }
+    }
 
     /// Two RGBA texels, 15-bit fixed point.
     #[derive(Clone, Copy)]
@@ -47,8 +71,9 @@ mod imp {
     #[derive(Clone, Copy)]
     pub struct Accum(pub(crate) __m128i);
 
-    // SAFETY (every block below): SSE2 and SSSE3 are enabled at compile
-    // time (cfg above); the intrinsics are pure value operations.
+    // SAFETY (every block below): SSE2 is the x86_64 baseline, and
+    // `mulhrs` picks its form by the compile-time features; the intrinsics
+    // are pure value operations.
     impl TexelPair {
         /// `lo` and `hi` packed RGBA8 texels.
         #[inline(always)]
@@ -61,18 +86,20 @@ mod imp {
         /// `self + (other - self) * w` per lane.
         #[inline(always)]
         pub fn lerp(self, other: Self, w: Weights) -> Self {
-            unsafe { Self(_mm_add_epi16(self.0, _mm_mulhrs_epi16(_mm_sub_epi16(other.0, self.0), w.0))) }
+            unsafe { Self(_mm_add_epi16(self.0, mulhrs(_mm_sub_epi16(other.0, self.0), w.0))) }
         }
         /// `[self.hi | self.lo]`.
         #[inline(always)]
         pub fn swap_halves(self) -> Self {
             unsafe { Self(_mm_shuffle_epi32(self.0, 0b01_00_11_10)) }
         }
+        #[cfg(test)]
         /// `[a.lo | b.lo]`.
         #[inline(always)]
         pub fn low_halves(a: Self, b: Self) -> Self {
             unsafe { Self(_mm_unpacklo_epi64(a.0, b.0)) }
         }
+        #[cfg(test)]
         /// `[a.hi | b.hi]`.
         #[inline(always)]
         pub fn high_halves(a: Self, b: Self) -> Self {
@@ -86,6 +113,7 @@ mod imp {
                 _mm_cvtsi128_si32(_mm_packus_epi16(t, t)) as u32
             }
         }
+        #[cfg(test)]
         /// The lanes, for tests.
         pub fn lanes(self) -> [i16; 8] {
             unsafe { std::mem::transmute::<__m128i, [i16; 8]>(self.0) }
@@ -98,6 +126,7 @@ mod imp {
         pub fn splat(w: i16) -> Self {
             unsafe { Self(_mm_set1_epi16(w)) }
         }
+        #[cfg(test)]
         /// `lo` in the low texel's lanes, `hi` in the high texel's.
         #[inline(always)]
         pub fn pair(lo: i16, hi: i16) -> Self {
@@ -132,7 +161,7 @@ mod imp {
 
 /// The portable form: the same integer operations lane by lane. Compiled
 /// for tests on x86 too, so both forms are checked against each other.
-#[cfg_attr(all(target_arch = "x86_64", target_feature = "ssse3"), allow(dead_code))]
+#[cfg_attr(target_arch = "x86_64", allow(dead_code))]
 mod portable {
     use super::BYTE_SHIFT;
 
@@ -170,11 +199,13 @@ mod portable {
         pub fn swap_halves(self) -> Self {
             Self(std::array::from_fn(|i| self.0[(i + 4) % 8]))
         }
+        #[cfg(test)]
         /// `[a.lo | b.lo]`.
         #[inline(always)]
         pub fn low_halves(a: Self, b: Self) -> Self {
             Self(std::array::from_fn(|i| if i < 4 { a.0[i] } else { b.0[i - 4] }))
         }
+        #[cfg(test)]
         /// `[a.hi | b.hi]`.
         #[inline(always)]
         pub fn high_halves(a: Self, b: Self) -> Self {
@@ -188,6 +219,7 @@ mod portable {
             });
             u32::from_le_bytes(b)
         }
+        #[cfg(test)]
         /// The lanes, for tests.
         pub fn lanes(self) -> [i16; 8] {
             self.0
@@ -200,6 +232,7 @@ mod portable {
         pub fn splat(w: i16) -> Self {
             Self([w; 8])
         }
+        #[cfg(test)]
         /// `lo` in the low texel's lanes, `hi` in the high texel's.
         #[inline(always)]
         pub fn pair(lo: i16, hi: i16) -> Self {
@@ -228,9 +261,9 @@ mod portable {
     }
 }
 
-#[cfg(all(target_arch = "x86_64", target_feature = "ssse3"))]
+#[cfg(target_arch = "x86_64")]
 pub use imp::{Accum, TexelPair, Weights};
-#[cfg(not(all(target_arch = "x86_64", target_feature = "ssse3")))]
+#[cfg(not(target_arch = "x86_64"))]
 pub use portable::{Accum, TexelPair, Weights};
 
 #[cfg(test)]
@@ -262,6 +295,35 @@ mod tests {
             let acc = Accum::zero().add_low(l).add_low(m);
             let pacc = portable::Accum::zero().add_low(pl).add_low(pm);
             assert_eq!(acc.mean_to_rgba8(2), pacc.mean_to_rgba8(2));
+        }
+    }
+
+    /// The SSE2 form of `pmulhrsw` against the instruction, over every
+    /// weight and a spread of values (both signs, the extremes).
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_sse2_mulhrs_equals_pmulhrsw() {
+        use std::arch::x86_64::*;
+        assert!(std::arch::is_x86_feature_detected!("ssse3"), "the test machine has SSSE3");
+        let sse2 = |x: i16, w: i16| unsafe {
+            let (x, w) = (_mm_set1_epi16(x), _mm_set1_epi16(w));
+            let hi = _mm_mulhi_epi16(x, w);
+            let quarter = _mm_srli_epi16(_mm_mullo_epi16(x, w), 14);
+            let carry = _mm_srli_epi16(_mm_add_epi16(quarter, _mm_set1_epi16(1)), 1);
+            _mm_extract_epi16::<0>(_mm_add_epi16(_mm_add_epi16(hi, hi), carry)) as i16
+        };
+        #[target_feature(enable = "ssse3")]
+        fn native(x: i16, w: i16) -> i16 {
+            _mm_extract_epi16::<0>(_mm_mulhrs_epi16(_mm_set1_epi16(x), _mm_set1_epi16(w))) as i16
+        }
+        let xs = (-32768..=32767).step_by(97).chain([-32768, -32767, -1, 0, 1, 32767]);
+        for x in xs {
+            for w in (-32768..=32767i32).step_by(61).chain([-32768, 0, 1, 16384, 32767]) {
+                let (x, w) = (x as i16, w as i16);
+                // SAFETY: SSSE3 checked above.
+                assert_eq!(sse2(x, w), unsafe { native(x, w) }, "{x} * {w}");
+                assert_eq!(sse2(x, w), ((x as i32 * w as i32 + (1 << 14)) >> 15) as i16, "{x} * {w}");
+            }
         }
     }
 

@@ -17,32 +17,35 @@ mod reference;
 mod run;
 mod texels;
 mod trilinear;
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[cfg(target_arch = "x86_64")]
 mod wide;
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[cfg(target_arch = "x86_64")]
 mod wide16;
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[cfg(target_arch = "x86_64")]
 mod wide8;
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[cfg(target_arch = "x86_64")]
 pub(crate) use wide8::store8;
 mod wrap;
 
-pub use anisotropic::{AnisoKernel, AnisoPlan, PROBE_COUNT_SLACK, plan as aniso_plan};
-pub use ewa::{EWA_ALPHA, EWA_TEXEL_BUDGET, Ellipse, EwaKernel, ewa_weight};
+pub(crate) use anisotropic::AnisoKernel;
+pub use anisotropic::{AnisoPlan, PROBE_COUNT_SLACK, plan as aniso_plan};
+pub(crate) use ewa::EwaKernel;
+pub use ewa::{EWA_ALPHA, EWA_TEXEL_BUDGET, Ellipse, ewa_weight};
 pub use lod::{Footprint, Jacobian, UvDerivatives, fast_log2};
 pub use mode::{FilterMode, LodModel, MAX_ANISOTROPY_LIMIT, MaxAnisotropy, Wrap, WrapMode};
-pub use point::{BilinearKernel, PointKernel};
+pub(crate) use point::{BilinearKernel, PointKernel};
 pub use reference::ReferenceSampler;
-pub use run::{RUN_LEN, Run};
-pub use fixed::{Accum, TexelPair, Weights, weight_units};
-pub use texels::{Arith, FixedArith, FloatArith, Texels};
-pub use trilinear::{MipKernel, nearest_level};
-pub use wrap::{
-    AxisSize, ClampWrap, INDEX_LIMIT, MirrorWrap, MixedWrap, RepeatWrap, WrapAxis, ceil_positive, floor_i64, floor_index,
-    wrap_index_i64,
+pub(crate) use run::{RUN_LEN, Run};
+pub(crate) use texels::Texels;
+pub(crate) use trilinear::MipKernel;
+pub use trilinear::nearest_level;
+pub(crate) use wrap::{
+    AxisSize, ClampWrap, INDEX_LIMIT, MirrorWrap, MixedWrap, RepeatWrap, WrapAxis,
 };
+pub use wrap::wrap_index_i64;
 
 use crate::error::{Error, Result};
+use crate::simd::{InstructionSet, Simd, WithSimd};
 use crate::texture::{ColorEncoding, SrgbDecode, TexelDecode, Texture, UnormDecode};
 use glam::{Vec2, Vec4};
 
@@ -65,6 +68,9 @@ pub struct SamplerDesc {
     pub min_lod: f32,
     /// Upper LOD clamp (GL TEXTURE_MAX_LOD, default 1000).
     pub max_lod: f32,
+    /// The instruction set of the RGBA8 fast path (`Auto`: the widest the
+    /// CPU has; a forced set the CPU lacks is an error when sampling).
+    pub isa: InstructionSet,
 }
 
 impl Default for SamplerDesc {
@@ -76,6 +82,7 @@ impl Default for SamplerDesc {
             lod_bias: 0.0,
             min_lod: -1000.0,
             max_lod: 1000.0,
+            isa: InstructionSet::Auto,
         }
     }
 }
@@ -116,7 +123,7 @@ impl LodParams {
 }
 
 /// A kernel bound to a texture: one filter, wrap pair and encoding.
-pub trait SampleKernel: Sync {
+pub(crate) trait SampleKernel: Sync {
     /// Whether the kernel's vector path runs its last partial group whole
     /// over a padded run ([`Run::pad_tail`]), so producers of runs pad
     /// them; kernels whose tail is cheap leave it false and skip the copy.
@@ -126,12 +133,14 @@ pub trait SampleKernel: Sync {
     fn sample(&self, uv: Vec2, d: &UvDerivatives) -> Vec4;
 
     /// Shades a run of pixels to RGBA8: `out[k]` is `sample` of pixel `k`
-    /// quantised by SCENES.md's rule (`out.len() == run.len()`). Kernels
-    /// with a fixed-point path ([`FixedArith`]) override this for UNORM
-    /// textures; the default is the f32 path. Derivatives may be all zero
-    /// for kernels that take no LOD.
+    /// quantised by SCENES.md's rule (`out.len() == run.len()`), with the
+    /// vector groups the token `simd` proves the CPU runs. Kernels with a
+    /// fixed-point path ([`FixedArith`]) override this for UNORM textures;
+    /// the default is the f32 path. Derivatives may be all zero for
+    /// kernels that take no LOD. Every set gives the same bits.
     #[inline(always)]
-    fn shade_run(&self, run: &Run, out: &mut [u32]) {
+    fn shade_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [u32]) {
+        let _ = simd;
         shade_run_f32(self, run, out);
     }
 
@@ -144,19 +153,6 @@ pub trait SampleKernel: Sync {
         shade_run_f32(self, run, out);
     }
 
-    /// [`Self::shade_run`] inlined into code compiled with AVX2 (the
-    /// renderer's and [`Sampler::sample_batch_rgba8`]'s AVX2 roots), where
-    /// kernels with an eight-lane path use it; the same bits either way.
-    ///
-    /// # Safety
-    /// Only call it from code compiled with AVX2 enabled, after
-    /// [`avx2_available`] returned true.
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-    #[inline(always)]
-    unsafe fn shade_run_avx2(&self, run: &Run, out: &mut [u32]) {
-        self.shade_run(run, out);
-    }
-
     /// The texels one sample reads, for kernels that count them (EWA, so
     /// tests can check [`EWA_TEXEL_BUDGET`]); `None` for the others.
     fn texels_read(&self, _uv: Vec2, _d: &UvDerivatives) -> Option<usize> {
@@ -165,7 +161,7 @@ pub trait SampleKernel: Sync {
 }
 
 /// Code that runs with a monomorphic kernel (see [`Sampler::dispatch`]).
-pub trait KernelVisitor {
+pub(crate) trait KernelVisitor {
     /// What the visit returns.
     type Output;
     /// Runs with the kernel chosen for the draw.
@@ -214,7 +210,7 @@ impl Sampler {
 
     /// Binds the sampler to `texture` and runs `visitor` with the kernel for
     /// this draw. A mip mode on a texture without its chain is an error.
-    pub fn dispatch<V: KernelVisitor>(&self, texture: &Texture, visitor: V) -> Result<V::Output> {
+    pub(crate) fn dispatch<V: KernelVisitor>(&self, texture: &Texture, visitor: V) -> Result<V::Output> {
         if self.desc.mode.uses_mips() && !texture.has_mips() {
             return Err(Error::InvalidTexture(format!(
                 "mode {} needs the mip chain; call Texture::build_mips first",
@@ -265,6 +261,19 @@ impl Sampler {
         }
     }
 
+    /// The texels one sample reads, for filters that count them (EWA,
+    /// whose budget is [`EWA_TEXEL_BUDGET`]); `None` for the others.
+    pub fn texels_read(&self, texture: &Texture, uv: Vec2, d: UvDerivatives) -> Result<Option<usize>> {
+        struct Count(Vec2, UvDerivatives);
+        impl KernelVisitor for Count {
+            type Output = Option<usize>;
+            fn visit<K: SampleKernel>(self, k: &K) -> Option<usize> {
+                k.texels_read(self.0, &self.1)
+            }
+        }
+        self.dispatch(texture, Count(uv, d))
+    }
+
     /// One sample (dispatches per call: use [`Sampler::sample_batch`] or
     /// [`Sampler::dispatch`] in loops).
     pub fn sample(&self, texture: &Texture, uv: Vec2, d: UvDerivatives) -> Result<Vec4> {
@@ -306,136 +315,81 @@ impl Sampler {
         out: &mut [u32],
     ) -> Result<()> {
         batch_lengths(uvs.len(), derivs.len(), out.len())?;
-        self.dispatch(texture, Rgba8Batch { uvs, derivs, out, scalar: true })
+        self.dispatch(texture, Rgba8Batch { uvs, derivs, out, lanes: None }).map(|_| ())
     }
 
     /// Samples `uvs[i]` with derivatives `derivs[i]` straight to packed
     /// RGBA8 (R in the low byte), quantised by SCENES.md's rule: the
     /// renderer's path ([`SampleKernel::shade_run`]), fixed point on UNORM
-    /// textures and four or eight samples at a time (SSE4.1, AVX2) where
-    /// they share their levels. Within 1/255 of quantising
-    /// [`Sampler::sample_batch`]; bit for bit
-    /// [`Sampler::sample_batch_rgba8_scalar`].
+    /// textures and four, eight or sixteen samples at a time where they
+    /// share their levels, on the instruction set of [`SamplerDesc::isa`].
+    /// Within 1/255 of quantising [`Sampler::sample_batch`]; bit for bit
+    /// [`Sampler::sample_batch_rgba8_scalar`]. Returns the set the batch
+    /// ran on; a forced set the CPU lacks is an error.
     pub fn sample_batch_rgba8(
         &self,
         texture: &Texture,
         uvs: &[Vec2],
         derivs: &[UvDerivatives],
         out: &mut [u32],
-    ) -> Result<()> {
+    ) -> Result<InstructionSet> {
         batch_lengths(uvs.len(), derivs.len(), out.len())?;
-        self.dispatch(texture, Rgba8Batch { uvs, derivs, out, scalar: false })
+        let lanes = self.desc.isa.resolve()?;
+        let ran = self.dispatch(texture, Rgba8Batch { uvs, derivs, out, lanes: Some(lanes) })?;
+        Ok(ran.unwrap_or(InstructionSet::Portable))
     }
 }
 
-/// The vector path the fixed-point kernels may take, for tests and
-/// benchmarks that compare them: `Auto` (the widest the CPU has: AVX-512
-/// sixteen-lane probe groups where the anisotropic filter can use them,
-/// AVX2 eight-lane groups, else SSE4.1 four-lane groups), `Avx2` (no
-/// sixteen-lane groups) or `Sse41` (four-lane only). Every path gives the
-/// same bits; this changes only speed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum WidePath {
-    /// The widest path this CPU runs.
-    #[default]
-    Auto,
-    /// Eight-lane AVX2 groups at most, even where AVX-512 exists.
-    Avx2,
-    /// Four-lane SSE4.1 groups even where AVX2 exists.
-    Sse41,
-    /// Sixteen-lane AVX-512 groups without AVX-512 VNNI, even where the
-    /// CPU has it.
-    Avx512,
-}
-
-static WIDE_PATH: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(0);
-
-/// Sets the vector path for the whole process (see [`WidePath`]).
-pub fn set_wide_path(path: WidePath) {
-    WIDE_PATH.store(path as u8, std::sync::atomic::Ordering::Relaxed);
-}
-
-/// The vector path set by [`set_wide_path`].
-pub fn wide_path() -> WidePath {
-    match WIDE_PATH.load(std::sync::atomic::Ordering::Relaxed) {
-        1 => WidePath::Avx2,
-        2 => WidePath::Sse41,
-        3 => WidePath::Avx512,
-        _ => WidePath::Auto,
-    }
-}
-
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-fn wide_path_allows_avx2() -> bool {
-    wide_path() != WidePath::Sse41
-}
-
-/// Whether the eight-lane AVX2 path runs: the CPU has AVX2 and
-/// [`set_wide_path`] allows it.
-pub fn avx2_available() -> bool {
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-    {
-        wide8::avx2_available()
-    }
-    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
-    {
-        false
-    }
-}
-
-/// Whether the sixteen-lane AVX-512 path runs: the CPU has AVX-512 F
-/// and BW and [`set_wide_path`] allows it.
-pub fn avx512_available() -> bool {
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-    {
-        wide16::avx512_available()
-    }
-    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
-    {
-        false
-    }
-}
-
-/// An RGBA8 batch: the fast path, or with `scalar` the scalar reference.
+/// An RGBA8 batch on `lanes`, or with `None` the scalar reference.
 struct Rgba8Batch<'a> {
     uvs: &'a [Vec2],
     derivs: &'a [UvDerivatives],
     out: &'a mut [u32],
-    scalar: bool,
+    lanes: Option<crate::simd::Lanes>,
 }
 
 impl KernelVisitor for Rgba8Batch<'_> {
-    type Output = ();
-    fn visit<K: SampleKernel>(self, k: &K) {
-        if self.scalar {
-            return batch_body::<K, { BatchPath::Scalar as u8 }>(k, self.uvs, self.derivs, self.out);
+    /// The set the batch ran on (`None` for the scalar reference).
+    type Output = Option<InstructionSet>;
+    fn visit<K: SampleKernel>(self, k: &K) -> Option<InstructionSet> {
+        let Self { uvs, derivs, out, lanes } = self;
+        match lanes {
+            Some(lanes) => Some(lanes.dispatch(BatchOp { k, uvs, derivs, out })),
+            None => {
+                batch_runs::<K>(uvs, derivs, out, |run, out| k.shade_run_scalar(run, out));
+                None
+            }
         }
-        #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-        if avx2_available() {
-            // SAFETY: AVX2 is present (checked just above).
-            unsafe { batch_avx2(k, self.uvs, self.derivs, self.out) };
-            return;
-        }
-        batch_body::<K, { BatchPath::Fast as u8 }>(k, self.uvs, self.derivs, self.out);
     }
 }
 
-/// How [`batch_body`] shades each run.
-#[derive(Clone, Copy, PartialEq, Eq)]
-#[repr(u8)]
-enum BatchPath {
-    /// `shade_run` (SSE4.1 groups where compiled in).
-    Fast,
-    /// `shade_run_avx2` (only inside [`batch_avx2`]).
-    #[cfg_attr(not(all(target_arch = "x86_64", target_feature = "sse4.1")), allow(dead_code))]
-    Avx2,
-    /// `shade_run_scalar`.
-    Scalar,
+/// The fast batch compiled for one instruction set.
+struct BatchOp<'a, K> {
+    k: &'a K,
+    uvs: &'a [Vec2],
+    derivs: &'a [UvDerivatives],
+    out: &'a mut [u32],
 }
 
-/// The batch as runs of [`RUN_LEN`], shaded as `PATH` (a [`BatchPath`]) says.
+impl<K: SampleKernel> WithSimd for BatchOp<'_, K> {
+    /// The set compiled into the root that ran the batch.
+    type Output = InstructionSet;
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) -> InstructionSet {
+        let k = self.k;
+        batch_runs::<K>(self.uvs, self.derivs, self.out, |run, out| k.shade_run(simd, run, out));
+        S::SET
+    }
+}
+
+/// The batch as runs of [`RUN_LEN`], each shaded by `shade`.
 #[inline(always)]
-fn batch_body<K: SampleKernel, const PATH: u8>(k: &K, uvs: &[Vec2], derivs: &[UvDerivatives], out: &mut [u32]) {
+fn batch_runs<K: SampleKernel>(
+    uvs: &[Vec2],
+    derivs: &[UvDerivatives],
+    out: &mut [u32],
+    mut shade: impl FnMut(&Run, &mut [u32]),
+) {
     let mut run = Run::default();
     let chunks = uvs.chunks(RUN_LEN).zip(derivs.chunks(RUN_LEN));
     for ((uvs, ds), out) in chunks.zip(out.chunks_mut(RUN_LEN)) {
@@ -447,29 +401,8 @@ fn batch_body<K: SampleKernel, const PATH: u8>(k: &K, uvs: &[Vec2], derivs: &[Uv
         if K::PADDED_TAIL {
             run.pad_tail();
         }
-        #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-        if PATH == BatchPath::Avx2 as u8 {
-            // SAFETY: this path is taken only in batch_avx2, compiled with
-            // AVX2 and entered after avx2_available().
-            unsafe { k.shade_run_avx2(&run, out) };
-            continue;
-        }
-        if PATH == BatchPath::Scalar as u8 {
-            k.shade_run_scalar(&run, out);
-        } else {
-            k.shade_run(&run, out);
-        }
+        shade(&run, out);
     }
-}
-
-/// [`batch_body`] compiled with AVX2.
-///
-/// # Safety
-/// The CPU must have AVX2.
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-#[target_feature(enable = "avx2")]
-unsafe fn batch_avx2<K: SampleKernel>(k: &K, uvs: &[Vec2], derivs: &[UvDerivatives], out: &mut [u32]) {
-    batch_body::<K, { BatchPath::Avx2 as u8 }>(k, uvs, derivs, out);
 }
 
 /// Batch slices must have one length.

@@ -1,6 +1,7 @@
 //! Level-0 filters without mips: point (GL NEAREST) and bilinear (GL LINEAR).
 
 use super::SampleKernel;
+use crate::simd::Simd;
 use super::lod::UvDerivatives;
 use super::run::{Run, by_groups_from, each_pixel};
 use super::texels::{Arith, FixedArith, Texels};
@@ -28,23 +29,12 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for PointKernel<'_
     }
 
     #[inline(always)]
-    fn shade_run(&self, run: &Run, out: &mut [u32]) {
-        if D::BYTES_ARE_LINEAR {
-            self.fixed_from(run, out, 0);
-        } else {
-            super::shade_run_f32(self, run, out);
-        }
-    }
-
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-    #[inline(always)]
-    unsafe fn shade_run_avx2(&self, run: &Run, out: &mut [u32]) {
+    fn shade_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [u32]) {
         if !D::BYTES_ARE_LINEAR {
             return super::shade_run_f32(self, run, out);
         }
-        // SAFETY: the caller runs with AVX2 (the trait's contract).
-        let end = unsafe { super::wide8::level0_run::<false, _, _, _>(&self.0, run, out) };
-        self.fixed_from(run, out, end);
+        let start = level0_wide::<false, _, _, _, _>(simd, &self.0, run, out);
+        self.fixed_from(simd, run, out, start);
     }
 }
 
@@ -56,13 +46,18 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> PointKernel<'_, WU, WV, D> {
         self.0.nearest_texel(0, uv)
     }
 
-    /// Pixels `start..` of the run on a UNORM texture, four at a time.
+    /// Pixels `start..` of the run on a UNORM texture, four at a time
+    /// where `simd` has SSE4.1.
     #[inline(always)]
-    fn fixed_from(&self, run: &Run, out: &mut [u32], start: usize) {
+    fn fixed_from<S: Simd>(&self, simd: S, run: &Run, out: &mut [u32], start: usize) {
         let one = |k: usize| self.fixed(run.uv(k));
-        #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-        let four = |k| super::wide::nearest4(&self.0, self.0.level(0), Run::four(&run.u, k), Run::four(&run.v, k));
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
+        #[cfg(target_arch = "x86_64")]
+        if let Some(sse) = simd.sse41() {
+            let four =
+                |k| super::wide::nearest4(sse, &self.0, self.0.level(0), Run::four(&run.u, k), Run::four(&run.v, k));
+            return by_groups_from(run, out, start, four, one);
+        }
+        let _ = simd;
         let four = |k: usize| std::array::from_fn(|i| one(k + i));
         by_groups_from(run, out, start, four, one);
     }
@@ -88,23 +83,12 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for BilinearKernel
     }
 
     #[inline(always)]
-    fn shade_run(&self, run: &Run, out: &mut [u32]) {
-        if D::BYTES_ARE_LINEAR {
-            self.fixed_from(run, out, 0);
-        } else {
-            super::shade_run_f32(self, run, out);
-        }
-    }
-
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-    #[inline(always)]
-    unsafe fn shade_run_avx2(&self, run: &Run, out: &mut [u32]) {
+    fn shade_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [u32]) {
         if !D::BYTES_ARE_LINEAR {
             return super::shade_run_f32(self, run, out);
         }
-        // SAFETY: the caller runs with AVX2 (the trait's contract).
-        let end = unsafe { super::wide8::level0_run::<true, _, _, _>(&self.0, run, out) };
-        self.fixed_from(run, out, end);
+        let start = level0_wide::<true, _, _, _, _>(simd, &self.0, run, out);
+        self.fixed_from(simd, run, out, start);
     }
 }
 
@@ -115,16 +99,40 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> BilinearKernel<'_, WU, WV, D> {
         FixedArith::finish(self.0.bilinear_in::<FixedArith>(0, uv))
     }
 
-    /// Pixels `start..` of the run on a UNORM texture, four at a time.
+    /// Pixels `start..` of the run on a UNORM texture, four at a time
+    /// where `simd` has SSE4.1.
     #[inline(always)]
-    fn fixed_from(&self, run: &Run, out: &mut [u32], start: usize) {
+    fn fixed_from<S: Simd>(&self, simd: S, run: &Run, out: &mut [u32], start: usize) {
         let one = |k: usize| self.fixed(run.uv(k));
-        #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-        let four = |k| {
-            super::wide::bilinear4(&self.0, self.0.level(0), Run::four(&run.u, k), Run::four(&run.v, k)).to_rgba8()
-        };
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
+        #[cfg(target_arch = "x86_64")]
+        if let Some(sse) = simd.sse41() {
+            let four = |k| {
+                super::wide::bilinear4(sse, &self.0, self.0.level(0), Run::four(&run.u, k), Run::four(&run.v, k))
+                    .to_rgba8()
+            };
+            return by_groups_from(run, out, start, four, one);
+        }
+        let _ = simd;
         let four = |k: usize| std::array::from_fn(|i| one(k + i));
         by_groups_from(run, out, start, four, one);
     }
+}
+
+/// The first pixels of a level-0 run in groups of eight where `simd` has
+/// AVX2 (nearest, or bilinear with `BILINEAR`); answers where the groups
+/// stopped (0 without AVX2).
+#[inline(always)]
+fn level0_wide<const BILINEAR: bool, S: Simd, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+    simd: S,
+    t: &Texels<'_, WU, WV, D>,
+    run: &Run,
+    out: &mut [u32],
+) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    if simd.avx2().is_some() {
+        // SAFETY: the Avx2 token proves the CPU has AVX2.
+        return unsafe { super::wide8::level0_run::<BILINEAR, _, _, _>(t, run, out) };
+    }
+    let _ = (simd, t, run, out);
+    0
 }

@@ -33,11 +33,6 @@ impl Run {
         self.len
     }
 
-    /// True for a run without pixels.
-    pub fn is_empty(&self) -> bool {
-        self.len == 0
-    }
-
     /// Sets the number of pixels (at most [`RUN_LEN`]); components past the
     /// old length keep whatever they held.
     #[inline(always)]
@@ -123,6 +118,7 @@ impl Run {
     }
 
     /// Four consecutive values of `c` from pixel `k` (`k + 4 <= len`).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))] // the x86 vector paths
     #[inline(always)]
     pub(crate) fn four(c: &[f32; RUN_LEN], k: usize) -> [f32; 4] {
         match c.get(k..k + 4) {

@@ -206,12 +206,6 @@ impl<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Texels<'a, WU, WV, D> {
     /// Bilinear in the two levels around `lambda`, lerped by its fraction;
     /// `lambda` is already clamped to `[0, last level]`.
     #[inline(always)]
-    pub fn trilinear_clamped(&self, lambda: f32, uv: Vec2) -> Vec4 {
-        self.trilinear_in::<FloatArith>(lambda, uv)
-    }
-
-    /// [`Self::trilinear_clamped`] in arithmetic `A`.
-    #[inline(always)]
     pub fn trilinear_in<A: Arith>(&self, lambda: f32, uv: Vec2) -> A::Value {
         let d = lambda as usize;
         if d >= self.last_level() {

@@ -7,10 +7,13 @@ use super::run::{Run, each_pixel};
 use super::texels::{Arith, FixedArith, FloatArith, Texels};
 use super::wrap::WrapAxis;
 use super::LodParams;
+use crate::simd::Simd;
+#[cfg(target_arch = "x86_64")]
+use crate::simd::{Avx512, Sse41};
 use crate::texture::TexelDecode;
 use glam::{Vec2, Vec4};
 
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[cfg(target_arch = "x86_64")]
 mod wide16;
 
 /// A mip filter. `LINEAR_TEXEL`: bilinear texels (else nearest);
@@ -43,23 +46,17 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     }
 
     #[inline(always)]
-    fn shade_run(&self, run: &Run, out: &mut [u32]) {
-        #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-        if D::BYTES_ARE_LINEAR {
-            return self.run_wide(run, out);
+    fn shade_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [u32]) {
+        #[cfg(target_arch = "x86_64")]
+        if let (true, Some(sse)) = (D::BYTES_ARE_LINEAR, simd.sse41()) {
+            if simd.avx2().is_some() {
+                // SAFETY: the Avx2 token proves the CPU has AVX2.
+                return unsafe { self.run_wide8(sse, simd.avx512(), run, out) };
+            }
+            return self.run_wide(sse, run, out);
         }
+        let _ = simd;
         self.shade_run_scalar(run, out);
-    }
-
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-    #[inline(always)]
-    unsafe fn shade_run_avx2(&self, run: &Run, out: &mut [u32]) {
-        if D::BYTES_ARE_LINEAR {
-            // SAFETY: the caller runs with AVX2 (the trait's contract).
-            unsafe { self.run_wide8(run, out) };
-        } else {
-            super::shade_run_f32(self, run, out);
-        }
     }
 }
 
@@ -71,13 +68,13 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     /// through [`wide::bilinear4`] / [`wide::nearest4`]; otherwise, and for
     /// the last `n % 4` pixels, the scalar fixed-point filter. Both give the
     /// same bits.
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    fn run_wide(&self, run: &Run, out: &mut [u32]) {
+    fn run_wide(&self, sse: Sse41, run: &Run, out: &mut [u32]) {
         let n = run.len().min(out.len());
         let groups = n / 4 * 4;
         for (g, o) in out[..groups].chunks_exact_mut(4).enumerate() {
-            self.group4(run, 4 * g, None, o);
+            self.group4(sse, run, 4 * g, None, o);
         }
         for (k, o) in out.iter_mut().enumerate().take(n).skip(groups) {
             *o = self.filter::<FixedArith>(run.uv(k), &run.derivatives(k));
@@ -86,21 +83,21 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
 
     /// Pixels `k..k + 4` into `o`, with their clamped LODs when already
     /// known (else computed here).
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    fn group4(&self, run: &Run, k: usize, lam: Option<[f32; 4]>, o: &mut [u32]) {
+    fn group4(&self, sse: Sse41, run: &Run, k: usize, lam: Option<[f32; 4]>, o: &mut [u32]) {
         use super::wide::{lambda4, weight_units4};
         let last = self.texels.last_level();
-        let lam = match lam.or_else(|| lambda4(&self.lod, self.size, run, k)) {
+        let lam = match lam.or_else(|| lambda4(sse, &self.lod, self.size, run, k)) {
             Some(l) => l,
             None => std::array::from_fn(|i| self.lod.lambda_texels(run.derivatives(k + i).to_texels(self.size))),
         };
         let (u, v) = (Run::four(&run.u, k), Run::four(&run.v, k));
         let vals = group_levels::<LINEAR_MIP>(&lam, last).map(|g| match g {
-            GroupLevels::One(l) => self.texel4(l, u, v),
+            GroupLevels::One(l) => self.texel4(sse, l, u, v),
             GroupLevels::Pair(l) => {
-                let w = weight_units4(lam.map(|x| x.min(last as f32) - l as f32));
-                self.texel4(l, u, v).lerp(self.texel4(l + 1, u, v), w)
+                let w = weight_units4(sse, lam.map(|x| x.min(last as f32) - l as f32));
+                self.texel4(sse, l, u, v).lerp(self.texel4(sse, l + 1, u, v), w)
             }
         });
         match vals {
@@ -121,16 +118,16 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     ///
     /// # Safety
     /// The CPU must have AVX2.
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[cfg(target_arch = "x86_64")]
     #[inline]
     #[target_feature(enable = "avx2")]
-    unsafe fn run_wide8(&self, run: &Run, out: &mut [u32]) {
-        if super::wide16::avx512_available() {
-            // SAFETY: the CPU has AVX-512 F and BW (checked just above).
-            return unsafe { self.run_wide16(run, out) };
+    unsafe fn run_wide8(&self, sse: Sse41, avx512: Option<Avx512>, run: &Run, out: &mut [u32]) {
+        if avx512.is_some() {
+            // SAFETY: the Avx512 token proves AVX-512 F and BW.
+            return unsafe { self.run_wide16(sse, run, out) };
         }
         // SAFETY: this function runs with AVX2.
-        unsafe { self.run_wide8_groups(run, out) };
+        unsafe { self.run_wide8_groups(sse, run, out) };
     }
 
     /// [`Self::run_wide8`]'s groups of eight, the last one over the run's
@@ -138,16 +135,16 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     ///
     /// # Safety
     /// The CPU must have AVX2.
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[cfg(target_arch = "x86_64")]
     #[inline]
     #[target_feature(enable = "avx2")]
-    unsafe fn run_wide8_groups(&self, run: &Run, out: &mut [u32]) {
+    unsafe fn run_wide8_groups(&self, sse: Sse41, run: &Run, out: &mut [u32]) {
         let n = run.len().min(out.len());
         for k in (0..n.min(run.padded_len())).step_by(8) {
             let mut rgba = [0; 8];
             // SAFETY: this function runs with AVX2.
             unsafe {
-                self.group8(run, k, super::wide8::lambda8(&self.lod, self.size, run, k), &mut rgba);
+                self.group8(sse, run, k, super::wide8::lambda8(&self.lod, self.size, run, k), &mut rgba);
                 super::wide8::store8(&mut out[k..n], &rgba);
             }
         }
@@ -159,10 +156,10 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     ///
     /// # Safety
     /// The CPU must have AVX2.
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[cfg(target_arch = "x86_64")]
     #[inline]
     #[target_feature(enable = "avx2")]
-    unsafe fn group8(&self, run: &Run, k: usize, lam8: Option<std::arch::x86_64::__m256>, o: &mut [u32]) {
+    unsafe fn group8(&self, sse: Sse41, run: &Run, k: usize, lam8: Option<std::arch::x86_64::__m256>, o: &mut [u32]) {
         use super::wide8::{lanes, uv8};
         if let Some(l8) = lam8 {
             // SAFETY: this function runs with AVX2.
@@ -178,13 +175,13 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
         }
         let lam = lam8.map(lanes);
         let (lo, hi) = o.split_at_mut(4);
-        self.group4(run, k, lam.map(|l| [l[0], l[1], l[2], l[3]]), lo);
-        self.group4(run, k + 4, lam.map(|l| [l[4], l[5], l[6], l[7]]), hi);
+        self.group4(sse, run, k, lam.map(|l| [l[0], l[1], l[2], l[3]]), lo);
+        self.group4(sse, run, k + 4, lam.map(|l| [l[4], l[5], l[6], l[7]]), hi);
     }
 
     /// Eight pixels with clamped LODs `lam` when all are magnified or all
     /// share the level (pair) the filter reads; else `None`.
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[cfg(target_arch = "x86_64")]
     #[inline]
     #[target_feature(enable = "avx2")]
     unsafe fn uniform8(
@@ -208,7 +205,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     }
 
     /// The texel filter of level `l` for eight pixels.
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[cfg(target_arch = "x86_64")]
     #[inline]
     #[target_feature(enable = "avx2")]
     unsafe fn texel8(
@@ -226,12 +223,16 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     }
 
     /// The texel filter of level `l` for four pixels, fixed point.
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+    #[cfg(target_arch = "x86_64")]
     #[inline(always)]
-    fn texel4(&self, l: usize, u: [f32; 4], v: [f32; 4]) -> super::wide::Quad {
+    fn texel4(&self, sse: Sse41, l: usize, u: [f32; 4], v: [f32; 4]) -> super::wide::Quad {
         use super::wide::{Quad, bilinear4, nearest4};
         let t = &self.texels;
-        if LINEAR_TEXEL { bilinear4(t, t.level(l), u, v) } else { Quad::from_texels(nearest4(t, t.level(l), u, v)) }
+        if LINEAR_TEXEL {
+            bilinear4(sse, t, t.level(l), u, v)
+        } else {
+            Quad::from_texels(nearest4(sse, t, t.level(l), u, v))
+        }
     }
 
     /// The filter in arithmetic `A` (GL 4.6 section 8.14.3 with the
@@ -291,7 +292,7 @@ impl GroupLevels {
 /// magnification switch at 0, `lam` capped at the last level); `None` when
 /// they differ and the group takes the per-pixel filter. The one rule for
 /// the four- and eight-lane groups.
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn group_levels<const LINEAR_MIP: bool>(lam: &[f32], last: usize) -> Option<GroupLevels> {
     if lam.iter().all(|&l| l <= 0.0) {

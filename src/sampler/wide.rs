@@ -1,5 +1,9 @@
-//! Four pixels (or four anisotropic probes) at a time with SSE4.1
-//! (x86-64-v2, set in .cargo/config.toml): the clamped LOD of four pixels
+//! Four pixels (or four anisotropic probes) at a time with SSE4.1, chosen
+//! at run time: each entry takes the [`Sse41`] token that proves the CPU
+//! has it, and is `#[inline(always)]` so that it and its intrinsics are
+//! compiled into the SSE4.1 or AVX2 root that holds the token. A [`Quad`]
+//! exists only as the result of such an entry, so its methods rely on the
+//! same proof. The clamped LOD of four pixels
 //! ([`lambda4`]), their nearest texels ([`nearest4`]) and bilinear
 //! footprints ([`bilinear4`]) on one level, and [`Quad`], four pixels'
 //! fixed-point values two per register for the remaining lerps.
@@ -22,6 +26,7 @@ use super::run::{RUN_LEN, Run};
 use super::texels::Texels;
 use super::mode::{LodModel, WrapMode};
 use super::wrap::{AxisSize, INDEX_LIMIT, WrapAxis};
+use crate::simd::Sse41;
 use crate::texture::{Level, TexelDecode};
 use glam::Vec2;
 use std::arch::x86_64::*;
@@ -33,6 +38,7 @@ pub type Lanes = [f32; 4];
 /// (the lane-wise [`Texels::nearest_texel`]).
 #[inline(always)]
 pub fn nearest4<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+    _: Sse41,
     t: &Texels<'_, WU, WV, D>,
     level: &Level,
     u: Lanes,
@@ -97,7 +103,7 @@ pub(super) const PAIR: [[i8; 16]; 2] = {
 
 #[inline(always)]
 fn shuffle(w: __m128i, mask: &[i8; 16]) -> __m128i {
-    // SAFETY: SSSE3 enabled at compile time; value operations.
+    // SAFETY: only reached from entries holding the Sse41 token.
     unsafe { _mm_shuffle_epi8(w, _mm_loadu_si128(mask.as_ptr().cast())) }
 }
 
@@ -169,7 +175,7 @@ impl Quad {
 
 /// [`weight_units`](super::fixed::weight_units) of four lanes.
 #[inline(always)]
-pub fn weight_units4(w: Lanes) -> __m128i {
+pub fn weight_units4(_: Sse41, w: Lanes) -> __m128i {
     // SAFETY: value operations.
     unsafe {
         let w = _mm_mul_ps(_mm_loadu_ps(w.as_ptr()), _mm_set1_ps(super::fixed::WEIGHT_ONE));
@@ -182,13 +188,14 @@ pub fn weight_units4(w: Lanes) -> __m128i {
 /// [`Texels::bilinear_in::<FixedArith>`](super::Texels::bilinear_in).
 #[inline(always)]
 pub fn bilinear4<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+    sse: Sse41,
     t: &Texels<'_, WU, WV, D>,
     level: &Level,
     u: Lanes,
     v: Lanes,
 ) -> Quad {
-    // SAFETY: SSE4.1 is enabled at compile time (this module is compiled
-    // only then); the intrinsics are value operations, and the texel
+    // SAFETY: the Sse41 token proves the CPU has SSE4.1; the intrinsics
+    // are value operations, and the texel
     // indices come from the sealed wrap traits (always in range).
     unsafe {
         let limit = _mm_set1_ps(INDEX_LIMIT);
@@ -204,7 +211,7 @@ pub fn bilinear4<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
             // clamps to -limit here and gives weight 0, as in the scalar path.
             let cl = _mm_min_ps(_mm_max_ps(tc, neg_limit), limit);
             let w = _mm_min_ps(_mm_max_ps(_mm_sub_ps(cl, _mm_cvtepi32_ps(i0)), _mm_setzero_ps()), _mm_set1_ps(1.0));
-            (i0, weight_units4(std::mem::transmute::<__m128, Lanes>(w)))
+            (i0, weight_units4(sse, std::mem::transmute::<__m128, Lanes>(w)))
         };
         let (i0, wx) = axis(_mm_loadu_ps(u.as_ptr()), level.width());
         let (j0, wy) = axis(_mm_loadu_ps(v.as_ptr()), level.height());
@@ -335,10 +342,7 @@ fn to_i32(v: __m128i) -> [i32; 4] {
 /// under- or overflows, or the `Exact` model with its f64 SVD): the caller
 /// then takes the scalar path for the group.
 #[inline(always)]
-pub fn lambda4(lod: &LodParams, size: Vec2, run: &Run, k: usize) -> Option<Lanes> {
-    if lod.model == LodModel::Exact {
-        return None;
-    }
+pub fn lambda4(_: Sse41, lod: &LodParams, size: Vec2, run: &Run, k: usize) -> Option<Lanes> {
     // SAFETY: as in bilinear4; `Run::four` bounds-checks the loads.
     unsafe {
         let load = |c: &[f32; RUN_LEN]| _mm_loadu_ps(Run::four(c, k).as_ptr());
@@ -357,7 +361,9 @@ pub fn lambda4(lod: &LodParams, size: Vec2, run: &Run, k: usize) -> Option<Lanes
         let rho2 = match lod.model {
             LodModel::Blur => _mm_max_ps(sq(dudx, dvdx), sq(dudy, dvdy)),
             LodModel::Sharp => _mm_min_ps(sq(dudx, dvdx), sq(dudy, dvdy)),
-            _ => _mm_max_ps(sq(dudx, dudy), sq(dvdx, dvdy)),
+            LodModel::Lockheed => _mm_max_ps(sq(dudx, dudy), sq(dvdx, dvdy)),
+            // The f64 SVD stays scalar.
+            LodModel::Exact => return None,
         };
         let log = log2_4(rho2)?;
         let lambda = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(0.5), log), _mm_set1_ps(lod.bias));

@@ -27,15 +27,6 @@ use crate::texture::{Level, TexelDecode};
 use glam::Vec2;
 use std::arch::x86_64::*;
 
-/// Whether this CPU runs AVX-512 F and BW (and the sixteen-lane path is
-/// allowed, see [`super::set_wide_path`]).
-#[inline]
-pub fn avx512_available() -> bool {
-    matches!(super::wide_path(), super::WidePath::Auto | super::WidePath::Avx512)
-        && std::arch::is_x86_feature_detected!("avx512f")
-        && std::arch::is_x86_feature_detected!("avx512bw")
-}
-
 /// Sixteen pixels' fixed-point values in [`Oct`]'s layout, four 128-bit
 /// lanes wide (module docs).
 #[derive(Clone, Copy)]
@@ -221,9 +212,6 @@ pub unsafe fn store16(out: &mut [u32], rgba: &[u32; 16]) {
 #[inline]
 #[target_feature(enable = "avx512f,avx512bw")]
 pub unsafe fn lambda16(lod: &LodParams, size: Vec2, run: &Run, k: usize) -> Option<__m512> {
-    if lod.model == LodModel::Exact {
-        return None;
-    }
     let load = |c: &[f32; RUN_LEN]| c.get(k..k + 16).map(|s| unsafe { _mm512_loadu_ps(s.as_ptr()) });
     let dudx = _mm512_mul_ps(load(&run.dudx)?, _mm512_set1_ps(size.x));
     let dvdx = _mm512_mul_ps(load(&run.dvdx)?, _mm512_set1_ps(size.y));
@@ -237,7 +225,9 @@ pub unsafe fn lambda16(lod: &LodParams, size: Vec2, run: &Run, k: usize) -> Opti
     let rho2 = match lod.model {
         LodModel::Blur => _mm512_max_ps(sq(dudx, dvdx), sq(dudy, dvdy)),
         LodModel::Sharp => _mm512_min_ps(sq(dudx, dvdx), sq(dudy, dvdy)),
-        _ => _mm512_max_ps(sq(dudx, dudy), sq(dvdx, dvdy)),
+        LodModel::Lockheed => _mm512_max_ps(sq(dudx, dudy), sq(dvdx, dvdy)),
+        // The f64 SVD stays scalar.
+        LodModel::Exact => return None,
     };
     // SAFETY: this function runs with AVX-512 F and BW.
     let log = unsafe { log2_16(rho2) }?;

@@ -28,13 +28,6 @@ use crate::texture::{Level, TexelDecode};
 use glam::Vec2;
 use std::arch::x86_64::*;
 
-/// Whether this CPU runs AVX2 (and the eight-lane path is allowed, see
-/// [`super::set_wide_path`]).
-#[inline]
-pub fn avx2_available() -> bool {
-    super::wide_path_allows_avx2() && std::arch::is_x86_feature_detected!("avx2")
-}
-
 /// Eight f32 lanes.
 pub type Lanes8 = [f32; 8];
 
@@ -381,9 +374,6 @@ fn to_i32(v: __m256i) -> [i32; 8] {
 #[inline]
 #[target_feature(enable = "avx2")]
 pub unsafe fn lambda8(lod: &LodParams, size: Vec2, run: &Run, k: usize) -> Option<__m256> {
-    if lod.model == LodModel::Exact {
-        return None;
-    }
     unsafe {
         let dudx = _mm256_mul_ps(load8(&run.dudx, k), _mm256_set1_ps(size.x));
         let dvdx = _mm256_mul_ps(load8(&run.dvdx, k), _mm256_set1_ps(size.y));
@@ -399,7 +389,9 @@ pub unsafe fn lambda8(lod: &LodParams, size: Vec2, run: &Run, k: usize) -> Optio
         let rho2 = match lod.model {
             LodModel::Blur => _mm256_max_ps(sq(dudx, dvdx), sq(dudy, dvdy)),
             LodModel::Sharp => _mm256_min_ps(sq(dudx, dvdx), sq(dudy, dvdy)),
-            _ => _mm256_max_ps(sq(dudx, dudy), sq(dvdx, dvdy)),
+            LodModel::Lockheed => _mm256_max_ps(sq(dudx, dudy), sq(dvdx, dvdy)),
+            // The f64 SVD stays scalar.
+            LodModel::Exact => return None,
         };
         let log = log2_8(rho2)?;
         let lambda = _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(0.5), log), _mm256_set1_ps(lod.bias));

@@ -155,6 +155,7 @@ pub trait WrapAxis: Copy + Send + Sync + sealed::Sealed {
 
     /// The mode when the type alone fixes it (`None` for [`MixedWrap`]),
     /// so vector code can pick its form at compile time.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))] // the x86 vector paths
     const MODE: Option<WrapMode>;
 
     /// The mode (known at draw time for every type).
@@ -173,6 +174,7 @@ pub trait WrapAxis: Copy + Send + Sync + sealed::Sealed {
 
     /// [`Self::wrap`] on four indices (written so the compiler can keep
     /// them in one vector register where the mode allows).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))] // the x86 vector paths
     #[inline(always)]
     fn wrap4(&self, i: [i32; 4], axis: &AxisSize) -> [u32; 4] {
         i.map(|i| self.wrap(i, axis))

@@ -6,23 +6,24 @@
 //! four pixels per compare and `movmskps`; [`test_span_scalar`] is the
 //! reference it is tested against bit for bit.
 
+#[cfg(target_arch = "x86_64")]
+use crate::simd::Sse41;
+use crate::simd::Simd;
+
 /// Tests pixels `0..d.len()` (at most 64) of a span whose depth starts at
 /// `z0` and steps by `dz`; returns bit `k` set when pixel `k` passes
 /// (`z < d[k]`, so NaN never passes) and writes its depth into `d[k]`.
-#[inline]
-pub fn test_span(d: &mut [f32], z0: f64, dz: f64) -> u64 {
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-    {
-        test_span_sse(d, z0, dz)
+#[inline(always)]
+pub(crate) fn test_span<S: Simd>(simd: S, d: &mut [f32], z0: f64, dz: f64) -> u64 {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(sse) = simd.sse41() {
+        return test_span_sse(sse, d, z0, dz);
     }
-    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
-    {
-        test_span_scalar(d, z0, dz)
-    }
+    let _ = simd;
+    test_span_scalar(d, z0, dz)
 }
 
 /// The scalar form of [`test_span`].
-#[cfg(any(test, not(all(target_arch = "x86_64", target_feature = "sse4.1"))))]
 #[inline]
 pub fn test_span_scalar(d: &mut [f32], z0: f64, dz: f64) -> u64 {
     test_pixels(d, z0, dz, 0)
@@ -43,15 +44,15 @@ fn test_pixels(d: &mut [f32], z0: f64, dz: f64, first: usize) -> u64 {
     visible
 }
 
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-#[inline]
-fn test_span_sse(d: &mut [f32], z0: f64, dz: f64) -> u64 {
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn test_span_sse(_: Sse41, d: &mut [f32], z0: f64, dz: f64) -> u64 {
     use std::arch::x86_64::*;
     let n = d.len().min(64);
     let d = &mut d[..n];
     let groups = d.len() / 4;
     let mut visible = 0u64;
-    // SAFETY: SSE4.1 is enabled at compile time; loads and stores stay in
+    // SAFETY: the Sse41 token proves the CPU has SSE4.1; loads and stores stay in
     // `d[4g..4g + 4]` for g < groups = len / 4.
     unsafe {
         let (vz0, vdz) = (_mm_set1_pd(z0), _mm_set1_pd(dz));
@@ -78,6 +79,19 @@ fn test_span_sse(d: &mut [f32], z0: f64, dz: f64) -> u64 {
 mod tests {
     use super::*;
 
+    /// [`test_span`] with the widest form this CPU runs (the SSE4.1 one
+    /// where it exists; this test fails rather than skip it on x86_64).
+    fn test_span_on(d: &mut [f32], z0: f64, dz: f64) -> u64 {
+        #[cfg(target_arch = "x86_64")]
+        {
+            test_span(Sse41::new().expect("an x86_64 test machine has SSE4.1"), d, z0, dz)
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            test_span(crate::simd::Portable, d, z0, dz)
+        }
+    }
+
     /// SplitMix64 values in [0, 1) as f32 buffer contents.
     fn values(seed: u64, n: usize) -> Vec<f32> {
         (0..n as u64).map(|k| (crate::reference::mix64(seed ^ k) >> 40) as f32 / (1u64 << 24) as f32).collect()
@@ -95,7 +109,7 @@ mod tests {
                     a[k] = (z0 + k as f64 * dz) as f32;
                 }
                 let mut b = a.clone();
-                let (va, vb) = (test_span(&mut a, z0, dz), test_span_scalar(&mut b, z0, dz));
+                let (va, vb) = (test_span_on(&mut a, z0, dz), test_span_scalar(&mut b, z0, dz));
                 assert_eq!(va, vb, "len {len} dz {dz}");
                 assert_eq!(a.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), b.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
             }
@@ -106,14 +120,14 @@ mod tests {
     fn only_nearer_pixels_pass_and_are_written() {
         let mut d = vec![0.5f32; 10];
         d[3] = 0.1;
-        let v = test_span(&mut d, 0.2, 0.05);
+        let v = test_span_on(&mut d, 0.2, 0.05);
         // z(k) = 0.2 + 0.05 k: passes while < 0.5 (k <= 5, z(6) = 0.5 fails), except k = 3 (0.35 > 0.1).
         assert_eq!(v, 0b11_0111);
         assert_eq!(d[0], 0.2);
         assert_eq!(d[3], 0.1);
         assert_eq!(d[9], 0.5);
         let mut n = vec![1.0f32; 4];
-        assert_eq!(test_span(&mut n, f64::NAN, 0.0), 0, "NaN depth never passes");
+        assert_eq!(test_span_on(&mut n, f64::NAN, 0.0), 0, "NaN depth never passes");
         assert_eq!(n, vec![1.0; 4]);
     }
 }

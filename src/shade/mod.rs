@@ -14,6 +14,7 @@ mod pack;
 use crate::framebuffer::{TILE_SIZE, TileBuffers};
 use crate::raster::{Interpolation, LodGranularity, Piece, TriangleSetup, to_uv_derivatives};
 use crate::sampler::{RUN_LEN, Run, SampleKernel, UvDerivatives};
+use crate::simd::{Lanes, Simd, WithSimd};
 use glam::{DVec2, Vec2};
 use pack::SpanPacker;
 
@@ -30,45 +31,41 @@ pub struct ShadeParams {
 const _: () = assert!(TILE_SIZE as usize <= RUN_LEN);
 
 /// Shades every piece of `bin` into `tile`. `DERIVS` is false for filters
-/// without a LOD, which then skip the derivative arithmetic entirely.
-/// On CPUs with AVX2 the whole tile loop is compiled a second time with
-/// AVX2 enabled and runs the kernels' eight-lane path
-/// ([`SampleKernel::shade_run_avx2`]); the image is the same.
-pub fn shade_tile<K: SampleKernel, const DERIVS: bool>(
+/// without a LOD, which then skip the derivative arithmetic entirely. The
+/// whole tile loop is compiled once per instruction set and runs on
+/// `lanes` (the draw's resolved set); the image is the same on every set.
+pub(crate) fn shade_tile<K: SampleKernel, const DERIVS: bool>(
+    lanes: Lanes,
     kernel: &K,
     pieces: &[Piece],
     bin: &[u32],
     params: ShadeParams,
     tile: &mut TileBuffers,
 ) {
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-    if crate::sampler::avx2_available() {
-        // SAFETY: the CPU has AVX2 (checked just above).
-        unsafe { shade_tile_avx2::<K, DERIVS>(kernel, pieces, bin, params, tile) };
-        return;
+    lanes.dispatch(TileOp::<K, DERIVS> { kernel, pieces, bin, params, tile });
+}
+
+/// [`shade_tile_body`] as an operation for [`Lanes::dispatch`].
+struct TileOp<'a, K, const DERIVS: bool> {
+    kernel: &'a K,
+    pieces: &'a [Piece],
+    bin: &'a [u32],
+    params: ShadeParams,
+    tile: &'a mut TileBuffers,
+}
+
+impl<K: SampleKernel, const DERIVS: bool> WithSimd for TileOp<'_, K, DERIVS> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        shade_tile_body::<K, DERIVS, S>(simd, self.kernel, self.pieces, self.bin, self.params, self.tile);
     }
-    shade_tile_body::<K, DERIVS, false>(kernel, pieces, bin, params, tile);
 }
 
-/// [`shade_tile_body`] compiled with AVX2.
-///
-/// # Safety
-/// The CPU must have AVX2.
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-#[target_feature(enable = "avx2")]
-unsafe fn shade_tile_avx2<K: SampleKernel, const DERIVS: bool>(
-    kernel: &K,
-    pieces: &[Piece],
-    bin: &[u32],
-    params: ShadeParams,
-    tile: &mut TileBuffers,
-) {
-    shade_tile_body::<K, DERIVS, true>(kernel, pieces, bin, params, tile);
-}
-
-/// The tile loop; `AVX2` only inside [`shade_tile_avx2`].
+/// The tile loop, compiled into the root of `S`.
 #[inline(always)]
-fn shade_tile_body<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
+fn shade_tile_body<K: SampleKernel, const DERIVS: bool, S: Simd>(
+    simd: S,
     kernel: &K,
     pieces: &[Piece],
     bin: &[u32],
@@ -99,7 +96,7 @@ fn shade_tile_body<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
             let x0 = rect.x0;
             let mut shade = |a: u32, b: u32, color: &mut [u32]| {
                 let dst = row + (a - x0) as usize;
-                packer.push::<K, DERIVS, AVX2>(kernel, piece, params, (a, b, j), dst, color);
+                packer.push::<K, DERIVS, S>(simd, kernel, piece, params, (a, b, j), dst, color);
             };
             // Depth LESS against the tile's buffer (or the far plane when
             // there is none), written for visible pixels; contiguous
@@ -117,7 +114,7 @@ fn shade_tile_body<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
             let n = (i1 - i0) as usize;
             let base = row + (i0 - x0) as usize;
             let mut visible = match &mut tile.depth {
-                Some(d) => depth::test_span(&mut d[base..base + n], z0, s.depth.dx),
+                Some(d) => depth::test_span(simd, &mut d[base..base + n], z0, s.depth.dx),
                 None => (0..n).fold(0u64, |v, k| v | (u64::from(z_at(i0 + k as u32) < 1.0) << k)),
             };
             // Each run of set bits is one span of visible pixels.
@@ -129,7 +126,7 @@ fn shade_tile_body<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
             }
         }
     }
-    packer.flush::<K, DERIVS, AVX2>(kernel, &mut tile.color);
+    packer.flush::<K, DERIVS, S>(simd, kernel, &mut tile.color);
 }
 
 /// [`run_coords`] compiled with AVX2 (a closure does not take its
@@ -138,7 +135,7 @@ fn shade_tile_body<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
 ///
 /// # Safety
 /// The CPU must have AVX2.
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[cfg(target_arch = "x86_64")]
 #[inline]
 #[target_feature(enable = "avx2")]
 unsafe fn run_coords_avx2<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLanes, run: &mut Run) {
@@ -150,7 +147,7 @@ unsafe fn run_coords_avx2<const DERIVS: bool>(piece: &Piece, params: ShadeParams
 ///
 /// # Safety
 /// The CPU must have AVX2 and AVX-512 F.
-#[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
+#[cfg(target_arch = "x86_64")]
 #[inline]
 #[target_feature(enable = "avx2,avx512f")]
 unsafe fn run_coords_avx512<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLanes, run: &mut Run) {

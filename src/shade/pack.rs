@@ -18,6 +18,7 @@
 use super::{ShadeParams, SpanLanes, run_coords};
 use crate::raster::Piece;
 use crate::sampler::{RUN_LEN, Run, SampleKernel};
+use crate::simd::Simd;
 
 /// Where a span of the run goes.
 #[derive(Debug, Clone, Copy, Default)]
@@ -30,12 +31,10 @@ struct Span {
     len: u8,
 }
 
-/// A run being filled with spans (module docs). `AVX2` is
-/// true only when the methods are inlined into the AVX2 tile loop.
+/// A run being filled with spans (module docs), shaded with the vector
+/// groups of the instruction set `S` the tile loop runs on.
 pub(super) struct SpanPacker {
     run: Run,
-    /// Whether the coordinates loop may run with AVX-512 (decided once).
-    avx512: bool,
     spans: [Span; RUN_LEN],
     count: usize,
     /// The shaded run before its spans are copied out; eight lanes of
@@ -47,7 +46,6 @@ impl Default for SpanPacker {
     fn default() -> Self {
         Self {
             run: Run::default(),
-            avx512: crate::sampler::avx512_available(),
             spans: [Span::default(); RUN_LEN],
             count: 0,
             out: [0; RUN_LEN + 8],
@@ -61,8 +59,9 @@ impl SpanPacker {
     /// shades the run first when they would not fit.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    pub(super) fn push<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
+    pub(super) fn push<K: SampleKernel, const DERIVS: bool, S: Simd>(
         &mut self,
+        simd: S,
         kernel: &K,
         piece: &Piece,
         params: ShadeParams,
@@ -72,33 +71,20 @@ impl SpanPacker {
     ) {
         let n = (b - a) as usize;
         if self.run.len() + n > RUN_LEN {
-            self.flush::<K, DERIVS, AVX2>(kernel, color);
+            self.flush::<K, DERIVS, S>(simd, kernel, color);
         }
         let lane = self.run.len();
         let at = SpanLanes { a, b, j, lane };
-        #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-        if AVX2 && self.avx512 {
-            // SAFETY: avx512 is avx512_available() (AVX-512 F and BW), and
-            // AVX2 is true only inside shade_tile_avx2, entered after
-            // avx2_available().
-            unsafe { super::run_coords_avx512::<DERIVS>(piece, params, at, &mut self.run) };
-        } else if AVX2 {
-            // SAFETY: AVX2 is true only inside shade_tile_avx2, entered
-            // after avx2_available().
-            unsafe { super::run_coords_avx2::<DERIVS>(piece, params, at, &mut self.run) };
-        } else {
-            run_coords::<DERIVS>(piece, params, at, &mut self.run);
-        }
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse4.1")))]
-        run_coords::<DERIVS>(piece, params, at, &mut self.run);
+        run_coords_on::<DERIVS, S>(simd, piece, params, at, &mut self.run);
         self.spans[self.count] = Span { dst: dst as u32, lane: lane as u8, len: n as u8 };
         self.count += 1;
     }
 
     /// Shades the run's spans into `color` and empties it.
     #[inline(always)]
-    pub(super) fn flush<K: SampleKernel, const DERIVS: bool, const AVX2: bool>(
+    pub(super) fn flush<K: SampleKernel, const DERIVS: bool, S: Simd>(
         &mut self,
+        simd: S,
         kernel: &K,
         color: &mut [u32],
     ) {
@@ -111,42 +97,49 @@ impl SpanPacker {
         let n = self.run.len();
         if self.count == 1 {
             let dst = self.spans[0].dst as usize;
-            Self::shade::<K, AVX2>(kernel, &self.run, &mut color[dst..dst + n]);
+            kernel.shade_run(simd, &self.run, &mut color[dst..dst + n]);
         } else {
-            Self::shade::<K, AVX2>(kernel, &self.run, &mut self.out[..n]);
+            kernel.shade_run(simd, &self.run, &mut self.out[..n]);
             for s in &self.spans[..self.count] {
                 let (dst, lane, len) = (s.dst as usize, s.lane as usize, s.len as usize);
-                copy_span::<AVX2>(&mut color[dst..dst + len], &self.out[lane..lane + len + 8]);
+                copy_span(simd, &mut color[dst..dst + len], &self.out[lane..lane + len + 8]);
             }
         }
         self.run.set_len(0);
         self.count = 0;
     }
+}
 
-    #[inline(always)]
-    fn shade<K: SampleKernel, const AVX2: bool>(kernel: &K, run: &Run, out: &mut [u32]) {
-        #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-        if AVX2 {
-            // SAFETY: AVX2 is true only inside shade_tile_avx2, entered
-            // after avx2_available().
-            unsafe { kernel.shade_run_avx2(run, out) };
-            return;
-        }
-        kernel.shade_run(run, out);
+/// [`run_coords`] with the widest f64 lanes `S` proves: AVX-512 F's eight
+/// or AVX2's four (each a function of its own, since the tile loop's
+/// shading closure does not take the root's features).
+#[inline(always)]
+fn run_coords_on<const DERIVS: bool, S: Simd>(simd: S, piece: &Piece, params: ShadeParams, at: SpanLanes, run: &mut Run) {
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = simd;
+    #[cfg(target_arch = "x86_64")]
+    if simd.avx512().is_some() {
+        // SAFETY: the Avx512 token proves AVX2 and AVX-512 F.
+        return unsafe { super::run_coords_avx512::<DERIVS>(piece, params, at, run) };
+    } else if simd.avx2().is_some() {
+        // SAFETY: the Avx2 token proves AVX2.
+        return unsafe { super::run_coords_avx2::<DERIVS>(piece, params, at, run) };
     }
+    run_coords::<DERIVS>(piece, params, at, run);
 }
 
 /// `dst.copy_from_slice(&src[..dst.len()])`, with AVX2 in masked groups of
 /// eight (`src` has eight values of slack): spans are short, and a copy of
 /// variable length is a call to memmove.
 #[inline(always)]
-fn copy_span<const AVX2: bool>(dst: &mut [u32], src: &[u32]) {
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse4.1"))]
-    if AVX2 {
+fn copy_span<S: Simd>(simd: S, dst: &mut [u32], src: &[u32]) {
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = simd;
+    #[cfg(target_arch = "x86_64")]
+    if simd.avx2().is_some() {
         for (k, d) in dst.chunks_mut(8).enumerate() {
             if let Some(eight) = src.get(8 * k..8 * k + 8).and_then(|s| <&[u32; 8]>::try_from(s).ok()) {
-                // SAFETY: AVX2 is true only inside shade_tile_avx2,
-                // entered after avx2_available().
+                // SAFETY: the Avx2 token proves AVX2.
                 unsafe { crate::sampler::store8(d, eight) };
             }
         }

@@ -64,6 +64,7 @@ impl Level {
     /// in the low half), for a horizontal pair inside one row: callers
     /// pass `i = y * width + x` with wrapped `x + 1 < width`, so `i + 1 <
     /// len`. llvmpipe fetches a bilinear footprint's row pairs the same way.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))] // the x86 vector paths
     #[inline(always)]
     pub(crate) fn texel_pair_at(&self, i: u32) -> u64 {
         debug_assert!((i as usize) + 1 < self.texels.len());

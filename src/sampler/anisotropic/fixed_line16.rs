@@ -13,6 +13,7 @@
 //! 128-bit lane `b` holds the RGBA i32 sums of lane `2b + [0, 1, 8, 9][q]`
 //! (the order the texel-pair gathers deliver the lanes in).
 
+use crate::simd::Simd;
 use super::super::texels::Texels;
 use super::super::wide16::{four_lanes, shuffle, wrap_lanes, wrap_next};
 use super::super::wrap::{AxisSize, WrapAxis};
@@ -217,14 +218,6 @@ fn dot_add_vnni(acc: __m512i, x: __m512i, w: __m512i) -> __m512i {
     _mm512_dpwssd_epi32(acc, x, w)
 }
 
-/// Whether the CPU has AVX-512 VNNI (checked once) and the path allows
-/// it ([`super::super::WidePath::Avx512`] turns it off).
-pub(super) fn vnni_available() -> bool {
-    static VNNI: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    super::super::wide_path() == super::super::WidePath::Auto
-        && *VNNI.get_or_init(|| std::arch::is_x86_feature_detected!("avx512vnni"))
-}
-
 /// The round loops, once per instruction set (a function only inlines
 /// what its own features allow, and `vpdpwssd` saves a third of the
 /// sums' instructions).
@@ -288,22 +281,25 @@ line_rounds16_with!(
     dot_add_vnni
 );
 
-/// [`line_rounds16_bw`], with VNNI where the CPU has it.
+/// [`line_rounds16_bw`], with VNNI where `simd` proves the CPU has it
+/// ([`crate::InstructionSet::Avx512`] leaves it out on a VNNI CPU).
 ///
 /// # Safety
 /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
 #[inline]
 #[target_feature(enable = "avx2,avx512f,avx512bw")]
-pub(super) unsafe fn line_rounds16<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+pub(super) unsafe fn line_rounds16<S: Simd, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+    simd: S,
     t: &Texels<'_, WU, WV, D>,
     first: (&Level, Lines16),
     second: Option<(&Level, Lines16)>,
     rounds: u32,
     keep: impl Fn(i32) -> __mmask16,
 ) -> (Sums16, Sums16) {
-    // SAFETY: AVX-512 F and BW by this function's contract, VNNI checked.
+    // SAFETY: AVX-512 F and BW by this function's contract, VNNI by the
+    // token's proof.
     unsafe {
-        if vnni_available() {
+        if simd.vnni().is_some() {
             line_rounds16_vnni(t, first, second, rounds, keep)
         } else {
             line_rounds16_bw(t, first, second, rounds, keep)

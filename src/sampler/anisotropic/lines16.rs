@@ -17,6 +17,7 @@
 //! same order. Either way every pixel is bit-identical to the scalar fixed
 //! path (tests/fast_path.rs).
 
+use crate::simd::Simd;
 use super::super::wide16::{Hex, channel_bits, probe_rounds16, weight_units16};
 use super::super::wrap::WrapAxis;
 use super::AnisoKernel;
@@ -68,7 +69,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    pub(super) unsafe fn probe_lines16(&self, lo: &Plans8, hi: &Plans8, steps: u32) -> [u32; 16] {
+    pub(super) unsafe fn probe_lines16<S: Simd>(&self, simd: S, lo: &Plans8, hi: &Plans8, steps: u32) -> [u32; 16] {
         // SAFETY (every block): this function runs with AVX-512 F and BW,
         // and the arrays hold twelve lanes, of which join reads eight.
         unsafe {
@@ -93,7 +94,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             let mut fixed = [0; 16];
             if lines != 0 {
                 let keep = |i: i32| lines & _mm512_cmpge_epi32_mask(last_probe, _mm512_set1_epi32(i));
-                let (a, b) = line_rounds16(t, first, second, steps, keep);
+                let (a, b) = line_rounds16(simd, t, first, second, steps, keep);
                 // line_mean's factor 1 / (N * 2^14): the plan's 1 / (N * 128)
                 // times 2^-7, exactly.
                 let scale = _mm512_mul_ps(join(&lo.scale, &hi.scale), _mm512_set1_ps(1.0 / 128.0));

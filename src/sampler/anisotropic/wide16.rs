@@ -13,6 +13,7 @@
 //! mean are the scalar fixed path's, so every pixel is bit-identical to it
 //! (tests/fast_path.rs).
 
+use crate::simd::Simd;
 use super::super::wide16::{Hex, probe_rounds16, weight_units16};
 use super::fixed_line16::{block_sums16, level_lines16, line_rounds16, lines16, lines_inside, slot_means16};
 use super::super::wrap::WrapAxis;
@@ -41,7 +42,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    pub(super) unsafe fn run_avx512(&self, p: &Plans8, out: &mut [u32]) {
+    pub(super) unsafe fn run_avx512<S: Simd>(&self, simd: S, p: &Plans8, out: &mut [u32]) {
         let n = out.len().min(8);
         let mut j = 0;
         while j < n {
@@ -59,7 +60,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             // (A slot of one probe is plain trilinear, of more a fixed-point
             // line: the groups do not mix the two.)
             let rgba = unsafe {
-                if p.probes[j] > 1 { self.line_group(p, j, count, width) } else { self.probe_group(p, j, count, width) }
+                if p.probes[j] > 1 { self.line_group(simd, p, j, count, width) } else { self.probe_group(p, j, count, width) }
             };
             // Four at once where they fit (the slots past `count` are the
             // next pixels', rewritten by the next groups); a variable-length
@@ -100,7 +101,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    unsafe fn line_group(&self, p: &Plans8, j: usize, count: usize, width: usize) -> [u32; 4] {
+    unsafe fn line_group<S: Simd>(&self, simd: S, p: &Plans8, j: usize, count: usize, width: usize) -> [u32; 4] {
         let (slot, within) = slot_lanes16(width);
         // SAFETY (every block): this function runs with AVX-512 F and BW.
         let four = |c: &[f32; 12]| unsafe { four_pixels(c, j) };
@@ -111,7 +112,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             level_lines16(t, p.level[j], |l| unsafe { lines16(t, l, u, v, span_u, span_v, step).advanced(within) });
         let inside = lines_inside(&first, &second);
         let keep = slot_keep(p, j, count, width);
-        let (a, b) = unsafe { line_rounds16(t, first, second, 1, |_| keep & inside) };
+        let (a, b) = unsafe { line_rounds16(simd, t, first, second, 1, |_| keep & inside) };
         let total = |s| unsafe { slot_totals(block_sums16(&s), width) };
         // line_mean's factor 1 / (N * 2^14) is the plan's 1 / (N * 128)
         // times 2^-7, exactly.

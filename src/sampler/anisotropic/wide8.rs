@@ -15,7 +15,8 @@ use super::super::lod::UvDerivatives;
 use super::super::mode::LodModel;
 use super::super::run::{RUN_LEN, Run};
 use super::super::wide8::{bilinear8, log2_8, store8, weight_units8};
-use super::super::wide16::{avx512_available, store16};
+use super::super::wide16::store16;
+use crate::simd::{Simd, Sse41};
 use super::super::wrap::WrapAxis;
 use super::super::trilinear::GroupLevels;
 use super::{AnisoKernel, AnisoPlan, PROBE_COUNT_SLACK, lines16};
@@ -65,8 +66,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The CPU must have AVX2.
     #[inline]
     #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn run_avx2(&self, run: &Run, out: &mut [u32]) {
-        let wide16 = avx512_available();
+    pub(super) unsafe fn run_avx2<S: Simd>(&self, simd: S, sse: Sse41, run: &Run, out: &mut [u32]) {
+        let wide16 = simd.avx512().is_some();
         let (mut p, mut q) = (Plans8::default(), Plans8::default());
         let n = run.len().min(out.len());
         let end = n.min(run.padded_len());
@@ -79,11 +80,11 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
                 // Sixteen planned pixels: one lane each where they suit
                 // it, else each eight in slots.
                 let rgba = if let Some(steps) = lines16::line_steps(&p, &q) {
-                    unsafe { self.probe_lines16(&p, &q, steps) }
+                    unsafe { self.probe_lines16(simd, &p, &q, steps) }
                 } else {
                     let mut rgba = [0; 16];
-                    unsafe { self.run_avx512(&p, &mut rgba[..8]) };
-                    unsafe { self.run_avx512(&q, &mut rgba[8..]) };
+                    unsafe { self.run_avx512(simd, &p, &mut rgba[..8]) };
+                    unsafe { self.run_avx512(simd, &q, &mut rgba[8..]) };
                     rgba
                 };
                 unsafe { store16(&mut out[k..n], &rgba) };
@@ -92,15 +93,15 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             }
             let mut rgba = [0; 8];
             match planned {
-                true if wide16 => unsafe { self.run_avx512(&p, &mut rgba) },
+                true if wide16 => unsafe { self.run_avx512(simd, &p, &mut rgba) },
                 true => {
                     for (j, o) in rgba.iter_mut().enumerate().take(n - k) {
-                        *o = unsafe { self.probes_wide8(run.uv(k + j), &p.plan[j], p.lambda[j]) };
+                        *o = unsafe { self.probes_wide8(sse, run.uv(k + j), &p.plan[j], p.lambda[j]) };
                     }
                 }
                 false => {
                     for (j, o) in rgba.iter_mut().enumerate().take(n - k) {
-                        *o = unsafe { self.filter_fixed_wide8(run.uv(k + j), &run.derivatives(k + j)) };
+                        *o = unsafe { self.filter_fixed_wide8(sse, run.uv(k + j), &run.derivatives(k + j)) };
                     }
                 }
             }
@@ -216,10 +217,10 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The CPU must have AVX2.
     #[inline]
     #[target_feature(enable = "avx2")]
-    unsafe fn filter_fixed_wide8(&self, uv: Vec2, d: &UvDerivatives) -> u32 {
+    unsafe fn filter_fixed_wide8(&self, sse: Sse41, uv: Vec2, d: &UvDerivatives) -> u32 {
         let (p, lambda) = self.plan_for(d);
         // SAFETY: this function runs with AVX2.
-        unsafe { self.probes_wide8(uv, &p, lambda) }
+        unsafe { self.probes_wide8(sse, uv, &p, lambda) }
     }
 
     /// The probes of plan `p` at clamped LOD `lambda`: the fixed-point
@@ -233,7 +234,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The CPU must have AVX2.
     #[inline]
     #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn probes_wide8(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
+    pub(super) unsafe fn probes_wide8(&self, sse: Sse41, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
         // SAFETY: this function runs with AVX2.
         let line_sums8 = |a: super::LevelLine<'_>, b: Option<super::LevelLine<'_>>, n: u32| unsafe {
             super::fixed_line8::line_sums8(&self.texels, a, b, n)
@@ -242,7 +243,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             return rgba;
         }
         if p.probes <= 4 {
-            return self.float_probes4(uv, p, lambda);
+            return self.float_probes4(sse, uv, p, lambda);
         }
         let t = &self.texels;
         let levels = GroupLevels::linear_mip(lambda, t.last_level());

@@ -9,6 +9,7 @@
 //! sixteen lanes, so every lane does the scalar fixed path's operations in
 //! the same order (tests/fast_path.rs).
 
+use crate::simd::Sse41;
 use super::super::run::{RUN_LEN, Run};
 use super::super::wide8::{lambda8, store8};
 use super::super::wide16::{Hex, bilinear16, halves, lambda16, nearest16, store16, weight_units16};
@@ -27,7 +28,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    pub(super) unsafe fn run_wide16(&self, run: &Run, out: &mut [u32]) {
+    pub(super) unsafe fn run_wide16(&self, sse: Sse41, run: &Run, out: &mut [u32]) {
         let n = run.len().min(out.len());
         for k in (0..n.min(run.padded_len())).step_by(16) {
             // SAFETY (every block): this function runs with AVX2 and AVX-512.
@@ -36,7 +37,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
                 // A last group of at most eight pixels: eight lanes do.
                 let mut rgba = [0; 8];
                 unsafe {
-                    self.group8(run, k, lo, &mut rgba);
+                    self.group8(sse, run, k, lo, &mut rgba);
                     store8(&mut out[k..n], &rgba);
                 }
                 continue;
@@ -57,8 +58,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
             let mut rgba = [0; 16];
             let (first, second) = rgba.split_at_mut(8);
             unsafe {
-                self.group8(run, k, lo, first);
-                self.group8(run, k + 8, hi, second);
+                self.group8(sse, run, k, lo, first);
+                self.group8(sse, run, k + 8, hi, second);
             }
             unsafe { store16(&mut out[k..n], &rgba) };
         }

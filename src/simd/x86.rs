@@ -1,0 +1,172 @@
+//! The x86_64 tokens: each made only after run-time detection found its
+//! features, and each entering a `#[target_feature]` root in `vectorize`.
+
+use super::{InstructionSet, Simd, WithSimd};
+
+/// SSE4.1 (with SSSE3's `pmulhrsw` and `pshufb`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Sse41(());
+
+/// AVX2 with FMA, BMI1, BMI2 and LZCNT (x86-64-v3).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Avx2(());
+
+/// AVX-512 F and BW on top of [`Avx2`].
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Avx512(());
+
+/// AVX-512 VNNI on top of [`Avx512`].
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Avx512Vnni(());
+
+macro_rules! detected {
+    ($($f:tt),*) => { true $(&& std::arch::is_x86_feature_detected!($f))* };
+}
+
+impl Sse41 {
+    /// The token, when the CPU has SSE4.1.
+    #[inline]
+    pub(crate) fn new() -> Option<Self> {
+        detected!("sse4.1").then_some(Self(()))
+    }
+}
+
+impl Avx2 {
+    /// The token, when the CPU has x86-64-v3's AVX2, FMA, BMI1/2, LZCNT.
+    #[inline]
+    pub(crate) fn new() -> Option<Self> {
+        detected!("sse4.1", "avx2", "fma", "bmi1", "bmi2", "lzcnt").then_some(Self(()))
+    }
+}
+
+impl Avx512 {
+    /// The token, when the CPU has AVX-512 F and BW besides [`Avx2`].
+    #[inline]
+    pub(crate) fn new() -> Option<Self> {
+        Avx2::new().and_then(|_| detected!("avx512f", "avx512bw").then_some(Self(())))
+    }
+}
+
+impl Avx512Vnni {
+    /// The token, when the CPU has AVX-512 VNNI besides [`Avx512`].
+    #[inline]
+    pub(crate) fn new() -> Option<Self> {
+        Avx512::new().and_then(|_| detected!("avx512vnni").then_some(Self(())))
+    }
+}
+
+// Each root runs `op.with_simd` (inline(always)) compiled with the set's
+// features. The AVX-512 sets' roots enable AVX2 only: their tile loops stay
+// eight-lane code, and the sixteen-lane groups enter their own AVX-512
+// functions through the token's `avx512()` proof, as measured fastest on
+// AVX-512 machines (docs/perf.md).
+
+#[target_feature(enable = "sse4.1")]
+fn sse41_root<Op: WithSimd>(s: Sse41, op: Op) -> Op::Output {
+    op.with_simd(s)
+}
+
+#[target_feature(enable = "avx2,fma,bmi1,bmi2,lzcnt")]
+fn avx2_root<Op: WithSimd, S: Simd>(s: S, op: Op) -> Op::Output {
+    op.with_simd(s)
+}
+
+impl Simd for Sse41 {
+    const SET: InstructionSet = InstructionSet::Sse41;
+    #[inline(always)]
+    fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output {
+        // SAFETY: the token exists only where the CPU has SSE4.1.
+        unsafe { sse41_root(self, op) }
+    }
+    #[inline(always)]
+    fn sse41(self) -> Option<Sse41> {
+        Some(self)
+    }
+    #[inline(always)]
+    fn avx2(self) -> Option<Avx2> {
+        None
+    }
+    #[inline(always)]
+    fn avx512(self) -> Option<Avx512> {
+        None
+    }
+    #[inline(always)]
+    fn vnni(self) -> Option<Avx512Vnni> {
+        None
+    }
+}
+
+impl Simd for Avx2 {
+    const SET: InstructionSet = InstructionSet::Avx2;
+    #[inline(always)]
+    fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output {
+        // SAFETY: the token exists only where the CPU has the root's features.
+        unsafe { avx2_root(self, op) }
+    }
+    #[inline(always)]
+    fn sse41(self) -> Option<Sse41> {
+        Some(Sse41(()))
+    }
+    #[inline(always)]
+    fn avx2(self) -> Option<Avx2> {
+        Some(self)
+    }
+    #[inline(always)]
+    fn avx512(self) -> Option<Avx512> {
+        None
+    }
+    #[inline(always)]
+    fn vnni(self) -> Option<Avx512Vnni> {
+        None
+    }
+}
+
+impl Simd for Avx512 {
+    const SET: InstructionSet = InstructionSet::Avx512;
+    #[inline(always)]
+    fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output {
+        // SAFETY: the token exists only where the CPU has AVX2 and more.
+        unsafe { avx2_root(self, op) }
+    }
+    #[inline(always)]
+    fn sse41(self) -> Option<Sse41> {
+        Some(Sse41(()))
+    }
+    #[inline(always)]
+    fn avx2(self) -> Option<Avx2> {
+        Some(Avx2(()))
+    }
+    #[inline(always)]
+    fn avx512(self) -> Option<Avx512> {
+        Some(self)
+    }
+    #[inline(always)]
+    fn vnni(self) -> Option<Avx512Vnni> {
+        None
+    }
+}
+
+impl Simd for Avx512Vnni {
+    const SET: InstructionSet = InstructionSet::Avx512Vnni;
+    #[inline(always)]
+    fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output {
+        // SAFETY: the token exists only where the CPU has AVX2 and more.
+        unsafe { avx2_root(self, op) }
+    }
+    #[inline(always)]
+    fn sse41(self) -> Option<Sse41> {
+        Some(Sse41(()))
+    }
+    #[inline(always)]
+    fn avx2(self) -> Option<Avx2> {
+        Some(Avx2(()))
+    }
+    #[inline(always)]
+    fn avx512(self) -> Option<Avx512> {
+        Some(Avx512(()))
+    }
+    #[inline(always)]
+    fn vnni(self) -> Option<Avx512Vnni> {
+        Some(self)
+    }
+}
