@@ -109,7 +109,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for AnisoKernel<'_
                 // SAFETY: the Avx2 token proves the CPU has AVX2.
                 return unsafe { self.run_avx2(simd, sse, run, out) };
             }
-            return each_pixel(run, out, |uv, d| self.filter_fixed_wide(sse, uv, d));
+            // SAFETY: the Sse41 token proves the CPU has SSE4.1.
+            return unsafe { self.run_sse41(sse, run, out) };
         }
         let _ = simd;
         self.shade_run_scalar(run, out);
@@ -173,13 +174,12 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             (GroupLevels::One(l), _) => (l, None),
             (GroupLevels::Pair(l), w) => (l, Some((l + 1, w))),
         };
-        let line = |l: usize| {
-            let level = t.level(l);
-            line_in(t, level, uv, p.span, step).map(|line| (level, line))
-        };
-        let a = line(first)?;
+        // No closure for the lines: closures do not take the target features
+        // of the vector function this is inlined into (floor and round
+        // would be libm calls).
+        let a = (t.level(first), line_in(t, t.level(first), uv, p.span, step)?);
         let b = match second {
-            Some((l, w)) => Some((line(l)?, w)),
+            Some((l, w)) => Some(((t.level(l), line_in(t, t.level(l), uv, p.span, step)?), w)),
             None => None,
         };
         let (sa, sb) = line_sums(a, b.map(|(b, _)| b), p.probes);
@@ -189,29 +189,39 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The mean of the probes of plan `p` at clamped LOD `lambda`.
     #[inline(always)]
     fn filter_planned<A: Arith>(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> A::Out {
-        let t = &self.texels;
-        let probe = |at: Vec2| {
-            if lambda <= 0.0 {
-                t.bilinear_in::<A>(0, at)
-            } else {
-                t.trilinear_in::<A>(lambda.min(t.last_level() as f32), at)
-            }
-        };
         if p.probes == 1 {
-            return A::finish(probe(uv));
+            return A::finish(self.probe::<A>(uv, lambda));
         }
         let mut sum = A::zero();
         for i in 0..p.probes {
-            sum = A::add(sum, probe(Self::probe_at(p, uv, i)));
+            sum = A::add(sum, self.probe::<A>(Self::probe_at(p, uv, i), lambda));
         }
         A::mean(sum, p.probes)
+    }
+
+    /// One probe at clamped LOD `lambda`: trilinear, or bilinear at level 0
+    /// when magnified. (A method, not a closure: closures do not take the
+    /// target features of the function they are inlined into.)
+    #[inline(always)]
+    fn probe<A: Arith>(&self, at: Vec2, lambda: f32) -> A::Value {
+        let t = &self.texels;
+        if lambda <= 0.0 { t.bilinear_in::<A>(0, at) } else { t.trilinear_in::<A>(lambda.min(t.last_level() as f32), at) }
     }
 
     /// [`Self::filter`] in fixed point with the probes four at a time: the
     /// probes of one pixel share their LOD, so each group of four is two
     /// [`wide::bilinear4`] calls. Same bits as the scalar fixed path.
     #[cfg(target_arch = "x86_64")]
-    #[inline(always)]
+    #[inline]
+    #[target_feature(enable = "sse4.1")]
+    fn run_sse41(&self, sse: Sse41, run: &Run, out: &mut [u32]) {
+        each_pixel(run, out, |uv, d| self.filter_fixed_wide(sse, uv, d));
+    }
+
+    /// One pixel of [`Self::run_sse41`].
+    #[cfg(target_arch = "x86_64")]
+    #[inline]
+    #[target_feature(enable = "sse4.1")]
     fn filter_fixed_wide(&self, sse: Sse41, uv: Vec2, d: &UvDerivatives) -> u32 {
         let (p, lambda) = self.plan_for(d);
         self.probes_fixed4(sse, uv, &p, lambda)
@@ -220,7 +230,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The probes of plan `p` at clamped LOD `lambda`: the fixed-point
     /// line where it applies, else the float probes four at a time.
     #[cfg(target_arch = "x86_64")]
-    #[inline(always)]
+    #[inline]
+    #[target_feature(enable = "sse4.1")]
     fn probes_fixed4(&self, sse: Sse41, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
         self.fixed_line(uv, p, lambda).unwrap_or_else(|| self.float_probes4(sse, uv, p, lambda))
     }
@@ -228,13 +239,14 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The float-addressed probes of plan `p` (the fallback of the
     /// fixed-point line) four at a time.
     #[cfg(target_arch = "x86_64")]
-    #[inline(always)]
+    #[inline]
+    #[target_feature(enable = "sse4.1")]
     fn float_probes4(&self, sse: Sse41, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
         use super::fixed::Accum;
         use super::wide::{bilinear4, weight_units4};
         let p = *p;
         if p.probes < 3 {
-            return self.filter_planned::<FixedArith>(uv, &p, lambda);
+            return self.filter_planned::<FixedArith<Sse41>>(uv, &p, lambda);
         }
         let t = &self.texels;
         let levels = GroupLevels::linear_mip(lambda, t.last_level());

@@ -12,10 +12,11 @@
 //!
 //! Lanes are `[r0 g0 b0 a0 | r1 g1 b1 a1]`: two texels per value. On
 //! x86_64 the value is one `__m128i` and every operation is SSE2 (the
-//! x86_64 baseline, so no run-time check is needed): `pmulhrsw` itself
-//! where the build enables SSSE3, else its exact SSE2 form ([`mulhrs`]).
-//! Elsewhere a portable `[i16; 8]` with the same integer semantics, so
-//! results are bit-identical on every target.
+//! x86_64 baseline) but the rounding high product, which the token type
+//! `M` supplies ([`crate::simd::PairMath`]: `pmulhrsw` in SSE4.1 and wider
+//! roots, its exact SSE2 form otherwise). Elsewhere a portable `[i16; 8]`
+//! with the same integer semantics, so results are bit-identical on every
+//! target.
 
 /// Fixed-point scale of one texel byte.
 pub const BYTE_SHIFT: i32 = 7;
@@ -37,33 +38,14 @@ pub fn weight_units(w: f32) -> i16 {
 #[cfg(target_arch = "x86_64")]
 mod imp {
     use super::BYTE_SHIFT;
+    use crate::simd::{PairMath, Portable};
     use std::arch::x86_64::*;
+    use std::marker::PhantomData;
 
-    /// `pmulhrsw`: `(x * w + 2^14) >> 15` per i16 lane, wrapping to 16 bits.
-    /// Without SSSE3 at compile time, from SSE2's high and low products:
-    /// with `p = hi * 2^16 + lo` (`lo` unsigned), `(p + 2^14) >> 15` is
-    /// `2 hi + ((lo + 2^14) >> 15)`, and the carry term is
-    /// `((lo >> 14) + 1) >> 1` (0, 1, 1, 2 for the four quarters of `lo`).
-    #[inline(always)]
-    pub(super) fn mulhrs(x: __m128i, w: __m128i) -> __m128i {
-        // SAFETY (both forms): value operations of the compile-time
-        // features (SSE2 is the x86_64 baseline).
-        #[cfg(target_feature = "ssse3")]
-        unsafe {
-            _mm_mulhrs_epi16(x, w)
-        }
-        #[cfg(not(target_feature = "ssse3"))]
-        unsafe {
-            let hi = _mm_mulhi_epi16(x, w);
-            let quarter = _mm_srli_epi16(_mm_mullo_epi16(x, w), 14);
-            let carry = _mm_srli_epi16(_mm_add_epi16(quarter, _mm_set1_epi16(1)), 1);
-            _mm_add_epi16(_mm_add_epi16(hi, hi), carry)
-        }
-    }
-
-    /// Two RGBA texels, 15-bit fixed point.
+    /// Two RGBA texels, 15-bit fixed point; `M` does the `pmulhrsw`
+    /// (the token of the set whose root runs the filter).
     #[derive(Clone, Copy)]
-    pub struct TexelPair(pub(crate) __m128i);
+    pub struct TexelPair<M: PairMath = Portable>(pub(crate) __m128i, PhantomData<M>);
     /// Per-lane weights for [`TexelPair::lerp`].
     #[derive(Clone, Copy)]
     pub struct Weights(__m128i);
@@ -71,39 +53,39 @@ mod imp {
     #[derive(Clone, Copy)]
     pub struct Accum(pub(crate) __m128i);
 
-    // SAFETY (every block below): SSE2 is the x86_64 baseline, and
-    // `mulhrs` picks its form by the compile-time features; the intrinsics
-    // are pure value operations.
-    impl TexelPair {
+    // SAFETY (every block below): SSE2 is the x86_64 baseline (`M::mulhrs`
+    // is the one operation beyond it, see `PairMath`); the intrinsics are
+    // pure value operations.
+    impl<M: PairMath> TexelPair<M> {
         /// `lo` and `hi` packed RGBA8 texels.
         #[inline(always)]
         pub fn from_texels(lo: u32, hi: u32) -> Self {
             unsafe {
                 let v = _mm_set_epi32(0, 0, hi as i32, lo as i32);
-                Self(_mm_slli_epi16(_mm_unpacklo_epi8(v, _mm_setzero_si128()), BYTE_SHIFT))
+                Self(_mm_slli_epi16(_mm_unpacklo_epi8(v, _mm_setzero_si128()), BYTE_SHIFT), PhantomData)
             }
         }
         /// `self + (other - self) * w` per lane.
         #[inline(always)]
         pub fn lerp(self, other: Self, w: Weights) -> Self {
-            unsafe { Self(_mm_add_epi16(self.0, mulhrs(_mm_sub_epi16(other.0, self.0), w.0))) }
+            unsafe { Self(_mm_add_epi16(self.0, M::mulhrs(_mm_sub_epi16(other.0, self.0), w.0)), PhantomData) }
         }
         /// `[self.hi | self.lo]`.
         #[inline(always)]
         pub fn swap_halves(self) -> Self {
-            unsafe { Self(_mm_shuffle_epi32(self.0, 0b01_00_11_10)) }
+            unsafe { Self(_mm_shuffle_epi32(self.0, 0b01_00_11_10), PhantomData) }
         }
         #[cfg(test)]
         /// `[a.lo | b.lo]`.
         #[inline(always)]
         pub fn low_halves(a: Self, b: Self) -> Self {
-            unsafe { Self(_mm_unpacklo_epi64(a.0, b.0)) }
+            unsafe { Self(_mm_unpacklo_epi64(a.0, b.0), PhantomData) }
         }
         #[cfg(test)]
         /// `[a.hi | b.hi]`.
         #[inline(always)]
         pub fn high_halves(a: Self, b: Self) -> Self {
-            unsafe { Self(_mm_unpackhi_epi64(a.0, b.0)) }
+            unsafe { Self(_mm_unpackhi_epi64(a.0, b.0), PhantomData) }
         }
         /// The low texel rounded to RGBA8: `(x + 64) >> 7` per channel.
         #[inline(always)]
@@ -142,7 +124,7 @@ mod imp {
         }
         /// Adds the low texel of `p` (lanes are non-negative).
         #[inline(always)]
-        pub fn add_low(self, p: TexelPair) -> Self {
+        pub fn add_low<M: PairMath>(self, p: TexelPair<M>) -> Self {
             unsafe { Self(_mm_add_epi32(self.0, _mm_unpacklo_epi16(p.0, _mm_setzero_si128()))) }
         }
         /// The mean of `n` added texels rounded to RGBA8.
@@ -164,10 +146,12 @@ mod imp {
 #[cfg_attr(target_arch = "x86_64", allow(dead_code))]
 mod portable {
     use super::BYTE_SHIFT;
+    use crate::simd::{PairMath, Portable};
+    use std::marker::PhantomData;
 
     /// Two RGBA texels, 15-bit fixed point.
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub struct TexelPair(pub(super) [i16; 8]);
+    #[derive(Clone, Copy)]
+    pub struct TexelPair<M: PairMath = Portable>(pub(super) [i16; 8], PhantomData<M>);
     /// Per-lane weights for [`TexelPair::lerp`].
     #[derive(Clone, Copy)]
     pub struct Weights([i16; 8]);
@@ -180,36 +164,37 @@ mod portable {
         ((x as i32 * w as i32 + (1 << 14)) >> 15) as i16
     }
 
-    impl TexelPair {
+    impl<M: PairMath> TexelPair<M> {
         /// `lo` and `hi` packed RGBA8 texels.
         #[inline(always)]
         pub fn from_texels(lo: u32, hi: u32) -> Self {
             let (a, b) = (lo.to_le_bytes(), hi.to_le_bytes());
-            Self(std::array::from_fn(|i| (if i < 4 { a[i] } else { b[i - 4] } as i16) << BYTE_SHIFT))
+            Self(std::array::from_fn(|i| (if i < 4 { a[i] } else { b[i - 4] } as i16) << BYTE_SHIFT), PhantomData)
         }
         /// `self + (other - self) * w` per lane.
         #[inline(always)]
         pub fn lerp(self, other: Self, w: Weights) -> Self {
-            Self(std::array::from_fn(|i| {
-                self.0[i].wrapping_add(mulhrs(other.0[i].wrapping_sub(self.0[i]), w.0[i]))
-            }))
+            Self(
+                std::array::from_fn(|i| self.0[i].wrapping_add(mulhrs(other.0[i].wrapping_sub(self.0[i]), w.0[i]))),
+                PhantomData,
+            )
         }
         /// `[self.hi | self.lo]`.
         #[inline(always)]
         pub fn swap_halves(self) -> Self {
-            Self(std::array::from_fn(|i| self.0[(i + 4) % 8]))
+            Self(std::array::from_fn(|i| self.0[(i + 4) % 8]), PhantomData)
         }
         #[cfg(test)]
         /// `[a.lo | b.lo]`.
         #[inline(always)]
         pub fn low_halves(a: Self, b: Self) -> Self {
-            Self(std::array::from_fn(|i| if i < 4 { a.0[i] } else { b.0[i - 4] }))
+            Self(std::array::from_fn(|i| if i < 4 { a.0[i] } else { b.0[i - 4] }), PhantomData)
         }
         #[cfg(test)]
         /// `[a.hi | b.hi]`.
         #[inline(always)]
         pub fn high_halves(a: Self, b: Self) -> Self {
-            Self(std::array::from_fn(|i| if i < 4 { a.0[i + 4] } else { b.0[i] }))
+            Self(std::array::from_fn(|i| if i < 4 { a.0[i + 4] } else { b.0[i] }), PhantomData)
         }
         /// The low texel rounded to RGBA8: `(x + 64) >> 7` per channel.
         #[inline(always)]
@@ -248,7 +233,7 @@ mod portable {
         }
         /// Adds the low texel of `p`.
         #[inline(always)]
-        pub fn add_low(self, p: TexelPair) -> Self {
+        pub fn add_low<M: PairMath>(self, p: TexelPair<M>) -> Self {
             Self(std::array::from_fn(|i| self.0[i] + p.0[i] as i32))
         }
         /// The mean of `n` added texels rounded to RGBA8.
@@ -269,6 +254,7 @@ pub use portable::{Accum, TexelPair, Weights};
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::simd::Portable;
 
     /// The truth's SplitMix64 hash over a counter.
     fn rng(seed: &mut u64) -> u64 {
@@ -282,8 +268,8 @@ mod tests {
         for _ in 0..20_000 {
             let (t0, t1, t2, t3) = (rng(&mut s) as u32, rng(&mut s) as u32, rng(&mut s) as u32, rng(&mut s) as u32);
             let (w0, w1) = (weight_units((rng(&mut s) % 1000) as f32 / 999.0), (rng(&mut s) % 32768) as i16);
-            let (a, b) = (TexelPair::from_texels(t0, t1), TexelPair::from_texels(t2, t3));
-            let (pa, pb) = (portable::TexelPair::from_texels(t0, t1), portable::TexelPair::from_texels(t2, t3));
+            let (a, b) = (TexelPair::<crate::simd::Portable>::from_texels(t0, t1), TexelPair::from_texels(t2, t3));
+            let (pa, pb) = (portable::TexelPair::<crate::simd::Portable>::from_texels(t0, t1), portable::TexelPair::from_texels(t2, t3));
             let l = a.lerp(b, Weights::pair(w0, w1));
             let pl = pa.lerp(pb, portable::Weights::pair(w0, w1));
             assert_eq!(l.lanes(), pl.lanes());
@@ -298,42 +284,13 @@ mod tests {
         }
     }
 
-    /// The SSE2 form of `pmulhrsw` against the instruction, over every
-    /// weight and a spread of values (both signs, the extremes).
-    #[cfg(target_arch = "x86_64")]
-    #[test]
-    fn the_sse2_mulhrs_equals_pmulhrsw() {
-        use std::arch::x86_64::*;
-        assert!(std::arch::is_x86_feature_detected!("ssse3"), "the test machine has SSSE3");
-        let sse2 = |x: i16, w: i16| unsafe {
-            let (x, w) = (_mm_set1_epi16(x), _mm_set1_epi16(w));
-            let hi = _mm_mulhi_epi16(x, w);
-            let quarter = _mm_srli_epi16(_mm_mullo_epi16(x, w), 14);
-            let carry = _mm_srli_epi16(_mm_add_epi16(quarter, _mm_set1_epi16(1)), 1);
-            _mm_extract_epi16::<0>(_mm_add_epi16(_mm_add_epi16(hi, hi), carry)) as i16
-        };
-        #[target_feature(enable = "ssse3")]
-        fn native(x: i16, w: i16) -> i16 {
-            _mm_extract_epi16::<0>(_mm_mulhrs_epi16(_mm_set1_epi16(x), _mm_set1_epi16(w))) as i16
-        }
-        let xs = (-32768..=32767).step_by(97).chain([-32768, -32767, -1, 0, 1, 32767]);
-        for x in xs {
-            for w in (-32768..=32767i32).step_by(61).chain([-32768, 0, 1, 16384, 32767]) {
-                let (x, w) = (x as i16, w as i16);
-                // SAFETY: SSSE3 checked above.
-                assert_eq!(sse2(x, w), unsafe { native(x, w) }, "{x} * {w}");
-                assert_eq!(sse2(x, w), ((x as i32 * w as i32 + (1 << 14)) >> 15) as i16, "{x} * {w}");
-            }
-        }
-    }
-
     #[test]
     fn a_lerp_stays_between_its_end_points_and_is_within_a_hundredth_of_a_step() {
         let mut s = 11;
         for _ in 0..20_000 {
             let (x, y) = (rng(&mut s) as u8, rng(&mut s) as u8);
             let w = (rng(&mut s) % 10_000) as f32 / 10_000.0;
-            let l = TexelPair::from_texels(x as u32, 0).lerp(TexelPair::from_texels(y as u32, 0), Weights::splat(weight_units(w)));
+            let l = TexelPair::<Portable>::from_texels(x as u32, 0).lerp(TexelPair::from_texels(y as u32, 0), Weights::splat(weight_units(w)));
             let got = l.lanes()[0] as f32 / 128.0;
             let exact = x as f32 + (y as f32 - x as f32) * w;
             assert!(got >= x.min(y) as f32 && got <= x.max(y) as f32, "{x} {y} {w}: {got}");
@@ -345,7 +302,7 @@ mod tests {
     fn end_points_and_bytes_round_trip_exactly() {
         for k in 0..=255u32 {
             let t = k * 0x0101_0101;
-            let p = TexelPair::from_texels(t, 0);
+            let p = TexelPair::<Portable>::from_texels(t, 0);
             assert_eq!(p.low_to_rgba8(), t);
             assert_eq!(p.lerp(TexelPair::from_texels(0, 0), Weights::splat(0)).low_to_rgba8(), t);
             assert_eq!(Accum::zero().add_low(p).add_low(p).add_low(p).mean_to_rgba8(3), t);

@@ -1,7 +1,9 @@
 //! Level-0 filters without mips: point (GL NEAREST) and bilinear (GL LINEAR).
 
 use super::SampleKernel;
-use crate::simd::Simd;
+use crate::simd::{PairMath, Portable, Simd};
+#[cfg(target_arch = "x86_64")]
+use crate::simd::Sse41;
 use super::lod::UvDerivatives;
 use super::run::{Run, by_groups_from, each_pixel};
 use super::texels::{Arith, FixedArith, Texels};
@@ -50,15 +52,24 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> PointKernel<'_, WU, WV, D> {
     /// where `simd` has SSE4.1.
     #[inline(always)]
     fn fixed_from<S: Simd>(&self, simd: S, run: &Run, out: &mut [u32], start: usize) {
-        let one = |k: usize| self.fixed(run.uv(k));
         #[cfg(target_arch = "x86_64")]
         if let Some(sse) = simd.sse41() {
-            let four =
-                |k| super::wide::nearest4(sse, &self.0, self.0.level(0), Run::four(&run.u, k), Run::four(&run.v, k));
-            return by_groups_from(run, out, start, four, one);
+            // SAFETY: the Sse41 token proves the CPU has SSE4.1.
+            return unsafe { self.fixed_from_sse41(sse, run, out, start) };
         }
         let _ = simd;
+        let one = |k: usize| self.fixed(run.uv(k));
         let four = |k: usize| std::array::from_fn(|i| one(k + i));
+        by_groups_from(run, out, start, four, one);
+    }
+
+    /// [`Self::fixed_from`] four at a time, compiled with SSE4.1.
+    #[cfg(target_arch = "x86_64")]
+    #[inline]
+    #[target_feature(enable = "sse4.1")]
+    fn fixed_from_sse41(&self, sse: Sse41, run: &Run, out: &mut [u32], start: usize) {
+        let one = |k: usize| self.fixed(run.uv(k));
+        let four = |k| super::wide::nearest4(sse, &self.0, self.0.level(0), Run::four(&run.u, k), Run::four(&run.v, k));
         by_groups_from(run, out, start, four, one);
     }
 }
@@ -76,7 +87,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for BilinearKernel
     #[inline(always)]
     fn shade_run_scalar(&self, run: &Run, out: &mut [u32]) {
         if D::BYTES_ARE_LINEAR {
-            each_pixel(run, out, |uv, _| self.fixed(uv));
+            each_pixel(run, out, |uv, _| self.fixed::<Portable>(uv));
         } else {
             super::shade_run_f32(self, run, out);
         }
@@ -93,27 +104,36 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for BilinearKernel
 }
 
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> BilinearKernel<'_, WU, WV, D> {
-    /// One pixel on a UNORM texture, in fixed point.
+    /// One pixel on a UNORM texture, in fixed point with `M`'s lerps.
     #[inline(always)]
-    fn fixed(&self, uv: Vec2) -> u32 {
-        FixedArith::finish(self.0.bilinear_in::<FixedArith>(0, uv))
+    fn fixed<M: PairMath>(&self, uv: Vec2) -> u32 {
+        FixedArith::<M>::finish(self.0.bilinear_in::<FixedArith<M>>(0, uv))
     }
 
     /// Pixels `start..` of the run on a UNORM texture, four at a time
     /// where `simd` has SSE4.1.
     #[inline(always)]
     fn fixed_from<S: Simd>(&self, simd: S, run: &Run, out: &mut [u32], start: usize) {
-        let one = |k: usize| self.fixed(run.uv(k));
         #[cfg(target_arch = "x86_64")]
         if let Some(sse) = simd.sse41() {
-            let four = |k| {
-                super::wide::bilinear4(sse, &self.0, self.0.level(0), Run::four(&run.u, k), Run::four(&run.v, k))
-                    .to_rgba8()
-            };
-            return by_groups_from(run, out, start, four, one);
+            // SAFETY: the Sse41 token proves the CPU has SSE4.1.
+            return unsafe { self.fixed_from_sse41(sse, run, out, start) };
         }
         let _ = simd;
+        let one = |k: usize| self.fixed::<Portable>(run.uv(k));
         let four = |k: usize| std::array::from_fn(|i| one(k + i));
+        by_groups_from(run, out, start, four, one);
+    }
+
+    /// [`Self::fixed_from`] four at a time, compiled with SSE4.1.
+    #[cfg(target_arch = "x86_64")]
+    #[inline]
+    #[target_feature(enable = "sse4.1")]
+    fn fixed_from_sse41(&self, sse: Sse41, run: &Run, out: &mut [u32], start: usize) {
+        let one = |k: usize| self.fixed::<Sse41>(run.uv(k));
+        let four = |k| {
+            super::wide::bilinear4(sse, &self.0, self.0.level(0), Run::four(&run.u, k), Run::four(&run.v, k)).to_rgba8()
+        };
         by_groups_from(run, out, start, four, one);
     }
 }

@@ -4,7 +4,9 @@
 
 use super::fixed::{Accum, TexelPair, Weights, weight_units};
 use super::wrap::{INDEX_LIMIT, WrapAxis, floor_index};
+use crate::simd::{PairMath, Portable};
 use crate::texture::{Level, TexelDecode};
+use std::marker::PhantomData;
 use glam::{Vec2, Vec4};
 
 /// The arithmetic a filter runs in. [`FloatArith`] (linear f32, the
@@ -76,32 +78,35 @@ impl Arith for FloatArith {
 /// 15-bit fixed point on the stored bytes (see [`super::fixed`]), for
 /// encodings whose bytes are linear ([`TexelDecode::BYTES_ARE_LINEAR`]);
 /// outputs packed RGBA8. The value's low texel is the result.
+/// `M` is the token whose `pmulhrsw` the lerps use (`S::Pair` in a vector
+/// root; [`Portable`], the SSE2 form, in the scalar reference): the same
+/// bits either way.
 #[derive(Debug, Clone, Copy)]
-pub struct FixedArith;
+pub struct FixedArith<M = Portable>(PhantomData<M>);
 
-impl Arith for FixedArith {
-    type Value = TexelPair;
+impl<M: PairMath> Arith for FixedArith<M> {
+    type Value = TexelPair<M>;
     type Sum = Accum;
     type Out = u32;
     #[inline(always)]
-    fn texel<D: TexelDecode>(_: &D, t: u32) -> TexelPair {
+    fn texel<D: TexelDecode>(_: &D, t: u32) -> TexelPair<M> {
         debug_assert!(D::BYTES_ARE_LINEAR);
         TexelPair::from_texels(t, t)
     }
     #[inline(always)]
-    fn lerp(a: TexelPair, b: TexelPair, w: f32) -> TexelPair {
+    fn lerp(a: TexelPair<M>, b: TexelPair<M>, w: f32) -> TexelPair<M> {
         a.lerp(b, Weights::splat(weight_units(w)))
     }
     /// Both rows in one value: `[t00 | t01]` and `[t10 | t11]` lerped by
     /// `wx` give `[top | bottom]`; one more lerp against the swapped value.
     #[inline(always)]
-    fn bilinear<D: TexelDecode>(_: &D, t: [u32; 4], wx: f32, wy: f32) -> TexelPair {
+    fn bilinear<D: TexelDecode>(_: &D, t: [u32; 4], wx: f32, wy: f32) -> TexelPair<M> {
         debug_assert!(D::BYTES_ARE_LINEAR);
         let rows = TexelPair::from_texels(t[0], t[2]).lerp(TexelPair::from_texels(t[1], t[3]), Weights::splat(weight_units(wx)));
         rows.lerp(rows.swap_halves(), Weights::splat(weight_units(wy)))
     }
     #[inline(always)]
-    fn finish(v: TexelPair) -> u32 {
+    fn finish(v: TexelPair<M>) -> u32 {
         v.low_to_rgba8()
     }
     #[inline(always)]
@@ -109,7 +114,7 @@ impl Arith for FixedArith {
         Accum::zero()
     }
     #[inline(always)]
-    fn add(s: Accum, v: TexelPair) -> Accum {
+    fn add(s: Accum, v: TexelPair<M>) -> Accum {
         s.add_low(v)
     }
     #[inline(always)]

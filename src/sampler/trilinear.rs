@@ -53,7 +53,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
                 // SAFETY: the Avx2 token proves the CPU has AVX2.
                 return unsafe { self.run_wide8(sse, simd.avx512(), run, out) };
             }
-            return self.run_wide(sse, run, out);
+            // SAFETY: the Sse41 token proves the CPU has SSE4.1.
+            return unsafe { self.run_wide(sse, run, out) };
         }
         let _ = simd;
         self.shade_run_scalar(run, out);
@@ -69,7 +70,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     /// the last `n % 4` pixels, the scalar fixed-point filter. Both give the
     /// same bits.
     #[cfg(target_arch = "x86_64")]
-    #[inline(always)]
+    #[inline]
+    #[target_feature(enable = "sse4.1")]
     fn run_wide(&self, sse: Sse41, run: &Run, out: &mut [u32]) {
         let n = run.len().min(out.len());
         let groups = n / 4 * 4;
@@ -77,14 +79,15 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
             self.group4(sse, run, 4 * g, None, o);
         }
         for (k, o) in out.iter_mut().enumerate().take(n).skip(groups) {
-            *o = self.filter::<FixedArith>(run.uv(k), &run.derivatives(k));
+            *o = self.filter::<FixedArith<Sse41>>(run.uv(k), &run.derivatives(k));
         }
     }
 
     /// Pixels `k..k + 4` into `o`, with their clamped LODs when already
     /// known (else computed here).
     #[cfg(target_arch = "x86_64")]
-    #[inline(always)]
+    #[inline]
+    #[target_feature(enable = "sse4.1")]
     fn group4(&self, sse: Sse41, run: &Run, k: usize, lam: Option<[f32; 4]>, o: &mut [u32]) {
         use super::wide::{lambda4, weight_units4};
         let last = self.texels.last_level();
@@ -104,7 +107,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
             Some(vals) => o.copy_from_slice(&vals.to_rgba8()),
             None => {
                 for (i, o) in o.iter_mut().enumerate() {
-                    *o = self.filter_at::<FixedArith>(run.uv(k + i), lam[i]);
+                    *o = self.filter_at::<FixedArith<Sse41>>(run.uv(k + i), lam[i]);
                 }
             }
         }
@@ -224,7 +227,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
 
     /// The texel filter of level `l` for four pixels, fixed point.
     #[cfg(target_arch = "x86_64")]
-    #[inline(always)]
+    #[inline]
+    #[target_feature(enable = "sse4.1")]
     fn texel4(&self, sse: Sse41, l: usize, u: [f32; 4], v: [f32; 4]) -> super::wide::Quad {
         use super::wide::{Quad, bilinear4, nearest4};
         let t = &self.texels;

@@ -1,9 +1,9 @@
 //! Four pixels (or four anisotropic probes) at a time with SSE4.1, chosen
-//! at run time: each entry takes the [`Sse41`] token that proves the CPU
-//! has it, and is `#[inline(always)]` so that it and its intrinsics are
-//! compiled into the SSE4.1 or AVX2 root that holds the token. A [`Quad`]
-//! exists only as the result of such an entry, so its methods rely on the
-//! same proof. The clamped LOD of four pixels
+//! at run time: every function is compiled with SSE4.1
+//! (`#[target_feature]`, so its closures are too, and it inlines into the
+//! SSE4.1 and AVX2 roots), and the entries take the [`Sse41`] token that
+//! proves the CPU has it, which is what callers outside such a function
+//! cite for the `unsafe` call. The clamped LOD of four pixels
 //! ([`lambda4`]), their nearest texels ([`nearest4`]) and bilinear
 //! footprints ([`bilinear4`]) on one level, and [`Quad`], four pixels'
 //! fixed-point values two per register for the remaining lerps.
@@ -36,7 +36,8 @@ pub type Lanes = [f32; 4];
 
 /// The stored texels GL NEAREST picks on `level` for the four coordinates
 /// (the lane-wise [`Texels::nearest_texel`]).
-#[inline(always)]
+#[inline]
+#[target_feature(enable = "sse4.1")]
 pub fn nearest4<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
     _: Sse41,
     t: &Texels<'_, WU, WV, D>,
@@ -101,24 +102,25 @@ pub(super) const PAIR: [[i8; 16]; 2] = {
     m
 };
 
-#[inline(always)]
+#[inline]
+#[target_feature(enable = "sse4.1")]
 fn shuffle(w: __m128i, mask: &[i8; 16]) -> __m128i {
-    // SAFETY: only reached from entries holding the Sse41 token.
+    // SAFETY: the load reads the 16 bytes of `mask`.
     unsafe { _mm_shuffle_epi8(w, _mm_loadu_si128(mask.as_ptr().cast())) }
 }
 
 /// `a + mulhrs(b - a, w)`, `TexelPair::lerp`'s lanes.
-#[inline(always)]
+#[inline]
+#[target_feature(enable = "sse4.1")]
 fn lerp16(a: __m128i, b: __m128i, w: __m128i) -> __m128i {
-    // SAFETY: value operations.
-    unsafe { _mm_add_epi16(a, _mm_mulhrs_epi16(_mm_sub_epi16(b, a), w)) }
+    _mm_add_epi16(a, _mm_mulhrs_epi16(_mm_sub_epi16(b, a), w))
 }
 
 /// Four RGBA8 texels `[t0, t1, t2, t3]` as 15-bit lanes: `([t0 | t1], [t2 | t3])`.
-#[inline(always)]
+#[inline]
+#[target_feature(enable = "sse4.1")]
 fn expand(t: __m128i) -> (__m128i, __m128i) {
-    // SAFETY: value operations.
-    unsafe {
+    {
         let z = _mm_setzero_si128();
         (_mm_slli_epi16(_mm_unpacklo_epi8(t, z), BYTE_SHIFT), _mm_slli_epi16(_mm_unpackhi_epi8(t, z), BYTE_SHIFT))
     }
@@ -126,7 +128,8 @@ fn expand(t: __m128i) -> (__m128i, __m128i) {
 
 impl Quad {
     /// Stored texels as the four pixels' values (nearest filtering).
-    #[inline(always)]
+    #[inline]
+    #[target_feature(enable = "sse4.1")]
     pub fn from_texels(t: [u32; 4]) -> Self {
         // SAFETY: value operations.
         let (lo, hi) = expand(unsafe { _mm_loadu_si128(t.as_ptr().cast()) });
@@ -135,13 +138,15 @@ impl Quad {
 
     /// Pixel `k`: `self + (other - self) * w[k]` with weights in 1/32768
     /// units in the i32 lanes of `w`.
-    #[inline(always)]
+    #[inline]
+    #[target_feature(enable = "sse4.1")]
     pub fn lerp(self, other: Self, w: __m128i) -> Self {
         Self { lo: lerp16(self.lo, other.lo, shuffle(w, &PAIR[0])), hi: lerp16(self.hi, other.hi, shuffle(w, &PAIR[1])) }
     }
 
     /// The four pixels rounded to RGBA8, as `TexelPair::low_to_rgba8`.
-    #[inline(always)]
+    #[inline]
+    #[target_feature(enable = "sse4.1")]
     pub fn to_rgba8(self) -> [u32; 4] {
         // SAFETY: value operations.
         unsafe {
@@ -153,10 +158,10 @@ impl Quad {
     }
 
     /// `acc` plus the first `used` pixels (anisotropic probes).
-    #[inline(always)]
+    #[inline]
+    #[target_feature(enable = "sse4.1")]
     pub fn add_to(self, acc: Accum, used: u32) -> Accum {
-        // SAFETY: value operations; lanes are non-negative.
-        unsafe {
+        {
             let z = _mm_setzero_si128();
             let parts = [
                 _mm_unpacklo_epi16(self.lo, z),
@@ -174,7 +179,8 @@ impl Quad {
 }
 
 /// [`weight_units`](super::fixed::weight_units) of four lanes.
-#[inline(always)]
+#[inline]
+#[target_feature(enable = "sse4.1")]
 pub fn weight_units4(_: Sse41, w: Lanes) -> __m128i {
     // SAFETY: value operations.
     unsafe {
@@ -186,7 +192,8 @@ pub fn weight_units4(_: Sse41, w: Lanes) -> __m128i {
 /// The fixed-point bilinear filter of level `level` at the four
 /// coordinates `(u[k], v[k])`, lane by lane
 /// [`Texels::bilinear_in::<FixedArith>`](super::Texels::bilinear_in).
-#[inline(always)]
+#[inline]
+#[target_feature(enable = "sse4.1")]
 pub fn bilinear4<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
     sse: Sse41,
     t: &Texels<'_, WU, WV, D>,
@@ -263,7 +270,8 @@ pub fn bilinear4<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
 /// [`WrapAxis::wrap`] on four lanes: repeat and mirror on power-of-two
 /// axes are masks (mirror as `min(m, 2n - 1 - m)` of `m = i mod 2n`, which
 /// equals GL's fold), clamp is a max/min; other cases wrap lane by lane.
-#[inline(always)]
+#[inline]
+#[target_feature(enable = "sse4.1")]
 fn wrap_lanes<W: WrapAxis>(w: &W, i: __m128i, a: &AxisSize) -> __m128i {
     let n = a.len() as i32;
     let pot = a.len().is_power_of_two();
@@ -294,10 +302,10 @@ fn wrap_lanes<W: WrapAxis>(w: &W, i: __m128i, a: &AxisSize) -> __m128i {
 /// The wrapped `i + 1` given the wrapped `i` (`x = wrap(i)`): on a
 /// non-power-of-two repeat axis that is `x + 1`, or 0 past the last texel,
 /// which saves a second remainder; otherwise the plain wrap of `i + 1`.
-#[inline(always)]
+#[inline]
+#[target_feature(enable = "sse4.1")]
 fn wrap_next<W: WrapAxis>(w: &W, x: __m128i, i: __m128i, a: &AxisSize) -> __m128i {
-    // SAFETY: value operations (SSE4.1 enabled at compile time).
-    unsafe {
+    {
         if W::MODE == Some(WrapMode::Repeat) && !a.len().is_power_of_two() {
             let next = _mm_add_epi32(x, _mm_set1_epi32(1));
             return _mm_andnot_si128(_mm_cmpeq_epi32(next, _mm_set1_epi32(a.len() as i32)), next);
@@ -309,10 +317,10 @@ fn wrap_next<W: WrapAxis>(w: &W, x: __m128i, i: __m128i, a: &AxisSize) -> __m128
 /// `i mod d` in `0..d` of four lanes with `|i| <= 2^30 + 1`, `d <= 2^15`,
 /// `inv = 1 / d` (see [`AxisSize::inverse`]): exact, the same integers as
 /// the scalar remainder.
-#[inline(always)]
+#[inline]
+#[target_feature(enable = "sse4.1")]
 fn rem_lanes(i: __m128i, d: i32, inv: f64) -> __m128i {
-    // SAFETY: value operations (SSE4.1 enabled at compile time).
-    unsafe {
+    {
         let (dd, inv) = (_mm_set1_pd(f64::from(d)), _mm_set1_pd(inv));
         let half = |x: __m128d| _mm_cvttpd_epi32(_mm_sub_pd(x, _mm_mul_pd(_mm_floor_pd(_mm_mul_pd(x, inv)), dd)));
         let lo = half(_mm_cvtepi32_pd(i));
@@ -324,13 +332,15 @@ fn rem_lanes(i: __m128i, d: i32, inv: f64) -> __m128i {
     }
 }
 
-#[inline(always)]
+#[inline]
+#[target_feature(enable = "sse4.1")]
 fn to_u32(v: __m128i) -> [u32; 4] {
     // SAFETY: __m128i and [u32; 4] have the same size; every bit pattern is valid.
     unsafe { std::mem::transmute::<__m128i, [u32; 4]>(v) }
 }
 
-#[inline(always)]
+#[inline]
+#[target_feature(enable = "sse4.1")]
 fn to_i32(v: __m128i) -> [i32; 4] {
     // SAFETY: __m128i and [i32; 4] have the same size; every bit pattern is valid.
     unsafe { std::mem::transmute::<__m128i, [i32; 4]>(v) }
@@ -341,7 +351,8 @@ fn to_i32(v: __m128i) -> [i32; 4] {
 /// one of its special cases (a NaN or infinite derivative, a square that
 /// under- or overflows, or the `Exact` model with its f64 SVD): the caller
 /// then takes the scalar path for the group.
-#[inline(always)]
+#[inline]
+#[target_feature(enable = "sse4.1")]
 pub fn lambda4(_: Sse41, lod: &LodParams, size: Vec2, run: &Run, k: usize) -> Option<Lanes> {
     // SAFETY: as in bilinear4; `Run::four` bounds-checks the loads.
     unsafe {
@@ -374,10 +385,10 @@ pub fn lambda4(_: Sse41, lod: &LodParams, size: Vec2, run: &Run, k: usize) -> Op
 
 /// [`fast_log2`](super::fast_log2) on four lanes (table lookups per lane),
 /// or `None` if a lane is zero, subnormal, infinite, NaN or negative.
-#[inline(always)]
+#[inline]
+#[target_feature(enable = "sse4.1")]
 fn log2_4(x: __m128) -> Option<__m128> {
-    // SAFETY: value operations; table indices are < 256 by construction.
-    unsafe {
+    {
         let bits = _mm_castps_si128(x);
         let exp = _mm_srli_epi32(bits, 23);
         // exp in 1..=254 (a set sign bit gives exp >= 256).
@@ -430,10 +441,15 @@ mod tests {
             for c in idx.chunks(4) {
                 let mut l = [0i32; 4];
                 l[..c.len()].copy_from_slice(c);
-                // SAFETY: value operations.
-                let v = unsafe { _mm_loadu_si128(l.as_ptr().cast()) };
-                let rep = to_u32(wrap_lanes(&super::super::RepeatWrap, v, &a));
-                let mir = to_u32(wrap_lanes(&super::super::MirrorWrap, v, &a));
+                assert!(Sse41::new().is_some(), "an x86_64 test machine has SSE4.1");
+                // SAFETY: the load reads `l`; SSE4.1 checked above.
+                let (rep, mir) = unsafe {
+                    let v = _mm_loadu_si128(l.as_ptr().cast());
+                    (
+                        to_u32(wrap_lanes(&super::super::RepeatWrap, v, &a)),
+                        to_u32(wrap_lanes(&super::super::MirrorWrap, v, &a)),
+                    )
+                };
                 for (k, &i) in l.iter().enumerate() {
                     assert_eq!(rep[k], super::super::RepeatWrap.wrap(i, &a), "repeat n {n} i {i}");
                     assert_eq!(mir[k], super::super::MirrorWrap.wrap(i, &a), "mirror n {n} i {i}");

@@ -193,6 +193,9 @@ pub(crate) trait WithSimd {
 pub(crate) trait Simd: Copy + Send + Sync + fmt::Debug + 'static {
     /// The set this token proves.
     const SET: InstructionSet;
+    /// The 16-bit lane arithmetic of the scalar fixed-point filters in
+    /// this set's roots (`pmulhrsw` itself from SSSE3 on).
+    type Pair: PairMath;
     /// Runs `op` in a function compiled with this set's features.
     fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output;
     /// SSE4.1, where this set includes it.
@@ -215,6 +218,7 @@ pub(crate) struct Portable;
 
 impl Simd for Portable {
     const SET: InstructionSet = InstructionSet::Portable;
+    type Pair = Portable;
     #[inline(always)]
     fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output {
         op.with_simd(self)
@@ -238,6 +242,36 @@ impl Simd for Portable {
     #[inline(always)]
     fn vnni(self) -> Option<Avx512Vnni> {
         None
+    }
+}
+
+/// The one operation of the scalar fixed-point filters' two-texel values
+/// (`sampler::fixed::TexelPair`) that differs between sets: the rounding
+/// high product `(x * w + 2^14) >> 15` per i16 lane, wrapping to 16 bits.
+/// Implemented by the tokens themselves; a `TexelPair<Sse41>` is only made
+/// by code that holds an [`Sse41`] proof (through `S::Pair`).
+pub(crate) trait PairMath: Copy + Send + Sync + 'static {
+    /// `pmulhrsw` on eight i16 lanes.
+    #[cfg(target_arch = "x86_64")]
+    fn mulhrs(x: std::arch::x86_64::__m128i, w: std::arch::x86_64::__m128i) -> std::arch::x86_64::__m128i;
+}
+
+/// SSE2 only (the x86_64 baseline), from the high and low products: with
+/// `p = hi * 2^16 + lo` (`lo` unsigned), `(p + 2^14) >> 15` is
+/// `2 hi + ((lo + 2^14) >> 15)`, and the carry term is `((lo >> 14) + 1) >> 1`
+/// (0, 1, 1, 2 for the four quarters of `lo`).
+impl PairMath for Portable {
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn mulhrs(x: std::arch::x86_64::__m128i, w: std::arch::x86_64::__m128i) -> std::arch::x86_64::__m128i {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 value operations (the x86_64 baseline).
+        unsafe {
+            let hi = _mm_mulhi_epi16(x, w);
+            let quarter = _mm_srli_epi16(_mm_mullo_epi16(x, w), 14);
+            let carry = _mm_srli_epi16(_mm_add_epi16(quarter, _mm_set1_epi16(1)), 1);
+            _mm_add_epi16(_mm_add_epi16(hi, hi), carry)
+        }
     }
 }
 
@@ -291,6 +325,28 @@ mod tests {
         #[inline(always)]
         fn with_simd<S: Simd>(self, _: S) -> InstructionSet {
             S::SET
+        }
+    }
+
+    /// The SSE2 form of `pmulhrsw` (the portable root's) against the
+    /// instruction and the formula, over a spread of values and weights.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_sse2_mulhrs_equals_pmulhrsw() {
+        use std::arch::x86_64::*;
+        Sse41::new().expect("an x86_64 test machine has SSE4.1");
+        let lane = |f: fn(__m128i, __m128i) -> __m128i, x: i16, w: i16| {
+            // SAFETY: SSE2 value operations; pmulhrsw checked above.
+            unsafe { _mm_extract_epi16::<0>(f(_mm_set1_epi16(x), _mm_set1_epi16(w))) as i16 }
+        };
+        let xs = (-32768..=32767i32).step_by(97).chain([-32768, -32767, -1, 0, 1, 32767]);
+        for x in xs {
+            for w in (-32768..=32767i32).step_by(61).chain([-32768, 0, 1, 16384, 32767]) {
+                let (x, w) = (x as i16, w as i16);
+                let sse2 = lane(<Portable as PairMath>::mulhrs, x, w);
+                assert_eq!(sse2, lane(<Sse41 as PairMath>::mulhrs, x, w), "{x} * {w}");
+                assert_eq!(sse2, ((x as i32 * w as i32 + (1 << 14)) >> 15) as i16, "{x} * {w}");
+            }
         }
     }
 

@@ -1,7 +1,8 @@
 //! The x86_64 tokens: each made only after run-time detection found its
 //! features, and each entering a `#[target_feature]` root in `vectorize`.
 
-use super::{InstructionSet, Simd, WithSimd};
+use super::{InstructionSet, PairMath, Simd, WithSimd};
+use std::arch::x86_64::{__m128i, _mm_mulhrs_epi16};
 
 /// SSE4.1 (with SSSE3's `pmulhrsw` and `pshufb`).
 #[derive(Debug, Clone, Copy)]
@@ -71,8 +72,19 @@ fn avx2_root<Op: WithSimd, S: Simd>(s: S, op: Op) -> Op::Output {
     op.with_simd(s)
 }
 
+/// `pmulhrsw` (SSSE3).
+impl PairMath for Sse41 {
+    #[inline(always)]
+    fn mulhrs(x: __m128i, w: __m128i) -> __m128i {
+        // SAFETY: only instantiated through `S::Pair` of a token proving
+        // SSE4.1 (see `PairMath`); a value operation.
+        unsafe { _mm_mulhrs_epi16(x, w) }
+    }
+}
+
 impl Simd for Sse41 {
     const SET: InstructionSet = InstructionSet::Sse41;
+    type Pair = Sse41;
     #[inline(always)]
     fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output {
         // SAFETY: the token exists only where the CPU has SSE4.1.
@@ -98,6 +110,7 @@ impl Simd for Sse41 {
 
 impl Simd for Avx2 {
     const SET: InstructionSet = InstructionSet::Avx2;
+    type Pair = Sse41;
     #[inline(always)]
     fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output {
         // SAFETY: the token exists only where the CPU has the root's features.
@@ -123,6 +136,7 @@ impl Simd for Avx2 {
 
 impl Simd for Avx512 {
     const SET: InstructionSet = InstructionSet::Avx512;
+    type Pair = Sse41;
     #[inline(always)]
     fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output {
         // SAFETY: the token exists only where the CPU has AVX2 and more.
@@ -148,6 +162,7 @@ impl Simd for Avx512 {
 
 impl Simd for Avx512Vnni {
     const SET: InstructionSet = InstructionSet::Avx512Vnni;
+    type Pair = Sse41;
     #[inline(always)]
     fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output {
         // SAFETY: the token exists only where the CPU has AVX2 and more.
