@@ -6,7 +6,7 @@
 //!     [--frames N] [--threads N]
 //! ```
 //! The last line on stdout is one JSON object (SCENES.md). Bad input exits
-//! non-zero with one message on stderr and writes no file.
+//! non-zero with one message on stderr and leaves `--out` as it was.
 
 use clap::Parser;
 use std::path::PathBuf;
@@ -23,7 +23,8 @@ struct Args {
     /// trilinear, aniso2, aniso4, aniso8, aniso16, ewa.
     #[arg(long)]
     mode: FilterMode,
-    /// Output PNG (written only when the render succeeds).
+    /// Output PNG (replaced only when the render succeeds; a failed run
+    /// leaves whatever is there untouched).
     #[arg(long)]
     out: PathBuf,
     /// Anti-aliasing.
@@ -53,8 +54,8 @@ fn main() -> ExitCode {
     let args = match Args::try_parse() {
         Ok(a) => a,
         Err(e) if e.use_stderr() => {
+            // A parse error never touches --out: nothing was rendered.
             eprintln!("render: {}", e.to_string().lines().next().unwrap_or("bad arguments"));
-            remove_stale_output(raw_out_arg());
             return ExitCode::from(2);
         }
         Err(e) => {
@@ -69,29 +70,13 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
+            // Whatever is at --out stays exactly as it was: the PNG is
+            // written to a temporary file beside it and renamed over it
+            // only on success (Image::save_png).
             eprintln!("render: {e}");
-            remove_stale_output(Some(args.out.clone()));
             ExitCode::FAILURE
         }
     }
-}
-
-/// A file left at --out by an earlier run would pass for this run's
-/// result: a failed run removes it, so it leaves no PNG.
-fn remove_stale_output(out: Option<PathBuf>) {
-    if let Some(out) = out.filter(|p| p.is_file()) {
-        let _ = std::fs::remove_file(out);
-    }
-}
-
-/// The `--out` value from the raw arguments (when clap rejected them).
-fn raw_out_arg() -> Option<PathBuf> {
-    let args: Vec<String> = std::env::args().collect();
-    args.iter().enumerate().find_map(|(i, a)| match a.strip_prefix("--out=") {
-        Some(v) => Some(PathBuf::from(v)),
-        None if a == "--out" => args.get(i + 1).map(PathBuf::from),
-        None => None,
-    })
 }
 
 fn run(args: &Args) -> texrast::Result<String> {

@@ -1,5 +1,5 @@
 //! The `render` example as a command: SCENES.md's JSON line on success, one
-//! clear message and no PNG on bad input.
+//! clear message on bad input, and `--out` left exactly as it was.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -59,7 +59,53 @@ fn assert_fails_cleanly(args: &[&str], out: &Path, needle: &str) {
     assert!(err.contains(needle), "stderr {err:?} lacks {needle:?}");
     assert_eq!(err.trim_end().lines().count(), 1, "one message: {err:?}");
     assert!(!err.contains("panicked"), "{err}");
-    assert!(!out.exists(), "a failed run leaves no PNG at --out");
+    assert_eq!(std::fs::read(out).unwrap(), b"stale", "a failed run leaves --out as it was");
+    assert_no_temporary_files_beside(out);
+}
+
+/// No `.NAME.tmp*` left in the directory of `out` after a run.
+fn assert_no_temporary_files_beside(out: &Path) {
+    let prefix = format!(".{}.tmp", out.file_name().unwrap().to_str().unwrap());
+    for entry in std::fs::read_dir(out.parent().unwrap()).unwrap() {
+        let name = entry.unwrap().file_name();
+        assert!(!name.to_str().unwrap().starts_with(&prefix), "temporary file {name:?} left beside --out");
+    }
+}
+
+#[test]
+fn a_failed_run_keeps_a_non_png_file_at_out() {
+    let out = tmp("notes.txt");
+    std::fs::write(&out, b"precious\n").unwrap();
+    let o = run(&["nosuch.json", "--mode", "point", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read(&out).unwrap(), b"precious\n", "notes.txt must survive a failed run");
+    assert_no_temporary_files_beside(&out);
+}
+
+#[test]
+fn a_failed_run_keeps_the_png_of_an_earlier_successful_run() {
+    let out = tmp("earlier.png");
+    let o = out.to_str().unwrap();
+    let scene = assets().join("peers/texel_grid.json");
+    let ok = run(&[scene.to_str().unwrap(), "--mode", "point", "--out", o, "--frames", "1"]);
+    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+    let before = std::fs::read(&out).unwrap();
+    assert!(before.starts_with(b"\x89PNG"), "the first run wrote a PNG");
+    // A render failure (missing scene), a parse failure (bad mode) and a
+    // failure after the scene loaded (missing texture) all leave it alone.
+    let no_tex = tmp("earlier_no_texture.json");
+    let text = std::fs::read_to_string(&scene).unwrap();
+    std::fs::write(&no_tex, text.replace("grid256x192.png", "missing.png")).unwrap();
+    for args in [
+        vec!["nosuch.json", "--mode", "point", "--out", o],
+        vec![scene.to_str().unwrap(), "--mode", "cubic", "--out", o],
+        vec![no_tex.to_str().unwrap(), "--mode", "point", "--out", o],
+    ] {
+        let failed = run(&args);
+        assert!(!failed.status.success(), "{args:?} should fail");
+        assert_eq!(std::fs::read(&out).unwrap(), before, "{args:?} changed the earlier PNG");
+    }
+    assert_no_temporary_files_beside(&out);
 }
 
 #[test]

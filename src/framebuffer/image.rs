@@ -49,8 +49,10 @@ impl Image {
         [self.data[i], self.data[i + 1], self.data[i + 2], self.data[i + 3]]
     }
 
-    /// Writes a PNG atomically: into a temporary file beside `path`, then
-    /// renamed, so a failure never leaves a partial or stale file.
+    /// Writes a PNG atomically: into a temporary file beside `path` (same
+    /// directory, so the rename is atomic), renamed over `path` only once
+    /// the PNG is complete. On any failure the temporary file is removed
+    /// and whatever was at `path` is left exactly as it was.
     pub fn save_png(&self, path: impl AsRef<Path>) -> Result<()> {
         save_rgba8_png(path.as_ref(), self.width, self.height, &self.data)
     }
@@ -64,7 +66,10 @@ pub fn save_rgba8_png(path: &Path, width: u32, height: u32, data: &[u8]) -> Resu
     })?;
     let mut tmp_name = std::ffi::OsString::from(".");
     tmp_name.push(file_name);
-    tmp_name.push(format!(".tmp{}", std::process::id()));
+    // Process id and a counter: concurrent saves never share a temporary.
+    static SAVES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = SAVES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    tmp_name.push(format!(".tmp{}-{n}", std::process::id()));
     let tmp = path.with_file_name(tmp_name);
     let result = image::save_buffer_with_format(&tmp, data, width, height, image::ColorType::Rgba8, image::ImageFormat::Png)
         .map_err(|source| Error::Image { path: path.to_path_buf(), source })
