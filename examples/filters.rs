@@ -1,5 +1,6 @@
 //! Renders one floor to the horizon with every filter mode and writes
-//! `<mode>.png` for each plus `filters_sheet.png`, all modes side by side.
+//! `<mode>.png` for each plus `filters_sheet.png`, all modes side by side,
+//! each tile labelled with its mode's name.
 //!
 //! ```text
 //! cargo run --release --example filters -- OUT_DIR
@@ -28,6 +29,11 @@ const GAP: u32 = 4;
 
 #[path = "common/out_dir.rs"]
 mod out_dir;
+#[path = "common/labels.rs"]
+mod labels;
+
+/// Height of the mode names drawn on the sheet, pixels.
+const LABEL_SIZE: u32 = 20;
 
 fn main() -> ExitCode {
     out_dir::main_with_out_dir("filters", run)
@@ -51,6 +57,16 @@ fn run(dir: &Path) -> Result<(), String> {
         images.push(image);
     }
     let sheet_img = sheet(&images, SHEET_COLUMNS, GAP, [255, 255, 255, 255]);
+    // Each tile's mode name in its top-left corner.
+    let names: Vec<(i32, i32, String)> = modes
+        .iter()
+        .enumerate()
+        .map(|(k, m)| {
+            let (col, row) = ((k % SHEET_COLUMNS) as u32, (k / SHEET_COLUMNS) as u32);
+            ((col * (WIDTH + GAP)) as i32 + 6, (row * (HEIGHT + GAP)) as i32 + 6, m.to_string())
+        })
+        .collect();
+    let sheet_img = labels::draw_labels(&sheet_img, &names, LABEL_SIZE)?;
     let path = dir.join("filters_sheet.png");
     sheet_img.save_png(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let legend: Vec<String> = modes

@@ -1,23 +1,30 @@
-//! Renders a scene file (SCENES.md) to a PNG and prints timings as JSON.
+//! Renders a scene file (docs/scene-format.md) to a PNG and prints timings
+//! as JSON.
 //!
 //! ```text
 //! cargo run --release --example render -- SCENE.json --mode MODE --out OUT.png \
 //!     [--aa AA] [--lod MODEL] [--lod-granularity G] [--interp I] [--srgb] \
-//!     [--frames N] [--threads N]
+//!     [--encode-srgb] [--frames N] [--threads N]
 //! ```
-//! The last line on stdout is one JSON object (SCENES.md). Bad input exits
+//! The last line on stdout is one JSON object (docs/scene-format.md). Bad input exits
 //! non-zero with one message on stderr and leaves `--out` as it was.
 
 use clap::Parser;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
-use texrast::{AaMode, ColorEncoding, FilterMode, Interpolation, LodGranularity, LodModel, RenderOptions, Renderer};
+use texrast::{
+    AaMode, ColorEncoding, FilterMode, Interpolation, LodGranularity, LodModel, OutputEncoding, RenderOptions, Renderer,
+};
 
 #[derive(Parser, Debug)]
-#[command(about = "Render a texrast scene file to a PNG")]
+#[command(
+    about = "Render a texrast scene file to a PNG",
+    after_help = "The scene format, the options and the JSON line are described in docs/scene-format.md \
+                  in the texrast repository."
+)]
 struct Args {
-    /// The scene file (JSON, see SCENES.md).
+    /// The scene file (JSON, see docs/scene-format.md).
     scene: PathBuf,
     /// Filter mode: point, bilinear, mip_point, mip_bilinear, mip_linear,
     /// trilinear, aniso2, aniso4, aniso8, aniso16, ewa.
@@ -39,14 +46,20 @@ struct Args {
     /// Interpolation: perspective or affine.
     #[arg(long, default_value = "perspective")]
     interp: Interpolation,
-    /// Decode texels from sRGB.
+    /// Decode texels from sRGB (the output stays linear unless
+    /// --encode-srgb is given, so it looks darker than the texture).
     #[arg(long)]
     srgb: bool,
+    /// Encode the output image to sRGB for display (GL_FRAMEBUFFER_SRGB);
+    /// without it the PNG holds linear values, as comparisons require.
+    #[arg(long = "encode-srgb")]
+    encode_srgb: bool,
     /// Timed frames after one warm-up frame (1..=100000).
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     frames: u32,
-    /// Worker threads (default: all cores; 1..=256).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=256))]
+    /// Worker threads, 0..=256; 0 (the default) means one per core, as
+    /// Renderer::new(0) does.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(0..=256))]
     threads: Option<u32>,
 }
 
@@ -54,8 +67,9 @@ fn main() -> ExitCode {
     let args = match Args::try_parse() {
         Ok(a) => a,
         Err(e) if e.use_stderr() => {
-            // A parse error never touches --out: nothing was rendered.
-            eprintln!("render: {}", e.to_string().lines().next().unwrap_or("bad arguments"));
+            // clap's whole message (what is wrong, the missing arguments'
+            // names, the usage line). A parse error never touches --out.
+            eprint!("render: {}", e.render());
             return ExitCode::from(2);
         }
         Err(e) => {
@@ -85,13 +99,14 @@ fn run(args: &Args) -> texrast::Result<String> {
     }
     let file = texrast::scene_file::load_scene(&args.scene)?;
     let encoding = if args.srgb { ColorEncoding::Srgb } else { ColorEncoding::Linear };
-    let mut texture = texrast::texture::load_png(&file.texture_path, encoding)?;
+    let mut texture = file.load_texture(encoding)?;
     let opts = RenderOptions {
         mode: args.mode,
         lod_model: args.lod,
         aa: args.aa,
         granularity: args.lod_granularity,
         interp: args.interp,
+        output: if args.encode_srgb { OutputEncoding::Srgb } else { OutputEncoding::Linear },
         ..RenderOptions::default()
     };
     let plan = texrast::plan::RenderPlan::for_options(&opts);
@@ -121,9 +136,15 @@ fn run(args: &Args) -> texrast::Result<String> {
         "triangles": scene.triangles().len(),
         "frames": args.frames,
         "threads": renderer.threads(),
-        "median_ms": median,
-        "min_ms": times[0],
-        "mip_ms": mip_ms,
+        "median_ms": round_ms(median),
+        "min_ms": round_ms(times[0]),
+        "mip_ms": round_ms(mip_ms),
     })
     .to_string())
+}
+
+/// Milliseconds rounded to 4 decimals (0.1 microsecond), so the JSON line
+/// reads `1.8734`, not `1.8734229999999998`.
+fn round_ms(ms: f64) -> f64 {
+    (ms * 1e4).round() / 1e4
 }

@@ -31,6 +31,16 @@ pub enum Error {
         #[source]
         source: image::ImageError,
     },
+    /// The texture a scene file names (its `texture` field, resolved against
+    /// the scene file's folder) could not be read or decoded.
+    #[error("the scene's texture (field `texture`) {path}: {}", texture_reason(source))]
+    SceneTexture {
+        /// The texture's path as resolved.
+        path: PathBuf,
+        /// Why it could not be loaded.
+        #[source]
+        source: Box<Error>,
+    },
     /// A file could not be read or written.
     #[error("{path}: {source}")]
     Io {
@@ -40,6 +50,16 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+}
+
+/// What went wrong with a scene's texture, without repeating its path.
+fn texture_reason(e: &Error) -> String {
+    match e {
+        Error::Io { source, .. } => format!("cannot be read: {source}"),
+        Error::Image { source, .. } => format!("cannot be decoded: {source}"),
+        Error::InvalidTexture(m) => format!("cannot be used: {m}"),
+        other => other.to_string(),
+    }
 }
 
 /// The crate's result type.

@@ -4,7 +4,7 @@
 //! same builders let the tests assert that it is.
 //!
 //! Geometry is built in eye space (camera at the origin looking down -z,
-//! y up) as in [`crate::scenes`]; texture coordinates follow SCENES.md.
+//! y up) as in [`crate::scenes`]; texture coordinates follow docs/scene-format.md.
 
 use crate::error::{Error, Result};
 use crate::framebuffer::Image;

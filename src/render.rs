@@ -3,7 +3,7 @@
 
 use crate::aa::AaMode;
 use crate::error::{Error, Result};
-use crate::framebuffer::{Image, TILE_SIZE, TileBuffers, TileGrid, pack_unorm8};
+use crate::framebuffer::{Image, OutputEncoding, TILE_SIZE, TileBuffers, TileGrid, encode_srgb_in_place, pack_unorm8};
 use crate::plan::RenderPlan;
 use crate::raster::{Interpolation, LodGranularity, Piece, prepare_range};
 use crate::sampler::{FilterMode, KernelVisitor, LodModel, SampleKernel, Sampler, SamplerDesc};
@@ -32,6 +32,10 @@ pub struct RenderOptions {
     pub granularity: LodGranularity,
     /// Perspective-correct or affine uv.
     pub interp: Interpolation,
+    /// How the output image stores colour: linear (the default, as the
+    /// scene format requires) or sRGB-encoded for display (encoded once per
+    /// pixel after resolve; see [`OutputEncoding`]).
+    pub output: OutputEncoding,
 }
 
 impl Default for RenderOptions {
@@ -43,6 +47,7 @@ impl Default for RenderOptions {
             aa: AaMode::None,
             granularity: LodGranularity::Pixel,
             interp: Interpolation::Perspective,
+            output: OutputEncoding::Linear,
         }
     }
 }
@@ -77,7 +82,8 @@ impl std::fmt::Debug for Renderer {
 pub const MAX_THREADS: usize = 256;
 
 impl Renderer {
-    /// A renderer with `threads` workers; 0 means one per available core.
+    /// A renderer with `threads` workers; 0 means one per available core
+    /// (as `render --threads 0`), at most 256.
     /// Without the `parallel` feature every render is serial.
     pub fn new(threads: usize) -> Result<Self> {
         if threads > MAX_THREADS {
@@ -178,6 +184,10 @@ impl Renderer {
                 image: image.as_bytes_mut(),
             },
         )?;
+        // The resolve is done: encode for display if asked (GL_FRAMEBUFFER_SRGB).
+        if opts.output == OutputEncoding::Srgb {
+            encode_srgb_in_place(image);
+        }
         Ok(())
     }
 

@@ -1,10 +1,10 @@
 //! The scene: clip-space triangles with texture coordinates, as a vertex
-//! shader would output them (SCENES.md), independent of any file format.
+//! shader would output them (docs/scene-format.md), independent of any file format.
 
 use crate::error::{Error, Result};
 use crate::sampler::Wrap;
 
-/// Largest render target side (SCENES.md: 1..=16384).
+/// Largest render target side (docs/scene-format.md: 1..=16384).
 pub const MAX_TARGET_SIDE: u32 = 16384;
 
 /// One vertex: clip-space position (GL convention) and texture coordinates.

@@ -1,4 +1,5 @@
-//! Scene files: the JSON format of SCENES.md, read strictly and written back.
+//! Scene files: the JSON format of docs/scene-format.md, read strictly and
+//! written back.
 //!
 //! Reading happens in two passes:
 //! 1. a lexical scan of the raw text that rejects what JSON does not have
@@ -17,12 +18,13 @@
 use crate::error::{Error, Result};
 use crate::sampler::{Wrap, WrapMode};
 use crate::scene::{MAX_TARGET_SIDE, Scene, Triangle, Vertex};
+use crate::texture::{ColorEncoding, Texture};
 use serde::Deserialize;
 use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, SeqAccess, Visitor};
 use std::fmt::{self, Write as _};
 use std::path::{Path, PathBuf};
 
-/// The clear colour when a file has no `clear` field (SCENES.md).
+/// The clear colour when a file has no `clear` field (docs/scene-format.md).
 pub const DEFAULT_CLEAR: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
 
 /// The fields a scene file may have; anything else is an error.
@@ -45,8 +47,19 @@ pub struct SceneFile {
     pub texture_path: PathBuf,
 }
 
-/// Reads and validates a scene file; the texture path is resolved against
-/// the file's folder (the texture itself is not read).
+impl SceneFile {
+    /// Loads the scene's texture from [`Self::texture_path`] with texels in
+    /// `encoding`; an error says it is the scene's texture and names the
+    /// path ([`Error::SceneTexture`]).
+    pub fn load_texture(&self, encoding: ColorEncoding) -> Result<Texture> {
+        crate::texture::load_png(&self.texture_path, encoding)
+            .map_err(|e| Error::SceneTexture { path: self.texture_path.clone(), source: Box::new(e) })
+    }
+}
+
+/// Reads and validates a scene file (docs/scene-format.md); the texture
+/// path is resolved against the file's folder (the texture itself is not
+/// read: [`SceneFile::load_texture`] reads it).
 pub fn load_scene(path: &Path) -> Result<SceneFile> {
     let bytes = std::fs::read(path).map_err(|source| Error::Io {
         path: path.to_path_buf(),

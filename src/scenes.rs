@@ -1,16 +1,21 @@
-//! Procedural textures and scene builders shared by tests, benches, the
-//! report and the gallery (`examples/make_scenes.rs` writes them as files).
+//! Test fixtures: procedural textures and scenes shared by this crate's
+//! tests, benches, report and gallery (`examples/make_scenes.rs` writes them
+//! as files). Hidden from the documentation and not a stable interface; to
+//! build scenes in your own code use [`crate::camera`].
 //!
 //! Geometry is built in eye space (camera at the origin looking down -z,
 //! y up, OpenGL convention) and projected with [`perspective`] to the clip
-//! coordinates a scene stores. Texture coordinates follow SCENES.md: u grows
-//! right across the image file, v grows down its rows.
+//! coordinates a scene stores. Texture coordinates follow
+//! docs/scene-format.md: u grows right across the image file, v grows down
+//! its rows.
 
 use crate::error::{Error, Result, check_finite};
 use crate::sampler::{Wrap, WrapMode};
-use crate::scene::{Scene, Triangle, Vertex};
+use crate::scene::{Scene, Vertex};
 use crate::texture::{ColorEncoding, Texture, TextureSize};
-use glam::{DMat4, DVec3, DVec4};
+use glam::{DMat4, DVec3};
+
+pub use crate::camera::{grid_quads, perspective, pixel_vertex, project, quad};
 use std::f64::consts::TAU;
 
 /// Opaque white, RGBA8.
@@ -86,59 +91,6 @@ pub fn rgba8_bytes(texture: &Texture) -> Vec<u8> {
     texture.levels().first().map_or_else(Vec::new, |l| {
         l.texels().iter().flat_map(|t| t.to_le_bytes()).collect()
     })
-}
-
-/// The OpenGL perspective projection (gluPerspective; the same matrix as
-/// `make_examples.py`): vertical field of view `fovy_deg` in degrees,
-/// `aspect` = width / height, clip planes at eye-space distances `near` and
-/// `far`. Eye space looks down -z; clip w = -z_eye.
-pub fn perspective(fovy_deg: f64, aspect: f64, near: f64, far: f64) -> DMat4 {
-    let f = 1.0 / (fovy_deg.to_radians() / 2.0).tan();
-    DMat4::from_cols(
-        DVec4::new(f / aspect, 0.0, 0.0, 0.0),
-        DVec4::new(0.0, f, 0.0, 0.0),
-        DVec4::new(0.0, 0.0, (far + near) / (near - far), -1.0),
-        DVec4::new(0.0, 0.0, 2.0 * far * near / (near - far), 0.0),
-    )
-}
-
-/// A vertex at eye- or world-space point `p` seen through `mvp`, with
-/// texture coordinates `uv`.
-pub fn project(mvp: &DMat4, p: DVec3, uv: [f64; 2]) -> Vertex {
-    let c = *mvp * p.extend(1.0);
-    Vertex {
-        clip: c.to_array(),
-        uv,
-    }
-}
-
-/// A vertex at pixel position `(px, py)` (y down, SCENES.md screen mapping)
-/// of a `width` x `height` target at depth `ndc_z`, with w = 1.
-pub fn pixel_vertex(px: f64, py: f64, width: u32, height: u32, ndc_z: f64, uv: [f64; 2]) -> Vertex {
-    let x = px / f64::from(width) * 2.0 - 1.0;
-    let y = 1.0 - py / f64::from(height) * 2.0;
-    Vertex {
-        clip: [x, y, ndc_z, 1.0],
-        uv,
-    }
-}
-
-/// Two triangles `[a, b, c]`, `[a, c, d]` of the quad `a b c d`.
-pub fn quad(a: Vertex, b: Vertex, c: Vertex, d: Vertex) -> [Triangle; 2] {
-    [[a, b, c], [a, c, d]]
-}
-
-/// The quads between consecutive rows of a vertex grid (`rows[r][c]`, all
-/// rows of one length), two triangles each, row by row.
-pub fn grid_quads(rows: &[Vec<Vertex>]) -> Vec<Triangle> {
-    let mut tris = Vec::with_capacity(2 * rows.len().saturating_sub(1) * rows.first().map_or(0, |r| r.len().saturating_sub(1)));
-    for pair in rows.windows(2) {
-        let (near, far) = (&pair[0], &pair[1]);
-        for i in 0..near.len().min(far.len()).saturating_sub(1) {
-            tris.extend(quad(near[i], near[i + 1], far[i + 1], far[i]));
-        }
-    }
-    tris
 }
 
 /// `scene` under another name.
@@ -221,20 +173,7 @@ pub fn textured_quad(
 pub fn floor_plane(width: u32, height: u32, yaw_deg: f64, uv_per_unit: f64) -> Result<Scene> {
     let mvp = perspective(70.0, f64::from(width) / f64::from(height), 0.1, 1000.0)
         * DMat4::from_rotation_y(yaw_deg.to_radians());
-    let zs = [-0.5, -3.0, -15.0, -60.0, -400.0];
-    let x = 300.0;
-    let mut tris = Vec::new();
-    for pair in zs.windows(2) {
-        let (z0, z1) = (pair[0], pair[1]);
-        let p = [(-x, z0), (x, z0), (x, z1), (-x, z1)].map(|(px, pz)| {
-            project(
-                &mvp,
-                DVec3::new(px, -1.0, pz),
-                [px * uv_per_unit, -pz * uv_per_unit],
-            )
-        });
-        tris.extend(quad(p[0], p[1], p[2], p[3]));
-    }
+    let tris = crate::camera::floor(&mvp, -1.0, 300.0, &[-0.5, -3.0, -15.0, -60.0, -400.0], uv_per_unit);
     Scene::new(
         "floor_plane",
         width,
@@ -306,7 +245,7 @@ pub fn grazing_plane(
 
 /// A floor and a side wall that pass beside and behind the eye, so their
 /// triangles cross the near plane and have vertices with w <= 0: only the
-/// part in front of the near plane may render (SCENES.md clipping). Camera
+/// part in front of the near plane may render (docs/scene-format.md clipping). Camera
 /// pitched 20 degrees down, 60 degree lens (near 0.1, far 200); the floor
 /// y = -1 and the wall x = 1.5 run from z = +6 (behind) to z = -80; texture
 /// coordinates are world units / 2. Wrap repeat, clear dark blue. Name
@@ -432,8 +371,9 @@ pub fn fan(width: u32, height: u32, centre: [f64; 2], radius: f64, count: u32) -
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::DVec4;
 
-    /// Screen position in pixels of a clip-space vertex (SCENES.md mapping).
+    /// Screen position in pixels of a clip-space vertex (docs/scene-format.md mapping).
     fn screen(v: &Vertex, w: u32, h: u32) -> (f64, f64) {
         let [x, y, _, cw] = v.clip;
         (

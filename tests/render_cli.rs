@@ -63,6 +63,18 @@ fn assert_fails_cleanly(args: &[&str], out: &Path, needle: &str) {
     assert_no_temporary_files_beside(out);
 }
 
+/// A command line clap rejects: exit code 2, clap's message (first line
+/// naming the problem), --out untouched.
+fn assert_rejected_by_the_parser(args: &[&str], out: &Path, needle: &str) {
+    std::fs::write(out, b"stale").unwrap();
+    let o = run(args);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(err.lines().next().unwrap().contains(needle), "stderr {err:?} lacks {needle:?} on its first line");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(std::fs::read(out).unwrap(), b"stale", "a rejected command line leaves --out as it was");
+}
+
 /// No `.NAME.tmp*` left in the directory of `out` after a run.
 fn assert_no_temporary_files_beside(out: &Path) {
     let prefix = format!(".{}.tmp", out.file_name().unwrap().to_str().unwrap());
@@ -114,7 +126,7 @@ fn bad_input_exits_non_zero_with_one_message_and_no_png() {
     let good = good.to_str().unwrap();
     let out = tmp("bad.png");
     let o = out.to_str().unwrap();
-    assert_fails_cleanly(&[good, "--mode", "cubic", "--out", o], &out, "cubic");
+    assert_rejected_by_the_parser(&[good, "--mode", "cubic", "--out", o], &out, "cubic");
     assert_fails_cleanly(&[good, "--mode", "point", "--out", o, "--aa", "msaa4"], &out, "not supported yet");
     assert_fails_cleanly(&["/nonexistent/scene.json", "--mode", "point", "--out", o], &out, "scene.json");
 
@@ -143,5 +155,109 @@ fn bad_input_exits_non_zero_with_one_message_and_no_png() {
     std::fs::write(&huge, text.replace("\"width\": 256", "\"width\": 100000")).unwrap();
     assert_fails_cleanly(&[huge.to_str().unwrap(), "--mode", "point", "--out", o], &out, "100000");
 
-    assert_fails_cleanly(&[good, "--mode", "point", "--out", o, "--frames", "0"], &out, "frames");
+    assert_rejected_by_the_parser(&[good, "--mode", "point", "--out", o, "--frames", "0"], &out, "frames");
+}
+
+#[test]
+fn a_missing_required_argument_is_named_with_the_usage_line() {
+    let scene = assets().join("scenes/fan.json");
+    let o = run(&[scene.to_str().unwrap(), "--mode", "point"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(err.starts_with("render: error: the following required arguments were not provided:"), "{err}");
+    assert!(err.contains("--out <OUT>"), "the missing argument is named: {err}");
+    assert!(err.contains("Usage: render"), "the usage line is shown: {err}");
+    assert!(o.stdout.is_empty());
+}
+
+#[test]
+fn help_points_at_the_scene_format_in_the_repository() {
+    let o = run(&["--help"]);
+    assert!(o.status.success());
+    let help = String::from_utf8(o.stdout).unwrap();
+    assert!(help.contains("docs/scene-format.md"), "{help}");
+    assert!(!help.contains("SCENES.md"), "{help}");
+    assert!(help.contains("--encode-srgb"), "{help}");
+    assert!(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/scene-format.md").is_file());
+}
+
+#[test]
+fn threads_zero_means_one_per_core_as_the_library_does() {
+    let out = tmp("threads0.png");
+    let scene = assets().join("peers/texel_grid.json");
+    let o = run(&[scene.to_str().unwrap(), "--mode", "point", "--out", out.to_str().unwrap(), "--frames", "1", "--threads", "0"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j: serde_json::Value = serde_json::from_str(String::from_utf8(o.stdout).unwrap().lines().last().unwrap()).unwrap();
+    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    assert_eq!(j["threads"].as_u64(), Some(cores as u64));
+    assert_eq!(j["threads"].as_u64(), Some(texrast::Renderer::new(0).unwrap().threads() as u64));
+}
+
+#[test]
+fn json_times_are_rounded_to_four_decimals_without_float_noise() {
+    let out = tmp("rounded.png");
+    let scene = assets().join("peers/texel_grid.json");
+    let o = run(&[scene.to_str().unwrap(), "--mode", "trilinear", "--out", out.to_str().unwrap(), "--frames", "3"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let line = String::from_utf8(o.stdout).unwrap().lines().last().unwrap().to_string();
+    for key in ["median_ms", "min_ms", "mip_ms"] {
+        let at = line.find(&format!("\"{key}\":")).unwrap_or_else(|| panic!("{key} in {line}")) + key.len() + 3;
+        let value: String = line[at..].chars().take_while(|c| c.is_ascii_digit() || *c == '.' || *c == 'e' || *c == '-').collect();
+        let decimals = value.split_once('.').map_or(0, |(_, d)| d.len());
+        assert!(decimals <= 4 && !value.contains('e'), "{key} = {value} in {line}");
+    }
+}
+
+#[test]
+fn a_missing_texture_is_named_as_the_scene_texture_with_its_path() {
+    let scene = tmp("textures_missing.json");
+    let text = std::fs::read_to_string(assets().join("peers/texel_grid.json")).unwrap();
+    std::fs::write(&scene, text.replace("grid256x192.png", "nothere.png")).unwrap();
+    let out = tmp("textures_missing.png");
+    let o = run(&[scene.to_str().unwrap(), "--mode", "point", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(err.contains("the scene's texture (field `texture`)"), "{err}");
+    assert!(err.contains("nothere.png") && err.contains("cannot be read"), "{err}");
+}
+
+/// A 4x4 texture of one colour on a screen-aligned 4x4 quad: one texel per
+/// pixel, so point sampling returns the texel itself.
+fn one_colour_scene(name: &str, rgba: [u8; 4]) -> PathBuf {
+    let tex = tmp(&format!("{name}.png"));
+    image::RgbaImage::from_pixel(4, 4, image::Rgba(rgba)).save(&tex).unwrap();
+    let scene = tmp(&format!("{name}.json"));
+    let json = format!(
+        r#"{{"name": "{name}", "width": 4, "height": 4, "texture": "{name}.png", "wrap": "clamp",
+            "triangles": [[[-1, 1, 0, 1, 0, 0], [1, 1, 0, 1, 1, 0], [1, -1, 0, 1, 1, 1]],
+                          [[-1, 1, 0, 1, 0, 0], [1, -1, 0, 1, 1, 1], [-1, -1, 0, 1, 0, 1]]]}}"#
+    );
+    std::fs::write(&scene, json).unwrap();
+    scene
+}
+
+#[test]
+fn encode_srgb_gives_back_an_srgb_texel_and_the_default_stays_linear() {
+    let scene = one_colour_scene("srgb_red", [230, 60, 40, 255]);
+    let render_pixel = |extra: &[&str]| {
+        let out = tmp("srgb_red_out.png");
+        let mut args = vec![scene.to_str().unwrap(), "--mode", "point", "--out", out.to_str().unwrap(), "--frames", "1"];
+        args.extend_from_slice(extra);
+        let o = run(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        image::open(&out).unwrap().to_rgba8().get_pixel(1, 2).0
+    };
+    let near = |got: [u8; 4], want: [u8; 4]| got.iter().zip(want).all(|(&g, w)| g.abs_diff(w) <= 1);
+    // Decoded and left linear (the format's rule): darker than the file.
+    let linear = render_pixel(&["--srgb"]);
+    assert!(near(linear, [202, 12, 5, 255]), "{linear:?}");
+    // Decoded, then encoded after resolve: the texel again, within one step
+    // for sRGB bytes above 48; 40 is in the darkest range, where the 8-bit
+    // linear intermediate has few levels (5/255 here) and the documented
+    // bound is 6 steps (texrast::OutputEncoding::Srgb); it comes out as 38.
+    let encoded = render_pixel(&["--srgb", "--encode-srgb"]);
+    assert!(near(encoded, [230, 60, encoded[2], 255]), "{encoded:?}");
+    assert!(encoded[2].abs_diff(40) <= 2, "{encoded:?}");
+    // Linear texels stay as they are without --encode-srgb.
+    assert_eq!(render_pixel(&[]), [230, 60, 40, 255]);
 }

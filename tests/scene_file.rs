@@ -172,3 +172,84 @@ fn generated_texel_grid_equals_the_peer_example() {
     let b = load_png(&peer.texture_path, ColorEncoding::Linear).unwrap();
     assert_eq!(a.levels()[0], b.levels()[0]);
 }
+
+fn scene_format_doc() -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/scene-format.md")).unwrap()
+}
+
+#[test]
+fn scene_format_doc_examples_load_with_their_textures() {
+    let doc = scene_format_doc();
+    let docs_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs");
+    let mut loaded = 0;
+    for block in doc.split("```json\n").skip(1) {
+        let json = &block[..block.find("```").expect("json block closes")];
+        let file = parse_scene(json, &docs_dir).unwrap_or_else(|e| panic!("docs example does not load: {e}\n{json}"));
+        file.load_texture(ColorEncoding::Linear).unwrap();
+        assert!(!file.scene.triangles().is_empty());
+        loaded += 1;
+    }
+    assert!(loaded >= 2, "the doc lost its scene examples ({loaded})");
+}
+
+#[test]
+fn scene_format_doc_describes_every_field_the_loader_accepts() {
+    let doc = scene_format_doc();
+    let table = &doc[doc.find("### Fields").unwrap()..doc.find("### Vertices").unwrap()];
+    // The first cells of the table's rows, e.g. "`width`, `height`".
+    let first_cells: Vec<&str> = table.lines().filter(|l| l.starts_with("| `")).filter_map(|l| l.split('|').nth(1)).collect();
+    for field in texrast::scene_file::SCENE_FIELDS {
+        let name = format!("`{field}`");
+        assert!(first_cells.iter().any(|c| c.contains(&name)), "docs/scene-format.md's field table lacks {field}");
+    }
+    // And an unknown field is rejected, as the doc says.
+    let json = std::fs::read_to_string(peers_dir().join("texel_grid.json")).unwrap().replacen('{', "{\"colour\": 1,", 1);
+    assert!(parse_scene(&json, &peers_dir()).unwrap_err().to_string().contains("colour"));
+}
+
+#[test]
+fn a_missing_scene_texture_error_says_it_is_the_scene_texture_and_names_the_path() {
+    let json = std::fs::read_to_string(peers_dir().join("texel_grid.json")).unwrap().replace("grid256x192.png", "nothere.png");
+    let file = parse_scene(&json, &peers_dir()).unwrap();
+    let err = file.load_texture(ColorEncoding::Linear).unwrap_err();
+    assert!(matches!(err, Error::SceneTexture { .. }), "{err:?}");
+    let msg = err.to_string();
+    assert!(msg.starts_with("the scene's texture (field `texture`) "), "{msg}");
+    assert!(msg.contains("nothere.png: cannot be read: "), "{msg}");
+    assert_eq!(msg.matches("nothere.png").count(), 1, "the path once: {msg}");
+}
+
+#[test]
+fn srgb_output_encoding_returns_an_srgb_texel_at_one_texel_per_pixel() {
+    use texrast::*;
+    let tex = Texture::from_fn(4, 4, ColorEncoding::Srgb, |_, _| [230, 60, 40, 255]).unwrap();
+    let v = |x: f64, y: f64, u: f64, w: f64| Vertex::from_array([x, y, 0.0, 1.0, u, w]);
+    let (a, b, c, d) = (v(-1.0, 1.0, 0.0, 0.0), v(1.0, 1.0, 1.0, 0.0), v(1.0, -1.0, 1.0, 1.0), v(-1.0, -1.0, 0.0, 1.0));
+    let scene = Scene::new("red", 4, 4, Wrap::both(WrapMode::Clamp), [0.0, 0.0, 0.0, 1.0], vec![[a, b, c], [a, c, d]]).unwrap();
+    let linear = RenderOptions::with_mode(FilterMode::Point);
+    assert_eq!(linear.output, OutputEncoding::Linear, "linear is the default");
+    let dark = render(&scene, &tex, &linear, 1).unwrap().pixel(1, 1);
+    let encoded = render(&scene, &tex, &RenderOptions { output: OutputEncoding::Srgb, ..linear }, 1).unwrap().pixel(1, 1);
+    let near = |got: [u8; 4], want: [u8; 4]| got.iter().zip(want).all(|(&g, w)| g.abs_diff(w) <= 1);
+    assert!(near(dark, [202, 12, 5, 255]), "{dark:?}");
+    // Blue 40 lies in the darkest range (see the next test): within 2 here.
+    assert!(near([encoded[0], encoded[1], 40, 255], [230, 60, 40, 255]) && encoded[2].abs_diff(40) <= 2, "{encoded:?}");
+}
+
+#[test]
+fn srgb_output_round_trips_every_srgb_byte_above_48_within_one_step() {
+    use texrast::*;
+    // A 256x1 ramp of sRGB bytes s at one texel per pixel, point sampled.
+    let tex = Texture::from_fn(256, 1, ColorEncoding::Srgb, |x, _| [x as u8, x as u8, x as u8, 255]).unwrap();
+    let v = |x: f64, y: f64, u: f64, w: f64| Vertex::from_array([x, y, 0.0, 1.0, u, w]);
+    let (a, b, c, d) = (v(-1.0, 1.0, 0.0, 0.0), v(1.0, 1.0, 1.0, 0.0), v(1.0, -1.0, 1.0, 1.0), v(-1.0, -1.0, 0.0, 1.0));
+    let scene = Scene::new("ramp", 256, 1, Wrap::both(WrapMode::Clamp), [0.0, 0.0, 0.0, 1.0], vec![[a, b, c], [a, c, d]]).unwrap();
+    let opts = RenderOptions { output: OutputEncoding::Srgb, ..RenderOptions::with_mode(FilterMode::Point) };
+    let image = render(&scene, &tex, &opts, 1).unwrap();
+    for s in 0..=255u8 {
+        let got = image.pixel(u32::from(s), 0)[0];
+        let bound = if s > 48 { 1 } else { 6 };
+        assert!(got.abs_diff(s) <= bound, "sRGB byte {s} came out as {got} (bound {bound})");
+    }
+    assert_eq!(image.pixel(255, 0), [255, 255, 255, 255]);
+}

@@ -35,8 +35,8 @@ use texrast::{AaMode, ColorEncoding, FilterMode, LodModel, RenderOptions, Render
 
 type Res<T> = std::result::Result<T, Box<dyn std::error::Error>>;
 
-/// The font the plots are drawn with (DejaVu Sans, see assets/fonts/).
-static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+#[path = "../common/labels.rs"]
+mod labels;
 
 /// The smallest RMSE the plot's log axis shows (identical images sit here).
 const ERR_FLOOR: f64 = 1e-2;
@@ -293,8 +293,7 @@ fn run(args: &Args) -> Res<()> {
     }
     let frames = if args.quick { args.frames.min(2) } else { args.frames };
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
-    plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, FONT)
-        .map_err(|_| "the bundled font assets/fonts/DejaVuSans.ttf is not a valid font")?;
+    labels::register_font()?;
 
     let renderer = Renderer::new(args.threads as usize)?;
     let configs = configs();
@@ -879,15 +878,20 @@ fn plot_error_vs_time(path: &Path, scene: &str, rows: &[&Row]) -> Res<()> {
         chart
             .draw_series(front.iter().map(|&p| Circle::new(p, 7, RED.stroke_width(2))))
             .map_err(plot_err)?;
-        chart
-            .draw_series(rows.iter().filter(|r| r.ms > 0.0 && r.rmse.is_finite()).enumerate().map(|(i, r)| {
-                // Alternate labels above and below so neighbours overlap less.
-                let dy = if i % 2 == 0 { -15 } else { 3 };
-                EmptyElement::at((r.ms, r.rmse.max(ERR_FLOOR)))
-                    + Circle::new((0, 0), 4, BLUE.filled())
-                    + Text::new(r.label.clone(), (6, dy), ("sans-serif", 13))
-            }))
+        let shown: Vec<&&Row> = rows.iter().filter(|r| r.ms > 0.0 && r.rmse.is_finite()).collect();
+        let at = |r: &Row| (r.ms, r.rmse.max(ERR_FLOOR));
+        chart.draw_series(shown.iter().map(|r| Circle::new(at(r), 4, BLUE.filled()))).map_err(plot_err)?;
+        // Labels placed in pixels so that none overlaps another or a point.
+        let font = ("sans-serif", 13).into_font().color(&BLACK);
+        let points: Vec<(i32, i32)> = shown.iter().map(|r| chart.backend_coord(&at(r))).collect();
+        let sizes = shown
+            .iter()
+            .map(|r| root.estimate_text_size(&r.label, &font).map(|(w, h)| (w as i32, h as i32)))
+            .collect::<Result<Vec<_>, _>>()
             .map_err(plot_err)?;
+        for (r, b) in shown.iter().zip(labels::place_labels(&points, &sizes, 4)) {
+            root.draw(&Text::new(r.label.clone(), (b.0, b.1), font.clone())).map_err(plot_err)?;
+        }
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.8))

@@ -8,7 +8,51 @@ pub use tile::{TILE_SIZE, TileBuffers, TileGrid, TileRect};
 
 use glam::Vec4;
 
-/// Packs linear RGBA to RGBA8 with SCENES.md's rule
+/// How the renderer stores the resolved colour in the output image.
+///
+/// The default, [`OutputEncoding::Linear`], is what the scene format
+/// requires (docs/scene-format.md: output stays linear, for comparison with
+/// the truth and other renderers), whatever the texture's
+/// [`ColorEncoding`](crate::ColorEncoding). With `ColorEncoding::Srgb`
+/// textures that picture looks darker than the texture on a screen;
+/// [`OutputEncoding::Srgb`] encodes it for display, as GL_FRAMEBUFFER_SRGB
+/// does on resolve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum OutputEncoding {
+    /// Linear values, `q = floor(clamp(x, 0, 1) * 255 + 0.5)` (the default).
+    #[default]
+    Linear,
+    /// sRGB-encoded values (IEC 61966-2-1) in R, G and B; alpha stays
+    /// linear. The renderer's fast path rounds the linear colour to 8 bits
+    /// first, so each channel is the sRGB encoding of that rounded value,
+    /// `floor(linear_to_srgb(q / 255) * 255 + 0.5)` through an exact
+    /// 256-entry table. An sRGB texel decoded (`ColorEncoding::Srgb`) and
+    /// shown at one texel per pixel comes back within one step for sRGB
+    /// bytes above 48, and within 6 below (8-bit linear has only 8 levels
+    /// under sRGB 48; e.g. 40 becomes linear 5 and comes back as 38).
+    /// Encoding before the 8-bit rounding would remove that loss; it needs
+    /// the shading stage's final pack to know the encoding.
+    Srgb,
+}
+
+/// The exact table of [`OutputEncoding::Srgb`]: byte q (linear q / 255) to
+/// its sRGB-encoded byte.
+pub fn linear_to_srgb8_table() -> [u8; 256] {
+    std::array::from_fn(|q| crate::texture::quantize_unorm8(crate::texture::linear_to_srgb(q as f64 / 255.0) as f32))
+}
+
+/// Encodes an image's R, G and B bytes from linear to sRGB in place (alpha
+/// unchanged), as [`OutputEncoding::Srgb`] says.
+pub fn encode_srgb_in_place(image: &mut Image) {
+    let table = linear_to_srgb8_table();
+    for px in image.as_bytes_mut().chunks_exact_mut(4) {
+        for c in &mut px[..3] {
+            *c = table[usize::from(*c)];
+        }
+    }
+}
+
+/// Packs linear RGBA to RGBA8 with docs/scene-format.md's rule
 /// `q = floor(clamp(x, 0, 1) * 255 + 0.5)`; NaN becomes 0.
 #[inline(always)]
 pub fn pack_unorm8(c: Vec4) -> u32 {
@@ -34,6 +78,18 @@ pub fn pack_unorm8(c: Vec4) -> u32 {
 mod tests {
     use super::*;
     use crate::texture::quantize_unorm8;
+
+    #[test]
+    fn srgb_output_table_is_the_exact_encoding_and_keeps_alpha() {
+        let t = linear_to_srgb8_table();
+        assert_eq!((t[0], t[255]), (0, 255));
+        // 0.5 linear is 0.7354 sRGB: 187.5 -> q 128 (0.50196) encodes to 188.
+        assert_eq!(t[128], 188);
+        assert!(t.windows(2).all(|w| w[0] <= w[1]), "monotonic");
+        let mut img = Image::filled(2, 1, [128, 0, 255, 128]);
+        encode_srgb_in_place(&mut img);
+        assert_eq!(img.pixel(1, 0), [188, 0, 255, 128]);
+    }
 
     #[test]
     fn pack_matches_the_scalar_output_rule() {

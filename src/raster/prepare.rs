@@ -19,7 +19,7 @@ pub struct Piece {
 }
 
 /// Shifts `values` by a whole number of `period`s so their midrange is
-/// within half a period of 0 (SCENES.md: 1 on repeat axes, 2 on mirror
+/// within half a period of 0 (docs/scene-format.md: 1 on repeat axes, 2 on mirror
 /// axes, never on clamp axes). Sampling is periodic with that period, so
 /// the image is unchanged while f32 keeps its digits for the fraction.
 pub fn rebase(values: [f64; 3], mode: WrapMode) -> [f64; 3] {

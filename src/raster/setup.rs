@@ -12,7 +12,7 @@ pub const SUBPIXEL_BITS: u32 = 8;
 pub const SUBPIXEL: i64 = 1 << SUBPIXEL_BITS;
 
 /// Maps normalised device coordinates to pixels: `px = (ndc_x + 1) / 2 * W`,
-/// `py = (1 - ndc_y) / 2 * H` (row 0 at the top; SCENES.md).
+/// `py = (1 - ndc_y) / 2 * H` (row 0 at the top; docs/scene-format.md).
 #[inline]
 pub fn ndc_to_pixel(ndc: DVec2, width: u32, height: u32) -> DVec2 {
     DVec2::new((ndc.x + 1.0) * 0.5 * width as f64, (1.0 - ndc.y) * 0.5 * height as f64)

@@ -1,4 +1,4 @@
-//! Image metrics against the ground truth (SCENES.md, "Ground truth and
+//! Image metrics against the ground truth (docs/scene-format.md, "Ground truth and
 //! metrics"): RMSE and PSNR in 8-bit units over RGB, the largest error, a
 //! difference image, and (feature `flip`) NVIDIA FLIP.
 //!

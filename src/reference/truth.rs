@@ -1,5 +1,5 @@
 //! The ground truth: converged per-pixel supersampling of the exact
-//! perspective mapping, independent of the rasterizer (SCENES.md, "Ground
+//! perspective mapping, independent of the rasterizer (docs/scene-format.md, "Ground
 //! truth and metrics").
 //!
 //! # Definition
@@ -253,7 +253,7 @@ impl Truth {
     }
 }
 
-/// The output quantisation rule of SCENES.md in f64.
+/// The output quantisation rule of docs/scene-format.md in f64.
 pub(crate) fn quantize_f64(x: f64) -> u8 {
     let c = if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) };
     (c * 255.0 + 0.5).floor() as u8

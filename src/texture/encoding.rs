@@ -29,7 +29,7 @@ pub fn linear_to_srgb(l: f64) -> f64 {
 }
 
 /// Quantises a value in [0, 1] to 8 bits: `floor(clamp(x, 0, 1) * 255 + 0.5)`
-/// (SCENES.md output rule; NaN maps to 0).
+/// (docs/scene-format.md output rule; NaN maps to 0).
 pub fn quantize_unorm8(x: f32) -> u8 {
     let c = if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) };
     (c * 255.0 + 0.5) as u8
