@@ -1,16 +1,32 @@
-//! The README's library example, compiled and run as a test (from the
-//! crate root, where its relative paths point).
+//! The README's library example, compiled and run as a test with its
+//! output in a temporary folder and the scene given by absolute path (so it
+//! does not depend on the current directory). .ci/run also builds it as a
+//! crate outside the repository (tools/readme_crate.sh).
 
 #[path = "../examples/readme.rs"]
 mod readme;
 
 #[test]
-fn readme_library_example_runs() {
-    std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).unwrap();
-    let out = std::path::Path::new("floor.png");
-    readme::main().unwrap();
-    assert!(out.exists());
-    std::fs::remove_file(out).unwrap();
+fn readme_library_example_runs_on_a_scene_given_by_absolute_path() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("readme_example");
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("floor.png");
+    let _ = std::fs::remove_file(&out);
+    let scene = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/peers/floor_grid.json");
+    readme::run(&scene, &out).unwrap();
+    assert_eq!(image::open(&out).unwrap().to_rgba8().dimensions(), (640, 480));
+}
+
+#[test]
+fn readme_library_example_reports_a_missing_texture_by_display_not_debug() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("readme_example");
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("no_texture.json");
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/peers/floor_grid.json")).unwrap();
+    std::fs::write(&scene, text.replace("grid300x200.png", "nothere.png")).unwrap();
+    let msg = readme::run(&scene, &dir.join("never.png")).unwrap_err().to_string();
+    assert!(msg.contains("the scene's texture (field `texture`)") && msg.contains("nothere.png"), "{msg}");
+    assert!(!msg.contains("Io {"), "{msg}");
 }
 
 #[test]
@@ -19,7 +35,8 @@ fn readme_example_file_matches_the_readme_text() {
     let start = readme.find("```rust\n").unwrap() + 8;
     let code = &readme[start..start + readme[start..].find("```\n").unwrap()];
     let file = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/readme.rs")).unwrap();
-    assert!(file.ends_with(&code.replace("fn main()", "pub fn main()")), "examples/readme.rs is out of date");
+    let file = file.replace("pub fn ", "fn ");
+    assert!(file.ends_with(code), "examples/readme.rs is out of date with README.md's rust block");
 }
 
 #[test]
