@@ -39,6 +39,8 @@
 //!
 //! let file = scene_file::load_scene(&dir.join("red.json"))?;
 //! let texture = file.load_texture(ColorEncoding::Linear)?; // dir/red.png
+//! // The same file read directly: texture::load_png reads any PNG.
+//! assert_eq!(texture::load_png(&file.texture_path, ColorEncoding::Linear)?.size(), texture.size());
 //! let image = Renderer::new(1)?.render(&file.scene, &texture, &RenderOptions::with_mode(FilterMode::Point))?;
 //! assert_eq!(image.pixel(2, 1), [230, 60, 40, 255]);
 //! image.save_png(dir.join("out.png"))?;
