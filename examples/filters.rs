@@ -33,7 +33,7 @@ mod out_dir;
 mod labels;
 
 /// Height of the mode names drawn on the sheet, pixels.
-const LABEL_SIZE: u32 = 20;
+const LABEL_SIZE: u32 = 28;
 
 fn main() -> ExitCode {
     out_dir::main_with_out_dir("filters", run)

@@ -38,6 +38,9 @@ type Res<T> = std::result::Result<T, Box<dyn std::error::Error>>;
 #[path = "../common/labels.rs"]
 mod labels;
 
+/// Radius in pixels of the Pareto front's circles; labels keep clear of it.
+const FRONT_MARKER: i32 = 7;
+
 /// The smallest RMSE the plot's log axis shows (identical images sit here).
 const ERR_FLOOR: f64 = 1e-2;
 
@@ -876,7 +879,7 @@ fn plot_error_vs_time(path: &Path, scene: &str, rows: &[&Row]) -> Res<()> {
             .label("Pareto front")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(2)));
         chart
-            .draw_series(front.iter().map(|&p| Circle::new(p, 7, RED.stroke_width(2))))
+            .draw_series(front.iter().map(|&p| Circle::new(p, FRONT_MARKER, RED.stroke_width(2))))
             .map_err(plot_err)?;
         let shown: Vec<&&Row> = rows.iter().filter(|r| r.ms > 0.0 && r.rmse.is_finite()).collect();
         let at = |r: &Row| (r.ms, r.rmse.max(ERR_FLOOR));
@@ -889,7 +892,7 @@ fn plot_error_vs_time(path: &Path, scene: &str, rows: &[&Row]) -> Res<()> {
             .map(|r| root.estimate_text_size(&r.label, &font).map(|(w, h)| (w as i32, h as i32)))
             .collect::<Result<Vec<_>, _>>()
             .map_err(plot_err)?;
-        for (r, b) in shown.iter().zip(labels::place_labels(&points, &sizes, 4)) {
+        for (r, b) in shown.iter().zip(labels::place_labels(&points, &sizes, FRONT_MARKER)) {
             root.draw(&Text::new(r.label.clone(), (b.0, b.1), font.clone())).map_err(plot_err)?;
         }
         chart
