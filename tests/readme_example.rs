@@ -57,3 +57,16 @@ fn readme_tables_are_the_generated_ones() {
     }
     assert!(blocks >= 3, "README lost its generated tables ({blocks} found)");
 }
+
+#[test]
+fn readme_help_and_crate_docs_point_at_the_repository_scene_format() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let readme = std::fs::read_to_string(format!("{root}/README.md")).unwrap();
+    assert!(readme.contains("docs/scene-format.md"), "README links the scene format");
+    assert!(!readme.contains("../shared"), "README points outside the repository");
+    let render = std::fs::read_to_string(format!("{root}/examples/render.rs")).unwrap();
+    assert!(render.contains("docs/scene-format.md") && !render.contains("../shared"));
+    let lib = std::fs::read_to_string(format!("{root}/src/lib.rs")).unwrap();
+    assert!(lib.contains("docs/scene-format.md") && !lib.contains("../shared"));
+    assert!(std::path::Path::new(&format!("{root}/docs/scene-format.md")).is_file());
+}
