@@ -26,11 +26,11 @@ cp "$repo/Cargo.lock" "$dir/Cargo.lock"
 # Reuse the repository's build folder so dependencies are not rebuilt.
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$repo/target/readme-crate}"
 cd "$dir"
-cargo run --quiet --offline -- "$repo/assets/peers/floor_grid.json"
+cargo run --quiet -- "$repo/assets/peers/floor_grid.json"
 test -s "$dir/floor.png" || { echo "readme_crate: floor.png was not written" >&2; exit 1; }
 # A missing texture is a readable message, not a Debug dump, and exit 1.
 sed 's/grid300x200.png/nothere.png/' "$repo/assets/peers/floor_grid.json" > "$dir/broken.json"
-if out="$(cargo run --quiet --offline -- "$dir/broken.json" 2>&1)"; then
+if out="$(cargo run --quiet -- "$dir/broken.json" 2>&1)"; then
     echo "readme_crate: a missing texture did not fail" >&2; exit 1
 fi
 case "$out" in
