@@ -79,8 +79,8 @@ impl Ellipse {
     }
 
     /// The covariance in the texels of a level whose sides are `scale`
-    /// times level 0's, capped to [`MAX_LEVEL_MINOR`] and
-    /// [`MAX_LEVEL_MAJOR`] radii, with the one-texel reconstruction term
+    /// times level 0's, capped to `MAX_LEVEL_MINOR` and
+    /// `MAX_LEVEL_MAJOR` radii, with the one-texel reconstruction term
     /// added: `[xx, xy, yy]`.
     pub fn level_covariance(&self, scale: DVec2) -> [f64; 3] {
         let (u, v) = (self.major_dir, self.major_dir.perp());

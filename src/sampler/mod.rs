@@ -1,6 +1,6 @@
 //! The sampler family: settings, LOD, wrap, and one kernel per filter.
 //!
-//! A [`Sampler`] is validated once; [`Sampler::dispatch`] binds it to a
+//! A [`Sampler`] is validated once; `Sampler::dispatch` binds it to a
 //! texture and picks the monomorphic kernel for (filter, wrap pair,
 //! encoding) once, so no texel loop matches on an enum or calls through a
 //! `dyn` (the way softpipe binds function pointers when a sampler is bound).
@@ -160,7 +160,7 @@ pub(crate) trait SampleKernel: Sync {
     }
 }
 
-/// Code that runs with a monomorphic kernel (see [`Sampler::dispatch`]).
+/// Code that runs with a monomorphic kernel (see `Sampler::dispatch`).
 pub(crate) trait KernelVisitor {
     /// What the visit returns.
     type Output;
@@ -275,7 +275,7 @@ impl Sampler {
     }
 
     /// One sample (dispatches per call: use [`Sampler::sample_batch`] or
-    /// [`Sampler::dispatch`] in loops).
+    /// `Sampler::dispatch` in loops).
     pub fn sample(&self, texture: &Texture, uv: Vec2, d: UvDerivatives) -> Result<Vec4> {
         let mut out = [Vec4::ZERO];
         self.sample_batch(texture, &[uv], &[d], &mut out)?;
@@ -305,7 +305,7 @@ impl Sampler {
     }
 
     /// [`Sampler::sample_batch_rgba8`] through the scalar form of the same
-    /// arithmetic ([`SampleKernel::shade_run_scalar`]): no vector code, one
+    /// arithmetic (`SampleKernel::shade_run_scalar`): no vector code, one
     /// sample at a time. The fast paths must give exactly these bytes.
     pub fn sample_batch_rgba8_scalar(
         &self,
@@ -320,7 +320,7 @@ impl Sampler {
 
     /// Samples `uvs[i]` with derivatives `derivs[i]` straight to packed
     /// RGBA8 (R in the low byte), quantised by SCENES.md's rule: the
-    /// renderer's path ([`SampleKernel::shade_run`]), fixed point on UNORM
+    /// renderer's path (`SampleKernel::shade_run`), fixed point on UNORM
     /// textures and four, eight or sixteen samples at a time where they
     /// share their levels, on the instruction set of [`SamplerDesc::isa`].
     /// Within 1/255 of quantising [`Sampler::sample_batch`]; bit for bit
@@ -416,7 +416,7 @@ fn batch_lengths(uvs: usize, derivs: usize, out: usize) -> Result<()> {
 }
 
 /// The f32 path over a run: each pixel's [`SampleKernel::sample`] quantised
-/// to RGBA8. The default [`SampleKernel::shade_run`], and what the
+/// to RGBA8. The default `SampleKernel::shade_run`, and what the
 /// fixed-point kernels run for encodings they cannot filter as bytes.
 #[inline(always)]
 pub(crate) fn shade_run_f32<K: SampleKernel + ?Sized>(kernel: &K, run: &Run, out: &mut [u32]) {

@@ -2,8 +2,8 @@
 //! a tile, walk its exact row spans, cut each span into spans of visible
 //! pixels (depth test), compute their uv (and derivatives when the filter
 //! needs a LOD) into a run's small arrays, packing short spans of any
-//! rows and pieces into one run ([`pack`]), and hand the whole run to the
-//! kernel's [`SampleKernel::shade_run`], which writes RGBA8 into the tile
+//! rows and pieces into one run (`pack`), and hand the whole run to the
+//! kernel's `SampleKernel::shade_run`, which writes RGBA8 into the tile
 //! row (a run of one span) or a buffer copied out span by span. Runs keep
 //! the per-pixel loops free of branches on the depth buffer and let the
 //! kernel use its fixed-point path.

@@ -2,15 +2,15 @@
 //! value chosen once per draw.
 //!
 //! [`InstructionSet`] is the public choice (`Auto`, or one set forced for
-//! tests and benchmarks). It resolves, once per draw, into a [`Lanes`]: a
-//! token type per set ([`Portable`], and on x86_64 [`Sse41`], [`Avx2`],
-//! [`Avx512`], [`Avx512Vnni`]) that can only be made after run-time
+//! tests and benchmarks). It resolves, once per draw, into a `Lanes`: a
+//! token type per set (`Portable`, and on x86_64 `Sse41`, `Avx2`,
+//! `Avx512`, `Avx512Vnni`) that can only be made after run-time
 //! detection found the CPU has the set, so the token itself is the proof
 //! the `unsafe` intrinsic code relies on. Asking for a set the CPU lacks
 //! is an error, never a silent substitute.
 //!
-//! [`Lanes::dispatch`] enters one `#[target_feature]` root per set and
-//! hands the token to a [`WithSimd`] operation, whose generic body is
+//! `Lanes::dispatch` enters one `#[target_feature]` root per set and
+//! hands the token to a `WithSimd` operation, whose generic body is
 //! inlined into that root, so the same source is compiled once per set
 //! (the way pulp's `Arch::dispatch` does it). Every set is compiled
 //! whatever the build's target CPU, so a crate that depends on texrast
