@@ -85,13 +85,15 @@ def raster_table(res):
 
 
 def paths_table(res):
-    lines = ["| scene | path | trilinear ms | aniso16 ms | aniso16 / trilinear |", "| --- | --- | ---: | ---: | ---: |"]
+    lines = ["| scene | instruction set | point ms | trilinear ms | aniso16 ms | aniso16 / trilinear |",
+             "| --- | --- | ---: | ---: | ---: | ---: |"]
     groups = sorted({k[0] for k in res if k[0].startswith("paths/") and len(k) == 3})
     for g in groups:
-        for path in ["sse41", "avx2", "avx512", "auto"]:
-            tri, ani = res.get((g, "trilinear", path)), res.get((g, "aniso16", path))
-            if tri and ani:
-                lines.append(f"| {g.split('/', 1)[1]} | {path} | {tri[0] / 1e6:.2f} | {ani[0] / 1e6:.2f} | {ani[0] / tri[0]:.1f}x |")
+        for isa in ["portable", "sse4.1", "avx2", "avx512", "avx512vnni"]:
+            pt, tri, ani = (res.get((g, m, isa)) for m in ("point", "trilinear", "aniso16"))
+            if tri and ani and pt:
+                lines.append(f"| {g.split('/', 1)[1]} | {isa} | {pt[0] / 1e6:.2f} | {tri[0] / 1e6:.2f} | "
+                             f"{ani[0] / 1e6:.2f} | {ani[0] / tri[0]:.1f}x |")
     return lines
 
 
@@ -142,11 +144,17 @@ def main():
         "",
         "## vector paths",
         "",
-        "The grazing plane at one thread with the vector path forced (`texrast::sampler::set_wide_path`): "
-        "`sse41` four lanes, `avx2` eight, `avx512` sixteen without VNNI, `auto` the widest this CPU has. "
-        "Without AVX-512, aniso's fixed-point probe lines run one pixel at a time (eight probes per round with AVX2).",
+        "The grazing plane and the floor at one thread with the instruction set forced "
+        "(`RenderOptions::isa`): `portable` scalar fixed point, `sse4.1` four lanes, `avx2` eight, `avx512` "
+        "sixteen without VNNI, `avx512vnni` with it; sets this CPU lacks are left out (the bench names them as "
+        "skipped). Without AVX-512, aniso's fixed-point probe lines run one pixel at a time (eight probes per "
+        "round with AVX2).",
         "",
         *paths_table(res),
+        "",
+        "Each set against Mesa llvmpipe in one run (point, bilinear, trilinear; 1 and 2 threads): "
+        "[peers_isa.md](peers_isa.md), written by `python3 tools/compare_peers.py --isa sse4.1,avx2 "
+        "--out docs/peers_isa.md --work-dir target/peers_isa` (add avx512 on a machine that has it).",
         "",
     ]
     pathlib.Path(a.out).write_text("\n".join(text))

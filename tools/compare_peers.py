@@ -158,7 +158,13 @@ def main():
     ap.add_argument("--frames", type=int, default=30, help="our timed frames per run (default 30)")
     ap.add_argument("--out", default="docs/peers.md", help="markdown report (default docs/peers.md)")
     ap.add_argument("--work-dir", default="target/peers", help="PNGs and raw JSON (default target/peers)")
+    ap.add_argument("--isa", default="auto",
+                    help="comma-separated instruction sets for our rows (render --isa; default auto), e.g. "
+                         "sse4.1,avx2 for one table per set against llvmpipe in the same run")
     a = ap.parse_args()
+    isas = a.isa.split(",")
+    rows = [(label if isa == "auto" else f"{label} [{isa}]", mode, extra + ([] if isa == "auto" else ["--isa", isa]),
+             pmode, tol, need) for isa in isas for label, mode, extra, pmode, tol, need in ROWS]
 
     repo = find_repo()
     shared = find_shared(repo)
@@ -203,8 +209,9 @@ def main():
             entry.setdefault("texture_size", peer.get("texture_size"))
             entry.setdefault("mesa", peer["info"]["GL_VERSION"] + " / " + peer["info"]["GL_RENDERER"])
             pres = {r["mode"]: r for r in peer["results"]}
-            for label, mode, extra, pmode, tol, need in ROWS:
-                tag = mode + ("_quad" if extra else "")
+            for label, mode, extra, pmode, tol, need in rows:
+                isa = extra[extra.index("--isa") + 1] if "--isa" in extra else None
+                tag = mode + ("_quad" if "--lod-granularity" in extra else "") + (f"_{isa}" if isa else "")
                 out = os.path.join(work, f"ours_t{t}", f"{name}__{tag}.png")
                 os.makedirs(os.path.dirname(out), exist_ok=True)
                 print(f"[{name}] ours {label}, {t} thread(s) ...", file=sys.stderr, flush=True)
