@@ -59,11 +59,11 @@ impl Avx512Vnni {
 // Each root runs `op.with_simd` (inline(always)) compiled with the set's
 // features. The AVX-512 sets' roots enable AVX2 only: their tile loops stay
 // eight-lane code, and the sixteen-lane groups enter their own AVX-512
-// functions through the token's `avx512()` proof, as measured fastest on
-// AVX-512 machines (docs/perf.md).
+// functions through the token's `avx512()` proof, the arrangement the
+// earlier AVX-512 measurements were made with.
 
 #[target_feature(enable = "sse4.1")]
-fn sse41_root<Op: WithSimd>(s: Sse41, op: Op) -> Op::Output {
+fn sse41_root<Op: WithSimd, S: Simd>(s: S, op: Op) -> Op::Output {
     op.with_simd(s)
 }
 
@@ -82,106 +82,41 @@ impl PairMath for Sse41 {
     }
 }
 
-impl Simd for Sse41 {
-    const SET: InstructionSet = InstructionSet::Sse41;
-    type Pair = Sse41;
-    #[inline(always)]
-    fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output {
-        // SAFETY: the token exists only where the CPU has SSE4.1.
-        unsafe { sse41_root(self, op) }
-    }
-    #[inline(always)]
-    fn sse41(self) -> Option<Sse41> {
-        Some(self)
-    }
-    #[inline(always)]
-    fn avx2(self) -> Option<Avx2> {
-        None
-    }
-    #[inline(always)]
-    fn avx512(self) -> Option<Avx512> {
-        None
-    }
-    #[inline(always)]
-    fn vnni(self) -> Option<Avx512Vnni> {
-        None
-    }
+/// The `Simd` impl of a token: its set, its root, and the proof of each set
+/// it includes (`None` for the sets beyond it).
+macro_rules! token {
+    ($t:ident, $set:ident, $root:ident, [$($proof:ident: $val:expr),*]) => {
+        impl Simd for $t {
+            const SET: InstructionSet = InstructionSet::$set;
+            type Pair = Sse41;
+            #[inline(always)]
+            fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output {
+                // SAFETY: the token exists only where the CPU has the root's features.
+                unsafe { $root(self, op) }
+            }
+            $(
+                #[inline(always)]
+                fn $proof(self) -> Option<proof_type!($proof)> {
+                    $val
+                }
+            )*
+        }
+    };
 }
 
-impl Simd for Avx2 {
-    const SET: InstructionSet = InstructionSet::Avx2;
-    type Pair = Sse41;
-    #[inline(always)]
-    fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output {
-        // SAFETY: the token exists only where the CPU has the root's features.
-        unsafe { avx2_root(self, op) }
-    }
-    #[inline(always)]
-    fn sse41(self) -> Option<Sse41> {
-        Some(Sse41(()))
-    }
-    #[inline(always)]
-    fn avx2(self) -> Option<Avx2> {
-        Some(self)
-    }
-    #[inline(always)]
-    fn avx512(self) -> Option<Avx512> {
-        None
-    }
-    #[inline(always)]
-    fn vnni(self) -> Option<Avx512Vnni> {
-        None
-    }
+macro_rules! proof_type {
+    (sse41) => { Sse41 };
+    (avx2) => { Avx2 };
+    (avx512) => { Avx512 };
+    (vnni) => { Avx512Vnni };
 }
 
-impl Simd for Avx512 {
-    const SET: InstructionSet = InstructionSet::Avx512;
-    type Pair = Sse41;
-    #[inline(always)]
-    fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output {
-        // SAFETY: the token exists only where the CPU has AVX2 and more.
-        unsafe { avx2_root(self, op) }
-    }
-    #[inline(always)]
-    fn sse41(self) -> Option<Sse41> {
-        Some(Sse41(()))
-    }
-    #[inline(always)]
-    fn avx2(self) -> Option<Avx2> {
-        Some(Avx2(()))
-    }
-    #[inline(always)]
-    fn avx512(self) -> Option<Avx512> {
-        Some(self)
-    }
-    #[inline(always)]
-    fn vnni(self) -> Option<Avx512Vnni> {
-        None
-    }
-}
-
-impl Simd for Avx512Vnni {
-    const SET: InstructionSet = InstructionSet::Avx512Vnni;
-    type Pair = Sse41;
-    #[inline(always)]
-    fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output {
-        // SAFETY: the token exists only where the CPU has AVX2 and more.
-        unsafe { avx2_root(self, op) }
-    }
-    #[inline(always)]
-    fn sse41(self) -> Option<Sse41> {
-        Some(Sse41(()))
-    }
-    #[inline(always)]
-    fn avx2(self) -> Option<Avx2> {
-        Some(Avx2(()))
-    }
-    #[inline(always)]
-    fn avx512(self) -> Option<Avx512> {
-        Some(Avx512(()))
-    }
-    #[inline(always)]
-    fn vnni(self) -> Option<Avx512Vnni> {
-        Some(self)
-    }
-}
+token!(Sse41, Sse41, sse41_root, [sse41: Some(Sse41(())), avx2: None, avx512: None, vnni: None]);
+token!(Avx2, Avx2, avx2_root, [sse41: Some(Sse41(())), avx2: Some(Avx2(())), avx512: None, vnni: None]);
+token!(Avx512, Avx512, avx2_root, [sse41: Some(Sse41(())), avx2: Some(Avx2(())), avx512: Some(Avx512(())), vnni: None]);
+token!(
+    Avx512Vnni,
+    Avx512Vnni,
+    avx2_root,
+    [sse41: Some(Sse41(())), avx2: Some(Avx2(())), avx512: Some(Avx512(())), vnni: Some(Avx512Vnni(()))]
+);
