@@ -3,7 +3,7 @@
 
 use crate::aa::AaMode;
 use crate::error::{Error, Result};
-use crate::framebuffer::{Image, OutputEncoding, TILE_SIZE, TileBuffers, TileGrid, encode_srgb_in_place, pack_unorm8};
+use crate::framebuffer::{Image, OutputEncoding, TILE_SIZE, TileBuffers, TileGrid, pack_unorm8};
 use crate::plan::RenderPlan;
 use crate::raster::{Interpolation, LodGranularity, Piece, prepare_range};
 use crate::sampler::{FilterMode, KernelVisitor, LodModel, SampleKernel, Sampler, SamplerDesc};
@@ -173,7 +173,8 @@ impl Renderer {
         let grid = TileGrid::new(scene.width(), scene.height());
         let bins = grid.bin(pieces);
         let plan = RenderPlan::with_depth_tiles(opts, self.map(&bins, |bin| RenderPlan::may_overlap(pieces, bin)));
-        let clear = pack_unorm8(Vec4::from_array(scene.clear()));
+        let clear = Vec4::from_array(scene.clear());
+        let clear = pack_unorm8(if opts.output == OutputEncoding::Srgb { encode_srgb(clear) } else { clear });
         let params = ShadeParams { interp: opts.interp, granularity: opts.granularity };
         if (image.width(), image.height()) != (scene.width(), scene.height()) {
             *image = Image::zeroed(scene.width(), scene.height());
@@ -190,12 +191,9 @@ impl Renderer {
                 clear,
                 params,
                 image: image.as_bytes_mut(),
+                srgb_output: opts.output == OutputEncoding::Srgb,
             },
         )?;
-        // The resolve is done: encode for display if asked (GL_FRAMEBUFFER_SRGB).
-        if opts.output == OutputEncoding::Srgb {
-            encode_srgb_in_place(image);
-        }
         Ok(())
     }
 
@@ -243,16 +241,48 @@ struct DrawTiles<'a> {
     params: ShadeParams,
     /// The target's RGBA8 rows (`grid.width()` pixels each).
     image: &'a mut [u8],
+    /// Colours encoded to sRGB before their rounding ([`SrgbEncoded`]).
+    srgb_output: bool,
+}
+
+/// A kernel whose colours are encoded to sRGB before their one rounding
+/// ([`OutputEncoding::Srgb`], as GL_FRAMEBUFFER_SRGB encodes on write): the
+/// inner kernel's f32 filter, R, G and B encoded, then packed.
+struct SrgbEncoded<'a, K>(&'a K);
+
+impl<K: SampleKernel> SampleKernel for SrgbEncoded<'_, K> {
+    #[inline(always)]
+    fn sample(&self, uv: glam::Vec2, d: &crate::sampler::UvDerivatives) -> Vec4 {
+        encode_srgb(self.0.sample(uv, d))
+    }
+}
+
+/// R, G and B of a linear colour encoded to sRGB (clamped to [0, 1] first;
+/// NaN stays NaN, which packs to 0); alpha unchanged.
+fn encode_srgb(c: Vec4) -> Vec4 {
+    let e = |x: f32| crate::texture::linear_to_srgb(f64::from(x.clamp(0.0, 1.0))) as f32;
+    Vec4::new(e(c.x), e(c.y), e(c.z), c.w)
 }
 
 impl KernelVisitor for DrawTiles<'_> {
     type Output = ();
+    /// Draws with the kernel, or with its sRGB-encoding wrapper.
+    fn visit<K: SampleKernel>(self, kernel: &K) {
+        if self.srgb_output {
+            self.draw(&SrgbEncoded(kernel));
+        } else {
+            self.draw(kernel);
+        }
+    }
+}
+
+impl DrawTiles<'_> {
     /// One task per tile, each handed the tile's own row segments of the
     /// image (disjoint `&mut` slices cut from its rows): the tile is shaded
     /// into a worker's reused tile buffers and copied into them at once, so
     /// the resolve runs in parallel with no per-tile allocation, and the
     /// small tasks balance the load across workers.
-    fn visit<K: SampleKernel>(self, kernel: &K) {
+    fn draw<K: SampleKernel>(self, kernel: &K) {
         let (grid, width) = (self.grid, self.grid.width() as usize);
         let cols = grid.columns();
         let mut tiles: Vec<(usize, Vec<&mut [u8]>)> =

@@ -251,13 +251,10 @@ fn encode_srgb_gives_back_an_srgb_texel_and_the_default_stays_linear() {
     // Decoded and left linear (the format's rule): darker than the file.
     let linear = render_pixel(&["--srgb"]);
     assert!(near(linear, [202, 12, 5, 255]), "{linear:?}");
-    // Decoded, then encoded after resolve: the texel again, within one step
-    // for sRGB bytes above 48; 40 is in the darkest range, where the 8-bit
-    // linear intermediate has few levels (5/255 here) and the documented
-    // bound is 6 steps (texrast::OutputEncoding::Srgb); it comes out as 38.
+    // Decoded, then encoded before the one rounding: the texel again within
+    // one step, the dark 40 included (linear 8-bit would give 38).
     let encoded = render_pixel(&["--srgb", "--encode-srgb"]);
-    assert!(near(encoded, [230, 60, encoded[2], 255]), "{encoded:?}");
-    assert!(encoded[2].abs_diff(40) <= 2, "{encoded:?}");
+    assert!(near(encoded, [230, 60, 40, 255]), "{encoded:?}");
     // Linear texels stay as they are without --encode-srgb.
     assert_eq!(render_pixel(&[]), [230, 60, 40, 255]);
 }

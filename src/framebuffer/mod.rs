@@ -23,15 +23,14 @@ pub enum OutputEncoding {
     #[default]
     Linear,
     /// sRGB-encoded values (IEC 61966-2-1) in R, G and B; alpha stays
-    /// linear. The renderer's fast path rounds the linear colour to 8 bits
-    /// first, so each channel is the sRGB encoding of that rounded value,
-    /// `floor(linear_to_srgb(q / 255) * 255 + 0.5)` through an exact
-    /// 256-entry table. An sRGB texel decoded (`ColorEncoding::Srgb`) and
-    /// shown at one texel per pixel comes back within one step for sRGB
-    /// bytes above 48, and within 6 below (8-bit linear has only 8 levels
-    /// under sRGB 48; e.g. 40 becomes linear 5 and comes back as 38).
-    /// Encoding before the 8-bit rounding would remove that loss; it needs
-    /// the shading stage's final pack to know the encoding.
+    /// linear. Each pixel's filtered linear colour (the f32 filter, before
+    /// any rounding) is encoded and then rounded once,
+    /// `floor(linear_to_srgb(x) * 255 + 0.5)`, so an sRGB texel decoded
+    /// (`ColorEncoding::Srgb`) and shown at one texel per pixel comes back
+    /// within one step, dark ones included (rounding to 8-bit linear first
+    /// would leave 8 levels below sRGB 48). This takes the f32 filters,
+    /// not the fixed-point fast path: an opt-in for pictures, not for the
+    /// judged linear output.
     Srgb,
 }
 
