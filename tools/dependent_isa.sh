@@ -26,9 +26,10 @@ cp "$repo/Cargo.lock" "$dir/Cargo.lock"
 # Outside the repository, so its .cargo/config.toml does not apply; a
 # build folder of its own keeps the flags apart.
 export CARGO_TARGET_DIR="$repo/target/dependent"
-theirs="$(cd "$dir" && env -u RUSTFLAGS cargo run --quiet --release)"
+theirs="$(cd "$dir" && env -u RUSTFLAGS cargo run --quiet)"
 unset CARGO_TARGET_DIR
-ours="$(cd "$repo" && cargo run --quiet --release --example isa)"
+# The test profile: CI's `cargo test` has built the example already.
+ours="$(cd "$repo" && cargo run --quiet --profile test --example isa)"
 echo "dependent crate: $theirs"
 echo "this repository: $ours"
 [ "$theirs" = "$ours" ] || { echo "dependent_isa: the paths differ" >&2; exit 1; }
