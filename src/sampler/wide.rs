@@ -120,10 +120,8 @@ fn lerp16(a: __m128i, b: __m128i, w: __m128i) -> __m128i {
 #[inline]
 #[target_feature(enable = "sse4.1")]
 fn expand(t: __m128i) -> (__m128i, __m128i) {
-    {
-        let z = _mm_setzero_si128();
-        (_mm_slli_epi16(_mm_unpacklo_epi8(t, z), BYTE_SHIFT), _mm_slli_epi16(_mm_unpackhi_epi8(t, z), BYTE_SHIFT))
-    }
+    let z = _mm_setzero_si128();
+    (_mm_slli_epi16(_mm_unpacklo_epi8(t, z), BYTE_SHIFT), _mm_slli_epi16(_mm_unpackhi_epi8(t, z), BYTE_SHIFT))
 }
 
 impl Quad {
@@ -161,20 +159,18 @@ impl Quad {
     #[inline]
     #[target_feature(enable = "sse4.1")]
     pub fn add_to(self, acc: Accum, used: u32) -> Accum {
-        {
-            let z = _mm_setzero_si128();
-            let parts = [
-                _mm_unpacklo_epi16(self.lo, z),
-                _mm_unpackhi_epi16(self.lo, z),
-                _mm_unpacklo_epi16(self.hi, z),
-                _mm_unpackhi_epi16(self.hi, z),
-            ];
-            let mut a = acc.0;
-            for p in &parts[..used.min(4) as usize] {
-                a = _mm_add_epi32(a, *p);
-            }
-            Accum(a)
+        let z = _mm_setzero_si128();
+        let parts = [
+            _mm_unpacklo_epi16(self.lo, z),
+            _mm_unpackhi_epi16(self.lo, z),
+            _mm_unpacklo_epi16(self.hi, z),
+            _mm_unpackhi_epi16(self.hi, z),
+        ];
+        let mut a = acc.0;
+        for p in &parts[..used.min(4) as usize] {
+            a = _mm_add_epi32(a, *p);
         }
+        Accum(a)
     }
 }
 
@@ -305,13 +301,11 @@ fn wrap_lanes<W: WrapAxis>(w: &W, i: __m128i, a: &AxisSize) -> __m128i {
 #[inline]
 #[target_feature(enable = "sse4.1")]
 fn wrap_next<W: WrapAxis>(w: &W, x: __m128i, i: __m128i, a: &AxisSize) -> __m128i {
-    {
-        if W::MODE == Some(WrapMode::Repeat) && !a.len().is_power_of_two() {
-            let next = _mm_add_epi32(x, _mm_set1_epi32(1));
-            return _mm_andnot_si128(_mm_cmpeq_epi32(next, _mm_set1_epi32(a.len() as i32)), next);
-        }
-        wrap_lanes(w, _mm_add_epi32(i, _mm_set1_epi32(1)), a)
+    if W::MODE == Some(WrapMode::Repeat) && !a.len().is_power_of_two() {
+        let next = _mm_add_epi32(x, _mm_set1_epi32(1));
+        return _mm_andnot_si128(_mm_cmpeq_epi32(next, _mm_set1_epi32(a.len() as i32)), next);
     }
+    wrap_lanes(w, _mm_add_epi32(i, _mm_set1_epi32(1)), a)
 }
 
 /// `i mod d` in `0..d` of four lanes with `|i| <= 2^30 + 1`, `d <= 2^15`,
@@ -320,16 +314,14 @@ fn wrap_next<W: WrapAxis>(w: &W, x: __m128i, i: __m128i, a: &AxisSize) -> __m128
 #[inline]
 #[target_feature(enable = "sse4.1")]
 fn rem_lanes(i: __m128i, d: i32, inv: f64) -> __m128i {
-    {
-        let (dd, inv) = (_mm_set1_pd(f64::from(d)), _mm_set1_pd(inv));
-        let half = |x: __m128d| _mm_cvttpd_epi32(_mm_sub_pd(x, _mm_mul_pd(_mm_floor_pd(_mm_mul_pd(x, inv)), dd)));
-        let lo = half(_mm_cvtepi32_pd(i));
-        let hi = half(_mm_cvtepi32_pd(_mm_unpackhi_epi64(i, i)));
-        let r = _mm_unpacklo_epi64(lo, hi);
-        // The floor was one short only where r came out as d or more.
-        let over = _mm_cmpgt_epi32(r, _mm_set1_epi32(d - 1));
-        _mm_sub_epi32(r, _mm_and_si128(over, _mm_set1_epi32(d)))
-    }
+    let (dd, inv) = (_mm_set1_pd(f64::from(d)), _mm_set1_pd(inv));
+    let half = |x: __m128d| _mm_cvttpd_epi32(_mm_sub_pd(x, _mm_mul_pd(_mm_floor_pd(_mm_mul_pd(x, inv)), dd)));
+    let lo = half(_mm_cvtepi32_pd(i));
+    let hi = half(_mm_cvtepi32_pd(_mm_unpackhi_epi64(i, i)));
+    let r = _mm_unpacklo_epi64(lo, hi);
+    // The floor was one short only where r came out as d or more.
+    let over = _mm_cmpgt_epi32(r, _mm_set1_epi32(d - 1));
+    _mm_sub_epi32(r, _mm_and_si128(over, _mm_set1_epi32(d)))
 }
 
 #[inline]
@@ -388,27 +380,25 @@ pub fn lambda4(_: Sse41, lod: &LodParams, size: Vec2, run: &Run, k: usize) -> Op
 #[inline]
 #[target_feature(enable = "sse4.1")]
 fn log2_4(x: __m128) -> Option<__m128> {
-    {
-        let bits = _mm_castps_si128(x);
-        let exp = _mm_srli_epi32(bits, 23);
-        // exp in 1..=254 (a set sign bit gives exp >= 256).
-        let ok = _mm_and_si128(_mm_cmpgt_epi32(exp, _mm_setzero_si128()), _mm_cmplt_epi32(exp, _mm_set1_epi32(255)));
-        if _mm_movemask_ps(_mm_castsi128_ps(ok)) != 0b1111 {
-            return None;
-        }
-        let mant = _mm_and_si128(bits, _mm_set1_epi32(0x007f_ffff));
-        let k = to_i32(_mm_srli_epi32(mant, 23 - LOG2_TABLE_BITS as i32));
-        let frac = _mm_mul_ps(
-            _mm_cvtepi32_ps(_mm_and_si128(mant, _mm_set1_epi32((1 << (23 - LOG2_TABLE_BITS)) - 1))),
-            _mm_set1_ps(1.0 / (1u32 << (23 - LOG2_TABLE_BITS)) as f32),
-        );
-        let e = _mm_cvtepi32_ps(_mm_sub_epi32(exp, _mm_set1_epi32(127)));
-        let entry = |i: usize| LOG2_TABLE[k[i] as usize];
-        let (t0, t1, t2, t3) = (entry(0), entry(1), entry(2), entry(3));
-        let base = _mm_set_ps(t3[0], t2[0], t1[0], t0[0]);
-        let step = _mm_set_ps(t3[1], t2[1], t1[1], t0[1]);
-        Some(_mm_add_ps(_mm_add_ps(e, base), _mm_mul_ps(step, frac)))
+    let bits = _mm_castps_si128(x);
+    let exp = _mm_srli_epi32(bits, 23);
+    // exp in 1..=254 (a set sign bit gives exp >= 256).
+    let ok = _mm_and_si128(_mm_cmpgt_epi32(exp, _mm_setzero_si128()), _mm_cmplt_epi32(exp, _mm_set1_epi32(255)));
+    if _mm_movemask_ps(_mm_castsi128_ps(ok)) != 0b1111 {
+        return None;
     }
+    let mant = _mm_and_si128(bits, _mm_set1_epi32(0x007f_ffff));
+    let k = to_i32(_mm_srli_epi32(mant, 23 - LOG2_TABLE_BITS as i32));
+    let frac = _mm_mul_ps(
+        _mm_cvtepi32_ps(_mm_and_si128(mant, _mm_set1_epi32((1 << (23 - LOG2_TABLE_BITS)) - 1))),
+        _mm_set1_ps(1.0 / (1u32 << (23 - LOG2_TABLE_BITS)) as f32),
+    );
+    let e = _mm_cvtepi32_ps(_mm_sub_epi32(exp, _mm_set1_epi32(127)));
+    let entry = |i: usize| LOG2_TABLE[k[i] as usize];
+    let (t0, t1, t2, t3) = (entry(0), entry(1), entry(2), entry(3));
+    let base = _mm_set_ps(t3[0], t2[0], t1[0], t0[0]);
+    let step = _mm_set_ps(t3[1], t2[1], t1[1], t0[1]);
+    Some(_mm_add_ps(_mm_add_ps(e, base), _mm_mul_ps(step, frac)))
 }
 
 #[cfg(test)]
