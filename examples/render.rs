@@ -67,6 +67,15 @@ struct Args {
     /// error. Every set gives the same image.
     #[arg(long, default_value = "auto")]
     isa: InstructionSet,
+    /// Print the render plan (what the render builds, what it leaves out,
+    /// and why) on the lines before the JSON line.
+    #[arg(long)]
+    explain: bool,
+    /// Tile side in pixels (1..=16384); the image does not depend on it,
+    /// the sample storage does.
+    #[arg(long = "tile-size", default_value_t = texrast::framebuffer::TILE_SIZE,
+          value_parser = clap::value_parser!(u32).range(1..=16384))]
+    tile_size: u32,
 }
 
 fn main() -> ExitCode {
@@ -100,9 +109,6 @@ fn main() -> ExitCode {
 }
 
 fn run(args: &Args) -> texrast::Result<String> {
-    if !args.aa.is_supported() {
-        return Err(texrast::Error::Unsupported(format!("--aa {}", args.aa)));
-    }
     let file = texrast::scene_file::load_scene(&args.scene)?;
     let encoding = if args.srgb { ColorEncoding::Srgb } else { ColorEncoding::Linear };
     let mut texture = file.load_texture(encoding)?;
@@ -114,6 +120,7 @@ fn run(args: &Args) -> texrast::Result<String> {
         interp: args.interp,
         output: if args.encode_srgb { OutputEncoding::Srgb } else { OutputEncoding::Linear },
         isa: args.isa,
+        tile_size: args.tile_size,
         ..RenderOptions::default()
     };
     let plan = texrast::plan::RenderPlan::for_options(&opts);
@@ -124,12 +131,21 @@ fn run(args: &Args) -> texrast::Result<String> {
     // redraws its framebuffer); the last image is written.
     let mut image = renderer.render(scene, &texture, &opts)?;
     let mut times = Vec::with_capacity(args.frames as usize);
+    let mut sample_bytes = 0;
+    let mut last = None;
     for _ in 0..args.frames {
         let start = Instant::now();
-        renderer.render_into(scene, &texture, &opts, &mut image)?;
+        let report = renderer.render_frame(scene, &texture, &opts, &mut image)?;
         times.push(start.elapsed().as_secs_f64() * 1e3);
+        sample_bytes = sample_bytes.max(report.sample_bytes);
+        last = Some(report);
     }
     image.save_png(&args.out)?;
+    if let (true, Some(report)) = (args.explain, &last) {
+        for line in report.plan.explain() {
+            println!("{line}");
+        }
+    }
     times.sort_by(f64::total_cmp);
     let n = times.len();
     let median = if n % 2 == 0 { 0.5 * (times[n / 2 - 1] + times[n / 2]) } else { times[n / 2] };
@@ -146,6 +162,8 @@ fn run(args: &Args) -> texrast::Result<String> {
         "median_ms": round_ms(median),
         "min_ms": round_ms(times[0]),
         "mip_ms": round_ms(mip_ms),
+        "bump": "none",
+        "sample_bytes": sample_bytes,
     })
     .to_string())
 }

@@ -101,7 +101,7 @@ pub use glam;
 pub use error::{Error, Result};
 pub use framebuffer::{Image, OutputEncoding};
 pub use raster::{Interpolation, LodGranularity};
-pub use render::{RenderOptions, Renderer, render};
+pub use render::{FrameReport, MAX_TILE_SIZE, RenderOptions, Renderer, render};
 pub use sampler::{FilterMode, LodModel, MaxAnisotropy, Sampler, SamplerDesc, UvDerivatives, Wrap, WrapMode};
 pub use scene::{Scene, Triangle, Vertex};
 pub use simd::InstructionSet;

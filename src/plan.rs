@@ -28,6 +28,29 @@ pub struct RenderPlan {
     ///
     /// [`TriangleSetup::apart_from`]: crate::raster::TriangleSetup::apart_from
     pub depth_tiles: Vec<bool>,
+    /// The options' anti-aliasing method, by name.
+    pub aa: String,
+    /// The tiles' side in pixels.
+    pub tile_size: u32,
+    /// What the anti-aliasing did, once the frame is rendered (`None`
+    /// for `none`).
+    pub aa_tiles: Option<AaPlan>,
+}
+
+/// What an anti-aliased frame's tiles did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct AaPlan {
+    /// Passes over each tile (supersampling: one per sample).
+    pub passes: usize,
+    /// Tiles that kept sample (or fragment) storage.
+    pub sample_tiles: usize,
+    /// Tiles that no edge crosses, resolved with one sample per pixel.
+    pub compressed_tiles: usize,
+    /// `edge` pixels that fell back to `msaa16` (more triangles than the
+    /// exact clipping takes).
+    pub fallback_pixels: usize,
+    /// A fractional supersampling's virtual size.
+    pub virtual_size: Option<[u32; 2]>,
 }
 
 impl RenderPlan {
@@ -37,6 +60,9 @@ impl RenderPlan {
             needs_mips: opts.mode.uses_mips(),
             needs_derivatives: opts.mode.uses_derivatives(),
             depth_tiles: Vec::new(),
+            aa: opts.aa.to_string(),
+            tile_size: opts.tile_size,
+            aa_tiles: None,
         }
     }
 
@@ -72,6 +98,52 @@ impl RenderPlan {
                 a.source != b.source && !a.apart_from(b)
             })
         })
+    }
+
+    /// Records what the anti-aliased tiles did.
+    pub fn record_aa(&mut self, aa: AaPlan) {
+        self.aa_tiles = Some(aa);
+    }
+
+    /// The plan as lines for a reader (`render --explain`): each decision
+    /// and why.
+    pub fn explain(&self) -> Vec<String> {
+        let tiles = self.depth_tiles.len();
+        let mut lines = vec![
+            if self.needs_mips {
+                "mips: built (the filter reads levels beyond 0)".to_string()
+            } else {
+                "mips: left out (the filter reads level 0 only)".to_string()
+            },
+            if self.needs_derivatives {
+                "derivatives: computed (the filter takes a LOD)".to_string()
+            } else {
+                "derivatives: left out (the filter takes no LOD)".to_string()
+            },
+            format!(
+                "depth: {} of {tiles} tiles of {}x{} keep a depth buffer (only where two triangles can cover a common point)",
+                self.depth_tile_count(),
+                self.tile_size,
+                self.tile_size
+            ),
+        ];
+        match &self.aa_tiles {
+            None => lines.push(format!("aa: {} (one sample per pixel, no sample storage)", self.aa)),
+            Some(a) => {
+                lines.push(format!("aa: {}, {} pass(es) per tile", self.aa, a.passes));
+                if let Some([w, h]) = a.virtual_size {
+                    lines.push(format!("aa: virtual target {w}x{h}, each output pixel the area-weighted mean of the virtual pixels it overlaps"));
+                }
+                lines.push(format!(
+                    "samples: {} tiles kept samples, {} tiles had no edge and resolved with one sample per pixel",
+                    a.sample_tiles, a.compressed_tiles
+                ));
+                if a.fallback_pixels > 0 {
+                    lines.push(format!("edge: {} pixels touched by more than 16 triangles fell back to msaa16", a.fallback_pixels));
+                }
+            }
+        }
+        lines
     }
 
     /// Number of tiles that carry a depth buffer.

@@ -4,8 +4,12 @@
 use crate::aa::AaMode;
 use crate::error::{Error, Result};
 use crate::framebuffer::{Image, OutputEncoding, TILE_SIZE, TileBuffers, TileGrid, pack_unorm8};
-use crate::plan::RenderPlan;
-use crate::raster::{Interpolation, LodGranularity, Piece, prepare_range};
+use crate::aa::TileDraw;
+use crate::aa::method::{AaScratch, AaTiles, Method, TileCounts, front_to_back_keys};
+use crate::aa::resolve::Resolve;
+use crate::plan::{AaPlan, RenderPlan};
+use crate::raster::{Interpolation, LodGranularity, Piece, Target, prepare_range_on};
+use std::sync::atomic::Ordering;
 use crate::sampler::{FilterMode, KernelVisitor, LodModel, SampleKernel, Sampler, SamplerDesc};
 use crate::scene::Scene;
 use crate::shade::{ShadeParams, shade_tile};
@@ -40,6 +44,11 @@ pub struct RenderOptions {
     /// scene format requires) or sRGB-encoded for display (encoded once per
     /// pixel after resolve; see [`OutputEncoding`]).
     pub output: OutputEncoding,
+    /// The side of the square tiles the image is rendered in, in output
+    /// pixels (1..=16384; default [`TILE_SIZE`]). Sample storage exists
+    /// only for the tiles being rendered, so it grows with this, not with
+    /// the image; the image does not depend on it.
+    pub tile_size: u32,
 }
 
 impl Default for RenderOptions {
@@ -53,6 +62,7 @@ impl Default for RenderOptions {
             interp: Interpolation::Perspective,
             isa: InstructionSet::Auto,
             output: OutputEncoding::Linear,
+            tile_size: TILE_SIZE,
         }
     }
 }
@@ -82,6 +92,9 @@ impl std::fmt::Debug for Renderer {
         f.debug_struct("Renderer").field("threads", &self.threads).finish()
     }
 }
+
+/// The largest [`RenderOptions::tile_size`].
+pub const MAX_TILE_SIZE: u32 = 16384;
 
 /// The most worker threads accepted.
 pub const MAX_THREADS: usize = 256;
@@ -144,8 +157,14 @@ impl Renderer {
     /// `image` is resized to the scene when it differs; on error nothing
     /// has been drawn into it (errors come before the first tile).
     pub fn render_into(&self, scene: &Scene, texture: &Texture, opts: &RenderOptions, image: &mut Image) -> Result<()> {
-        if !opts.aa.is_supported() {
-            return Err(Error::Unsupported(format!("--aa {}", opts.aa)));
+        self.render_frame(scene, texture, opts, image).map(|_| ())
+    }
+
+    /// [`Self::render_into`], returning what the frame did: its plan (what
+    /// it built and what it left out) and its peak sample storage.
+    pub fn render_frame(&self, scene: &Scene, texture: &Texture, opts: &RenderOptions, image: &mut Image) -> Result<FrameReport> {
+        if !(1..=MAX_TILE_SIZE).contains(&opts.tile_size) {
+            return Err(Error::InvalidTarget(format!("tile size {} is outside 1..={MAX_TILE_SIZE}", opts.tile_size)));
         }
         let sampler = Sampler::new(SamplerDesc {
             mode: opts.mode,
@@ -156,6 +175,12 @@ impl Renderer {
             ..SamplerDesc::default()
         })?;
         let lanes = opts.isa.resolve()?;
+        let grid = TileGrid::with_tile_size(scene.width(), scene.height(), opts.tile_size);
+        let method = Method::new(opts.aa, &grid);
+        let target = match &method {
+            Some(m) => m.target(scene.width(), scene.height()),
+            None => Target { width: scene.width(), height: scene.height(), touching: false },
+        };
         // Setup and the depth plan run on the workers too (in order-keeping
         // chunks, so the pieces and the plan are the serial ones): on a
         // scene of thousands of small triangles they were the serial part
@@ -166,19 +191,37 @@ impl Renderer {
         let mut own = Vec::new();
         let pieces = reused.as_deref_mut().unwrap_or(&mut own);
         pieces.clear();
-        for part in self.map(&chunks, |r| prepare_range(scene, r.clone(), opts.interp, opts.granularity)) {
+        for part in self.map(&chunks, |r| prepare_range_on(scene, r.clone(), opts.interp, opts.granularity, target)) {
             pieces.extend_from_slice(&part);
         }
         let pieces = &*pieces;
-        let grid = TileGrid::new(scene.width(), scene.height());
-        let bins = grid.bin(pieces);
-        let plan = RenderPlan::with_depth_tiles(opts, self.map(&bins, |bin| RenderPlan::may_overlap(pieces, bin)));
+        let bins = match &method {
+            Some(m) => m.bins(pieces, &grid),
+            None => grid.bin(pieces),
+        };
+        let mut plan = RenderPlan::with_depth_tiles(opts, self.map(&bins, |bin| RenderPlan::may_overlap(pieces, bin)));
+        let srgb_output = opts.output == OutputEncoding::Srgb;
         let clear = Vec4::from_array(scene.clear());
-        let clear = pack_unorm8(if opts.output == OutputEncoding::Srgb { encode_srgb(clear) } else { clear });
-        let params = ShadeParams { interp: opts.interp, granularity: opts.granularity };
+        // The one-sample path encodes as it packs; a resolve encodes the
+        // mean of linear samples.
+        let clear = pack_unorm8(if srgb_output && method.is_none() { encode_srgb(clear) } else { clear });
+        let params = ShadeParams::new(opts.interp, opts.granularity);
         if (image.width(), image.height()) != (scene.width(), scene.height()) {
             *image = Image::zeroed(scene.width(), scene.height());
         }
+        let keys = match &method {
+            Some(Method::Samples { front_to_back: true, .. }) => front_to_back_keys(pieces),
+            _ => Vec::new(),
+        };
+        let counts = TileCounts::default();
+        let aa = method.as_ref().map(|method| AaTiles {
+            method,
+            grid,
+            bins: &bins,
+            depth_tiles: &plan.depth_tiles,
+            keys: &keys,
+            output_size: [scene.width(), scene.height()],
+        });
         sampler.dispatch(
             texture,
             DrawTiles {
@@ -191,10 +234,23 @@ impl Renderer {
                 clear,
                 params,
                 image: image.as_bytes_mut(),
-                srgb_output: opts.output == OutputEncoding::Srgb,
+                srgb_output,
+                aa: aa.as_ref().map(|aa| (aa, &counts, target)),
             },
         )?;
-        Ok(())
+        if let Some(m) = &method {
+            plan.record_aa(AaPlan {
+                passes: m.passes(),
+                sample_tiles: counts.sample_tiles.load(Ordering::Relaxed),
+                compressed_tiles: counts.compressed_tiles.load(Ordering::Relaxed),
+                fallback_pixels: counts.fallback_pixels.load(Ordering::Relaxed),
+                virtual_size: match m {
+                    Method::Virtual { size, .. } => Some(*size),
+                    _ => None,
+                },
+            });
+        }
+        Ok(FrameReport { plan, sample_bytes: counts.memory.peak() })
     }
 
     /// `f` of every item, in order, computed on the pool (or serially).
@@ -243,6 +299,8 @@ struct DrawTiles<'a> {
     image: &'a mut [u8],
     /// Colours encoded to sRGB before their rounding ([`SrgbEncoded`]).
     srgb_output: bool,
+    /// The anti-aliasing method's tiles, counters and target, if any.
+    aa: Option<(&'a AaTiles<'a>, &'a TileCounts, Target)>,
 }
 
 /// A kernel whose colours are encoded to sRGB before their one rounding
@@ -268,7 +326,10 @@ impl KernelVisitor for DrawTiles<'_> {
     type Output = ();
     /// Draws with the kernel, or with its sRGB-encoding wrapper.
     fn visit<K: SampleKernel>(self, kernel: &K) {
-        if self.srgb_output {
+        if let Some(aa) = self.aa {
+            // Samples stay linear; the resolve encodes.
+            self.draw_aa(kernel, aa);
+        } else if self.srgb_output {
             self.draw(&SrgbEncoded(kernel));
         } else {
             self.draw(kernel);
@@ -283,19 +344,8 @@ impl DrawTiles<'_> {
     /// the resolve runs in parallel with no per-tile allocation, and the
     /// small tasks balance the load across workers.
     fn draw<K: SampleKernel>(self, kernel: &K) {
-        let (grid, width) = (self.grid, self.grid.width() as usize);
-        let cols = grid.columns();
-        let mut tiles: Vec<(usize, Vec<&mut [u8]>)> =
-            (0..grid.count()).map(|t| (t, Vec::with_capacity(TILE_SIZE as usize))).collect();
-        for (y, row) in self.image.chunks_exact_mut(width * 4).enumerate() {
-            let first = y / TILE_SIZE as usize * cols;
-            let mut rest = row;
-            for (t, tile) in tiles[first..first + cols].iter_mut() {
-                let (segment, tail) = std::mem::take(&mut rest).split_at_mut(grid.rect(*t).width() as usize * 4);
-                tile.push(segment);
-                rest = tail;
-            }
-        }
+        let grid = self.grid;
+        let mut tiles = tile_rows(self.image, &grid);
         let derivs = self.plan.needs_derivatives;
         self.renderer.for_each_init(&mut tiles, TileBuffers::default, |buf, (t, rows)| {
             buf.reset(grid.rect(*t), self.clear, self.plan.depth_tiles[*t]);
@@ -308,6 +358,61 @@ impl DrawTiles<'_> {
             buf.copy_to_rows(rows);
         });
     }
+
+    /// [`Self::draw`] with an anti-aliasing method: each tile rendered and
+    /// resolved by the method in a worker's sample storage.
+    fn draw_aa<K: SampleKernel>(self, kernel: &K, (aa, counts, target): (&AaTiles<'_>, &TileCounts, Target)) {
+        let grid = self.grid;
+        let draw = TileDraw {
+            lanes: self.lanes,
+            kernel,
+            pieces: self.pieces,
+            params: self.params,
+            derivs: self.plan.needs_derivatives,
+            clear: self.clear,
+            target: [target.width, target.height],
+            resolve: Resolve { srgb: self.srgb_output },
+        };
+        let mut tiles = tile_rows(self.image, &grid);
+        self.renderer.for_each_init(&mut tiles, || AaScratch::new(counts), |scratch, (t, rows)| {
+            aa.render(&draw, *t, scratch);
+            let w = grid.rect(*t).width() as usize;
+            for (dst, src) in rows.iter_mut().zip(scratch.out.chunks_exact(w.max(1))) {
+                for (d, &c) in dst.chunks_exact_mut(4).zip(src) {
+                    d.copy_from_slice(&c.to_le_bytes());
+                }
+            }
+        });
+    }
+}
+
+/// The image's rows cut into each tile's row segments (disjoint `&mut`
+/// slices), one task per tile.
+fn tile_rows<'a>(image: &'a mut [u8], grid: &TileGrid) -> Vec<(usize, Vec<&'a mut [u8]>)> {
+    let (width, tile) = (grid.width() as usize, grid.tile_size() as usize);
+    let cols = grid.columns();
+    let mut tiles: Vec<(usize, Vec<&mut [u8]>)> = (0..grid.count()).map(|t| (t, Vec::with_capacity(tile))).collect();
+    for (y, row) in image.chunks_exact_mut(width * 4).enumerate() {
+        let first = y / tile * cols;
+        let mut rest = row;
+        for (t, segment) in tiles[first..first + cols].iter_mut() {
+            let (seg, tail) = std::mem::take(&mut rest).split_at_mut(grid.rect(*t).width() as usize * 4);
+            segment.push(seg);
+            rest = tail;
+        }
+    }
+    tiles
+}
+
+/// What a frame did ([`Renderer::render_frame`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameReport {
+    /// What the render built and left out, and why.
+    pub plan: RenderPlan,
+    /// The most sample storage (colour, depth, masks, fragments,
+    /// accumulators) that existed at one time, all workers together; 0
+    /// without anti-aliasing.
+    pub sample_bytes: usize,
 }
 
 /// Renders with a one-off renderer of `threads` workers (0 = all cores).

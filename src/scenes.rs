@@ -368,6 +368,44 @@ pub fn fan(width: u32, height: u32, centre: [f64; 2], radius: f64, count: u32) -
     )
 }
 
+/// An edge scene for anti-aliasing: on a grey clear colour, a tilted
+/// square (silhouettes at every angle, near-horizontal ones included), a
+/// fan of slivers thinner than a pixel at their tips, and two large
+/// triangles crossing in depth (their intersection line an edge no
+/// triangle has). Texture coordinates are screen position / size (the
+/// second crossing triangle's moved by 1/8 in u), so a texture shows once
+/// across the image; wrap clamp.
+pub fn edge_scene(width: u32, height: u32) -> Result<Scene> {
+    let (w, h) = (f64::from(width), f64::from(height));
+    let at = |x: f64, y: f64, z: f64| {
+        let (px, py) = (x * w, y * h);
+        pixel_vertex(px, py, width, height, z, [x, y])
+    };
+    let mut tris = Vec::new();
+    // A square turned 7 degrees (edges near horizontal and vertical).
+    let (cx, cy, r, a) = (0.3, 0.3, 0.2, 7f64.to_radians());
+    let corner = |k: f64| {
+        let t = a + k * TAU / 4.0;
+        at(cx + r * t.cos() * h / w, cy + r * t.sin(), 0.2)
+    };
+    tris.extend(quad(corner(0.0), corner(1.0), corner(2.0), corner(3.0)));
+    // Slivers from a hub, each a few degrees wide.
+    let hub = (0.75, 0.25);
+    for k in 0..12 {
+        let t0 = 0.2 + f64::from(k) * 0.45;
+        let t1 = t0 + 0.035;
+        let p = |t: f64| at(hub.0 + 0.22 * t.cos() * h / w, hub.1 + 0.22 * t.sin(), 0.4);
+        tris.push([at(hub.0, hub.1, 0.4), p(t0), p(t1)]);
+    }
+    // Two triangles crossing in depth along a slanted line.
+    tris.push([at(0.05, 0.55, -0.5), at(0.95, 0.6, 0.9), at(0.4, 0.97, -0.5)]);
+    // The second shows the texture moved by an eighth, so where it is in
+    // front is visible (a checker of 8 cells shows its inverse).
+    let moved = |x: f64, y: f64, z: f64| Vertex { uv: [x + 0.125, y], ..at(x, y, z) };
+    tris.push([moved(0.1, 0.95, 0.9), moved(0.9, 0.55, -0.4), moved(0.7, 0.98, -0.4)]);
+    Scene::new("edges", width, height, Wrap::both(WrapMode::Clamp), [0.5, 0.5, 0.5, 1.0], tris)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

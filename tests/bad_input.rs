@@ -64,12 +64,14 @@ fn mip_mode_without_a_chain_is_an_error_naming_build_mips() {
 }
 
 #[test]
-fn renderer_rejects_too_many_threads_and_unsupported_aa_by_name() {
+fn renderer_rejects_too_many_threads_and_bad_tile_sizes_by_name() {
     assert!(err(Renderer::new(257)).contains("257 threads"));
     let tex = Texture::from_fn(4, 4, ColorEncoding::Linear, |_, _| [9; 4]).unwrap();
     let scene = Scene::new("s", 4, 4, Wrap::both(WrapMode::Repeat), [0.0; 4], vec![]).unwrap();
-    let opts = RenderOptions { aa: AaMode::Msaa4, ..RenderOptions::with_mode(FilterMode::Point) };
-    assert!(err(Renderer::new(1).unwrap().render(&scene, &tex, &opts)).contains("msaa4"));
+    for tile_size in [0, 16385] {
+        let opts = RenderOptions { aa: AaMode::Msaa4, tile_size, ..RenderOptions::with_mode(FilterMode::Point) };
+        assert!(err(Renderer::new(1).unwrap().render(&scene, &tex, &opts)).contains(&format!("tile size {tile_size}")));
+    }
 }
 
 #[test]

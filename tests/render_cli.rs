@@ -127,7 +127,6 @@ fn bad_input_exits_non_zero_with_one_message_and_no_png() {
     let out = tmp("bad.png");
     let o = out.to_str().unwrap();
     assert_rejected_by_the_parser(&[good, "--mode", "cubic", "--out", o], &out, "cubic");
-    assert_fails_cleanly(&[good, "--mode", "point", "--out", o, "--aa", "msaa4"], &out, "not supported yet");
     assert_fails_cleanly(&["/nonexistent/scene.json", "--mode", "point", "--out", o], &out, "scene.json");
 
     let nan = tmp("nan.json");
@@ -286,4 +285,31 @@ fn isa_forces_a_set_with_the_same_image_and_refuses_one_the_cpu_lacks() {
     }
     let o = render("avx3", &tmp("isa_unknown.png"));
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("avx3"));
+}
+
+#[test]
+fn every_aa_method_renders_and_bad_aa_values_are_refused_by_name() {
+    let scene = assets().join("scenes/fan.json");
+    let out = tmp("aa_fan.png");
+    for aa in ["ssaa2x2", "ssaa4x4", "rgss4", "ssaa:1.5", "ssaa:2.0", "msaa4", "msaa8", "msaa16", "mask16", "accum:08", "edge"] {
+        let o = run(&[scene.to_str().unwrap(), "--mode", "trilinear", "--aa", aa, "--out", out.to_str().unwrap(), "--frames", "1", "--explain"]);
+        assert!(o.status.success(), "{aa}: {}", String::from_utf8_lossy(&o.stderr));
+        let stdout = String::from_utf8(o.stdout).unwrap();
+        let lines: Vec<&str> = stdout.lines().collect();
+        let j: serde_json::Value = serde_json::from_str(lines.last().unwrap()).unwrap();
+        let normalised = aa.replace("2.0", "2").replace("08", "8");
+        assert_eq!(j["aa"], normalised.as_str());
+        assert!(j["sample_bytes"].as_u64().unwrap() > 0, "{aa} keeps samples");
+        assert_eq!(j["bump"], "none");
+        // --explain: the plan's lines come before the JSON line.
+        assert!(lines.len() > 3 && lines.iter().any(|l| l.starts_with("aa: ")), "{aa}: {stdout}");
+    }
+    std::fs::write(&out, b"keep").unwrap();
+    for bad in ["ssaa:0.5", "ssaa:1", "ssaa:nan", "ssaa:5", "accum:0", "accum:65", "fxaa"] {
+        let o = run(&[scene.to_str().unwrap(), "--mode", "point", "--aa", bad, "--out", out.to_str().unwrap()]);
+        assert!(!o.status.success(), "{bad} accepted");
+        let err = String::from_utf8(o.stderr).unwrap();
+        assert!(err.contains(&format!("'{bad}'")), "{bad}: {err}");
+    }
+    assert_eq!(std::fs::read(&out).unwrap(), b"keep");
 }

@@ -4,7 +4,7 @@ mod image;
 mod tile;
 
 pub use image::{Image, save_rgba8_png};
-pub use tile::{TILE_SIZE, TileBuffers, TileGrid, TileRect};
+pub use tile::{TILE_SIZE, TileBuffers, TileGrid, TileRect, bin_ranges};
 
 use glam::Vec4;
 

@@ -31,19 +31,45 @@ impl TileRect {
     }
 }
 
+/// A tile column's or row's pixels `[start, end)`.
+pub type PixelRange = (u32, u32);
+
 /// The grid of tiles over a target.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TileGrid {
     width: u32,
     height: u32,
+    tile: u32,
     cols: u32,
     rows: u32,
 }
 
 impl TileGrid {
-    /// The grid over a `width x height` target.
+    /// The grid of [`TILE_SIZE`] tiles over a `width x height` target.
     pub fn new(width: u32, height: u32) -> Self {
-        Self { width, height, cols: width.div_ceil(TILE_SIZE), rows: height.div_ceil(TILE_SIZE) }
+        Self::with_tile_size(width, height, TILE_SIZE)
+    }
+
+    /// The grid of `tile x tile` tiles (`tile >= 1`) over a target.
+    pub fn with_tile_size(width: u32, height: u32, tile: u32) -> Self {
+        let tile = tile.max(1);
+        Self { width, height, tile, cols: width.div_ceil(tile), rows: height.div_ceil(tile) }
+    }
+
+    /// The tiles' side in pixels.
+    pub fn tile_size(&self) -> u32 {
+        self.tile
+    }
+
+    /// The target's height in pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// Each tile column's `[x0, x1)` and each tile row's `[y0, y1)`.
+    pub fn ranges(&self) -> (Vec<PixelRange>, Vec<PixelRange>) {
+        let axis = |n: u32, len: u32| (0..n).map(|k| (k * self.tile, ((k + 1) * self.tile).min(len))).collect();
+        (axis(self.cols, self.width), axis(self.rows, self.height))
     }
 
     /// Number of tile columns.
@@ -64,8 +90,8 @@ impl TileGrid {
     /// The rectangle of tile `t` (row-major order).
     pub fn rect(&self, t: usize) -> TileRect {
         let (c, r) = ((t % self.cols as usize) as u32, (t / self.cols as usize) as u32);
-        let (x0, y0) = (c * TILE_SIZE, r * TILE_SIZE);
-        TileRect { x0, y0, x1: (x0 + TILE_SIZE).min(self.width), y1: (y0 + TILE_SIZE).min(self.height) }
+        let (x0, y0) = (c * self.tile, r * self.tile);
+        TileRect { x0, y0, x1: (x0 + self.tile).min(self.width), y1: (y0 + self.tile).min(self.height) }
     }
 
     /// For each tile, the pieces whose bounding box overlaps it and that
@@ -77,21 +103,48 @@ impl TileGrid {
     ///
     /// [`TriangleSetup::may_cover`]: crate::raster::TriangleSetup::may_cover
     pub fn bin(&self, pieces: &[Piece]) -> Vec<Vec<u32>> {
-        let mut bins = vec![Vec::new(); self.count()];
-        for (k, p) in pieces.iter().enumerate() {
-            let [x0, y0, x1, y1] = p.setup.bbox;
-            for r in y0 / TILE_SIZE..=(y1 - 1) / TILE_SIZE {
-                for c in x0 / TILE_SIZE..=(x1 - 1) / TILE_SIZE {
-                    let (tx, ty) = (c * TILE_SIZE, r * TILE_SIZE);
-                    let part = [x0.max(tx), y0.max(ty), x1.min(tx + TILE_SIZE), y1.min(ty + TILE_SIZE)];
-                    if p.setup.may_cover(part) {
-                        bins[(r * self.cols + c) as usize].push(k as u32);
-                    }
+        let (cols, rows) = self.ranges();
+        bin_ranges(pieces, &cols, &rows, |s, part| s.may_cover(part))
+    }
+
+    /// [`Self::bin`] for pieces that may cover a sample anywhere in a
+    /// pixel (anti-aliasing): tested against the tile's pixel squares, not
+    /// only their centres ([`TriangleSetup::may_touch`]).
+    ///
+    /// [`TriangleSetup::may_touch`]: crate::raster::TriangleSetup::may_touch
+    pub fn bin_touching(&self, pieces: &[Piece]) -> Vec<Vec<u32>> {
+        let (cols, rows) = self.ranges();
+        bin_ranges(pieces, &cols, &rows, |s, part| s.may_touch(part))
+    }
+}
+
+/// Bins of the tiles whose pixel ranges (in the pieces' coordinates) are
+/// `cols[c]` x `rows[r]`, each sorted and non-decreasing (they may
+/// overlap, as the virtual tiles of a fractional supersampling do): for
+/// tile `r * cols.len() + c`, the pieces whose box meets its rectangle and
+/// for which `covers(setup, part)` of the box's part in it, in drawing
+/// order.
+pub fn bin_ranges(
+    pieces: &[Piece],
+    cols: &[(u32, u32)],
+    rows: &[(u32, u32)],
+    covers: impl Fn(&crate::raster::TriangleSetup, [u32; 4]) -> bool,
+) -> Vec<Vec<u32>> {
+    let mut bins = vec![Vec::new(); cols.len() * rows.len()];
+    for (k, p) in pieces.iter().enumerate() {
+        let [x0, y0, x1, y1] = p.setup.bbox;
+        let c0 = cols.partition_point(|r| r.1 <= x0);
+        let r0 = rows.partition_point(|r| r.1 <= y0);
+        for (r, &(ty0, ty1)) in rows.iter().enumerate().skip(r0).take_while(|(_, r)| r.0 < y1) {
+            for (c, &(tx0, tx1)) in cols.iter().enumerate().skip(c0).take_while(|(_, c)| c.0 < x1) {
+                let part = [x0.max(tx0), y0.max(ty0), x1.min(tx1), y1.min(ty1)];
+                if part[0] < part[2] && part[1] < part[3] && covers(&p.setup, part) {
+                    bins[r * cols.len() + c].push(k as u32);
                 }
             }
         }
-        bins
     }
+    bins
 }
 
 /// The colour and optional depth store of one tile, row-major within it.

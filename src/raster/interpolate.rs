@@ -121,10 +121,16 @@ impl TriangleSetup {
     /// d/dx from the quad's top row, d/dy from its left column.
     #[inline(always)]
     pub fn quad_derivatives(&self, interp: Interpolation, i: u32, j: u32) -> (DVec2, DVec2) {
-        let (x0, y0) = ((i & !1) as f64 + 0.5, (j & !1) as f64 + 0.5);
+        self.quad_derivatives_at(interp, (i & !1) as f64 + 0.5, (j & !1) as f64 + 0.5, 1.0)
+    }
+
+    /// Coarse derivatives of a 2x2 block of samples `step` apart whose
+    /// first sample is at `(x0, y0)`, in units of `step`.
+    #[inline(always)]
+    pub fn quad_derivatives_at(&self, interp: Interpolation, x0: f64, y0: f64, step: f64) -> (DVec2, DVec2) {
         let base = self.uv_at(interp, x0, y0);
-        let right = self.uv_at(interp, x0 + 1.0, y0);
-        let below = self.uv_at(interp, x0, y0 + 1.0);
+        let right = self.uv_at(interp, x0 + step, y0);
+        let below = self.uv_at(interp, x0, y0 + step);
         (right - base, below - base)
     }
 }

@@ -8,4 +8,4 @@ pub mod setup;
 pub use clip::{ClipVertex, MAX_PIXEL_COORD, Polygon, clip_triangle, guard_band};
 pub use interpolate::{Interpolation, LodGranularity, PixelUv, to_uv_derivatives};
 pub use setup::{Edge, Plane, SUBPIXEL, SUBPIXEL_BITS, ScreenVertex, TriangleSetup, ndc_to_pixel};
-pub use prepare::{Piece, prepare, prepare_range, rebase, rebased_uv};
+pub use prepare::{Piece, Target, prepare, prepare_range, prepare_range_on, rebase, rebased_uv};

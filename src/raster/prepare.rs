@@ -77,7 +77,34 @@ pub fn prepare_range(
     interp: Interpolation,
     granularity: LodGranularity,
 ) -> Vec<Piece> {
-    let (w, h) = (scene.width(), scene.height());
+    let target = Target { width: scene.width(), height: scene.height(), touching: false };
+    prepare_range_on(scene, range, interp, granularity, target)
+}
+
+/// The target pieces are set up for: its size in pixels (a supersampled
+/// render's virtual size differs from the scene's) and which triangles
+/// are kept.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Target {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Keep every triangle touching a pixel square, with boxes of the
+    /// squares ([`TriangleSetup::new_touching`]), for sample patterns off
+    /// the centre; otherwise only those covering a pixel centre.
+    pub touching: bool,
+}
+
+/// [`prepare_range`] onto `target`.
+pub fn prepare_range_on(
+    scene: &Scene,
+    range: std::ops::Range<usize>,
+    interp: Interpolation,
+    granularity: LodGranularity,
+    target: Target,
+) -> Vec<Piece> {
+    let (w, h) = (target.width, target.height);
     let g = guard_band(w, h);
     let triangles = scene.triangles().get(range.clone()).unwrap_or_default();
     let mut out = Vec::with_capacity(triangles.len());
@@ -105,7 +132,13 @@ pub fn prepare_range(
         }
         let first = out.len();
         for k in 1..screen.len() - 1 {
-            if let Some(setup) = TriangleSetup::new([screen[0], screen[k], screen[k + 1]], w, h, index as u32) {
+            let v = [screen[0], screen[k], screen[k + 1]];
+            let setup = if target.touching {
+                TriangleSetup::new_touching(v, w, h, index as u32)
+            } else {
+                TriangleSetup::new(v, w, h, index as u32)
+            };
+            if let Some(setup) = setup {
                 out.push(Piece { setup, triangle_derivatives: None });
             }
         }

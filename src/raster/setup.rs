@@ -86,11 +86,49 @@ impl Edge {
     pub fn eval(&self, x: i64, y: i64) -> i64 {
         self.a * x + self.b * y + self.c
     }
+
+    /// The value without the fill rule's bias: >= 0 on the closed
+    /// half-plane, whichever kind of edge this is.
+    #[inline(always)]
+    pub fn eval_closed(&self, x: i64, y: i64) -> i64 {
+        // Edge::new biases the edges that are not top or left by -1; with
+        // a = -dy and b = dx those have a < 0, or a == 0 and b < 0.
+        let biased = self.a < 0 || (self.a == 0 && self.b < 0);
+        self.eval(x, y) + i64::from(biased)
+    }
 }
 
 /// Twice the signed area in fixed-point units squared.
 pub fn signed_area2(p: [[i64; 2]; 3]) -> i64 {
     (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0])
+}
+
+/// Which pixels a triangle's box holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum PixelBox {
+    /// Those whose centre can be inside.
+    Centres,
+    /// Those whose square the snapped vertices' box meets.
+    Squares,
+}
+
+/// The pixel box `[x0, y0, x1, y1]` of fixed-point vertices `p`, clamped
+/// to the target; `None` when empty.
+fn pixel_box(p: &[[i64; 2]; 3], width: u32, height: u32, kind: PixelBox) -> Option<[u32; 4]> {
+    let min_x = p.iter().map(|q| q[0]).min()?;
+    let max_x = p.iter().map(|q| q[0]).max()?;
+    let min_y = p.iter().map(|q| q[1]).min()?;
+    let max_y = p.iter().map(|q| q[1]).max()?;
+    // Centres: pixel i has its centre at i * 256 + 128. Squares: pixel i
+    // spans [i * 256, (i + 1) * 256].
+    let half = if kind == PixelBox::Centres { SUBPIXEL / 2 } else { 0 };
+    let lo = |m: i64| (m - half + SUBPIXEL - 1).div_euclid(SUBPIXEL) - i64::from(kind == PixelBox::Squares);
+    let hi = |m: i64| (m - half).div_euclid(SUBPIXEL) + 1;
+    let x0 = lo(min_x).clamp(0, width as i64);
+    let x1 = hi(max_x).clamp(0, width as i64);
+    let y0 = lo(min_y).clamp(0, height as i64);
+    let y1 = hi(max_y).clamp(0, height as i64);
+    (x0 < x1 && y0 < y1).then_some([x0 as u32, y0 as u32, x1 as u32, y1 as u32])
 }
 
 /// True when some edge line of `a` (positive area, interior where the
@@ -168,12 +206,26 @@ pub struct TriangleSetup {
     /// The largest vertex depth: when it is below 1 (with margin) and the
     /// tile has no depth buffer, no pixel needs its depth computed.
     pub max_depth: f64,
+    /// The smallest vertex depth (the front-to-back order of `mask16`).
+    pub min_depth: f64,
 }
 
 impl TriangleSetup {
     /// Sets up a triangle; `None` if it has zero area after snapping or
     /// covers no pixel centre of the target.
     pub fn new(v: [ScreenVertex; 3], width: u32, height: u32, source: u32) -> Option<Self> {
+        Self::with_box(v, width, height, source, PixelBox::Centres)
+    }
+
+    /// [`Self::new`] keeping every triangle that touches a pixel square of
+    /// the target (its box: the pixels its snapped vertices' box meets),
+    /// so a triangle between pixel centres still reaches the samples that
+    /// anti-aliasing places elsewhere in the pixel.
+    pub fn new_touching(v: [ScreenVertex; 3], width: u32, height: u32, source: u32) -> Option<Self> {
+        Self::with_box(v, width, height, source, PixelBox::Squares)
+    }
+
+    fn with_box(v: [ScreenVertex; 3], width: u32, height: u32, source: u32, kind: PixelBox) -> Option<Self> {
         let mut p = [v[0].fixed, v[1].fixed, v[2].fixed];
         let mut v = v;
         let area = signed_area2(p);
@@ -186,21 +238,7 @@ impl TriangleSetup {
             v.swap(1, 2);
         }
         let edges = [Edge::new(p[0], p[1]), Edge::new(p[1], p[2]), Edge::new(p[2], p[0])];
-        let min_x = p.iter().map(|q| q[0]).min()?;
-        let max_x = p.iter().map(|q| q[0]).max()?;
-        let min_y = p.iter().map(|q| q[1]).min()?;
-        let max_y = p.iter().map(|q| q[1]).max()?;
-        // Pixel i has its centre at i * 256 + 128.
-        let half = SUBPIXEL / 2;
-        let lo = |m: i64| (m - half + SUBPIXEL - 1).div_euclid(SUBPIXEL);
-        let hi = |m: i64| (m - half).div_euclid(SUBPIXEL) + 1;
-        let x0 = lo(min_x).clamp(0, width as i64);
-        let x1 = hi(max_x).clamp(0, width as i64);
-        let y0 = lo(min_y).clamp(0, height as i64);
-        let y1 = hi(max_y).clamp(0, height as i64);
-        if x0 >= x1 || y0 >= y1 {
-            return None;
-        }
+        let bbox = pixel_box(&p, width, height, kind)?;
         let pos = [v[0].exact, v[1].exact, v[2].exact];
         let (e1, e2) = (pos[1] - pos[0], pos[2] - pos[0]);
         if e1.perp_dot(e2) == 0.0 {
@@ -209,7 +247,7 @@ impl TriangleSetup {
         let plane = |f: [f64; 3]| Plane::fit(pos, f);
         Some(Self {
             edges,
-            bbox: [x0 as u32, y0 as u32, x1 as u32, y1 as u32],
+            bbox,
             inv_w: plane([v[0].inv_w, v[1].inv_w, v[2].inv_w]),
             u_w: plane([v[0].uv.x * v[0].inv_w, v[1].uv.x * v[1].inv_w, v[2].uv.x * v[2].inv_w]),
             v_w: plane([v[0].uv.y * v[0].inv_w, v[1].uv.y * v[1].inv_w, v[2].uv.y * v[2].inv_w]),
@@ -219,6 +257,7 @@ impl TriangleSetup {
             source,
             vertices: p,
             max_depth: v[0].depth.max(v[1].depth).max(v[2].depth),
+            min_depth: v[0].depth.min(v[1].depth).min(v[2].depth),
         })
     }
 
@@ -255,6 +294,45 @@ impl TriangleSetup {
         let centre = |i: u32| i as i64 * SUBPIXEL + SUBPIXEL / 2;
         let (xs, ys) = ([centre(x0), centre(x1 - 1)], [centre(y0), centre(y1 - 1)]);
         self.edges.iter().all(|e| e.eval(xs[usize::from(e.a > 0)], ys[usize::from(e.b > 0)]) >= 0)
+    }
+
+    /// [`Self::may_cover`] for any point of the pixel squares of columns
+    /// `[x0, x1)` and rows `[y0, y1)` (their corners instead of centres):
+    /// false only when no sample anywhere in them can be inside.
+    pub fn may_touch(&self, [x0, y0, x1, y1]: [u32; 4]) -> bool {
+        let corner = |i: u32| i as i64 * SUBPIXEL;
+        let (xs, ys) = ([corner(x0), corner(x1)], [corner(y0), corner(y1)]);
+        self.edges.iter().all(|e| e.eval(xs[usize::from(e.a > 0)], ys[usize::from(e.b > 0)]) >= 0)
+    }
+
+    /// The triangle moved by `(dx, dy)` fixed-point units (exactly: edges,
+    /// box and the planes' anchors move together), with the box of the
+    /// pixel centres it covers on a `width x height` target; `None` when
+    /// it covers none. Moving by `128 - s` puts the sample at sub-pixel
+    /// offset `s` of every pixel where the moved triangle has the pixel's
+    /// centre, so a sample pattern renders as passes of the ordinary
+    /// one-sample rasterizer, top-left rule and all.
+    pub fn translated(&self, dx: i64, dy: i64, width: u32, height: u32) -> Option<Self> {
+        let p = self.vertices.map(|q| [q[0] + dx, q[1] + dy]);
+        let bbox = pixel_box(&p, width, height, PixelBox::Centres)?;
+        let edges = [Edge::new(p[0], p[1]), Edge::new(p[1], p[2]), Edge::new(p[2], p[0])];
+        let d = DVec2::new(dx as f64, dy as f64) / SUBPIXEL as f64;
+        let moved = |mut q: Plane| {
+            q.origin += d;
+            q
+        };
+        Some(Self {
+            edges,
+            bbox,
+            inv_w: moved(self.inv_w),
+            u_w: moved(self.u_w),
+            v_w: moved(self.v_w),
+            depth: moved(self.depth),
+            u: moved(self.u),
+            v: moved(self.v),
+            vertices: p,
+            ..*self
+        })
     }
 
     /// The spans of rows `j, j + 1, ...` in turn, each intersected with

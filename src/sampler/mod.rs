@@ -363,6 +363,19 @@ impl KernelVisitor for Rgba8Batch<'_> {
     }
 }
 
+/// Shades `uvs` with derivatives `derivs` into `out` (equal lengths) with
+/// kernel `k` on `lanes`: points anywhere (anti-aliasing's sample and
+/// fragment positions), through the same instantiation the batch API uses.
+pub(crate) fn shade_points<K: SampleKernel>(
+    lanes: crate::simd::Lanes,
+    k: &K,
+    uvs: &[Vec2],
+    derivs: &[UvDerivatives],
+    out: &mut [u32],
+) {
+    lanes.dispatch(BatchOp { k, uvs, derivs, out });
+}
+
 /// The fast batch compiled for one instruction set.
 struct BatchOp<'a, K> {
     k: &'a K,

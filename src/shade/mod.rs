@@ -11,7 +11,7 @@
 mod depth;
 mod pack;
 
-use crate::framebuffer::{TILE_SIZE, TileBuffers};
+use crate::framebuffer::TileBuffers;
 use crate::raster::{Interpolation, LodGranularity, Piece, TriangleSetup, to_uv_derivatives};
 use crate::sampler::{RUN_LEN, Run, SampleKernel, UvDerivatives};
 use crate::simd::{Lanes, Simd, WithSimd};
@@ -19,16 +19,48 @@ use glam::{DVec2, Vec2};
 use pack::SpanPacker;
 
 /// Interpolation settings of a draw.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShadeParams {
     /// Perspective-correct or affine.
     pub interp: Interpolation,
     /// Where derivatives come from.
     pub granularity: LodGranularity,
+    /// The grid whose units the derivatives are in.
+    pub grid: ShadingGrid,
 }
 
-// A span never leaves its tile, so a tile row fits one run.
-const _: () = assert!(TILE_SIZE as usize <= RUN_LEN);
+impl ShadeParams {
+    /// One sample per pixel.
+    pub fn new(interp: Interpolation, granularity: LodGranularity) -> Self {
+        Self { interp, granularity, grid: ShadingGrid::PIXELS }
+    }
+}
+
+/// The grid a draw shades, whose spacing is the unit of the texture
+/// derivatives (docs/scene-format.md: x 1/2 for a 2x2 supersampling grid):
+/// pixels, or an F x F grid of samples in each pixel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShadingGrid {
+    /// The derivatives' factor: 1 / F for an F x F grid, 1 for pixels.
+    pub scale: f32,
+    /// For an F x F grid, the pass's sample `[a, b]` and F: quad
+    /// granularity then forms its 2x2 blocks on the grid's samples
+    /// (virtual pixels `F i + a`), not on pixels.
+    pub virtual_quads: Option<(u32, [u32; 2])>,
+}
+
+impl ShadingGrid {
+    /// Pixels.
+    pub const PIXELS: Self = Self { scale: 1.0, virtual_quads: None };
+
+    /// Sample `[a, b]` of an `f x f` ordered grid.
+    pub fn ordered(f: u32, sample: [u32; 2]) -> Self {
+        Self { scale: 1.0 / f as f32, virtual_quads: Some((f, sample)) }
+    }
+}
+
+// Spans are cut to at most a run, whatever the tile's width.
+const _: () = assert!(RUN_LEN <= 64);
 
 /// Shades every piece of `bin` into `tile`. `DERIVS` is false for filters
 /// without a LOD, which then skip the derivative arithmetic entirely. The
@@ -73,7 +105,7 @@ fn shade_tile_body<K: SampleKernel, const DERIVS: bool, S: Simd>(
     tile: &mut TileBuffers,
 ) {
     let rect = tile.rect;
-    let stride = TILE_SIZE.min(rect.width()) as usize;
+    let stride = rect.width() as usize;
     let mut packer = SpanPacker::default();
     for &k in bin {
         let piece = &pieces[k as usize];
@@ -87,42 +119,46 @@ fn shade_tile_body<K: SampleKernel, const DERIVS: bool, S: Simd>(
         let always_in_front = (s.max_depth + 1e-9) < 1.0;
         let mut walk = s.span_walk(y0, x_lo, x_hi);
         for j in y0..y1 {
-            let (i0, i1) = walk.next_row();
-            if i0 >= i1 {
-                continue;
-            }
+            let (r0, r1) = walk.next_row();
             let y = j as f64 + 0.5;
             let row = (j - rect.y0) as usize * stride;
             let x0 = rect.x0;
-            let mut shade = |a: u32, b: u32, color: &mut [u32]| {
-                let dst = row + (a - x0) as usize;
-                packer.push::<K, DERIVS, S>(simd, kernel, piece, params, (a, b, j), dst, color);
-            };
-            // Depth LESS against the tile's buffer (or the far plane when
-            // there is none), written for visible pixels; contiguous
-            // visible pixels form one span.
-            let z0 = s.depth.at(i0 as f64 + 0.5, y);
-            let z_at = |i: u32| (z0 + (i - i0) as f64 * s.depth.dx) as f32;
-            // Without a buffer the test is "z < 1"; z(i) is monotone in i
-            // (each rounding step is), so both ends passing means all do.
-            if tile.depth.is_none() && (always_in_front || (z_at(i0) < 1.0 && z_at(i1 - 1) < 1.0)) {
-                shade(i0, i1, &mut tile.color);
-                continue;
-            }
-            // One bit per pixel of the span (spans are at most a tile row,
-            // 64 pixels); the test and the depth write are branch-free.
-            let n = (i1 - i0) as usize;
-            let base = row + (i0 - x0) as usize;
-            let mut visible = match &mut tile.depth {
-                Some(d) => depth::test_span(simd, &mut d[base..base + n], z0, s.depth.dx),
-                None => (0..n).fold(0u64, |v, k| v | (u64::from(z_at(i0 + k as u32) < 1.0) << k)),
-            };
-            // Each run of set bits is one span of visible pixels.
-            while visible != 0 {
-                let a = visible.trailing_zeros();
-                let len = (!(visible >> a)).trailing_zeros();
-                shade(i0 + a, i0 + a + len, &mut tile.color);
-                visible &= !(((1u128 << (a + len)) - 1) as u64);
+            // A row of a tile wider than a run is cut into runs.
+            let mut i0 = r0;
+            while i0 < r1 {
+                let i1 = r1.min(i0 + RUN_LEN as u32);
+                let mut shade = |a: u32, b: u32, color: &mut [u32]| {
+                    let dst = row + (a - x0) as usize;
+                    packer.push::<K, DERIVS, S>(simd, kernel, piece, params, (a, b, j), dst, color);
+                };
+                // Depth LESS against the tile's buffer (or the far plane when
+                // there is none), written for visible pixels; contiguous
+                // visible pixels form one span.
+                let z0 = s.depth.at(i0 as f64 + 0.5, y);
+                let z_at = |i: u32| (z0 + (i - i0) as f64 * s.depth.dx) as f32;
+                // Without a buffer the test is "z < 1"; z(i) is monotone in i
+                // (each rounding step is), so both ends passing means all do.
+                if tile.depth.is_none() && (always_in_front || (z_at(i0) < 1.0 && z_at(i1 - 1) < 1.0)) {
+                    shade(i0, i1, &mut tile.color);
+                    i0 = i1;
+                    continue;
+                }
+                // One bit per pixel of the span (at most a run, 64 pixels);
+                // the test and the depth write are branch-free.
+                let n = (i1 - i0) as usize;
+                let base = row + (i0 - x0) as usize;
+                let mut visible = match &mut tile.depth {
+                    Some(d) => depth::test_span(simd, &mut d[base..base + n], z0, s.depth.dx),
+                    None => (0..n).fold(0u64, |v, k| v | (u64::from(z_at(i0 + k as u32) < 1.0) << k)),
+                };
+                // Each run of set bits is one span of visible pixels.
+                while visible != 0 {
+                    let a = visible.trailing_zeros();
+                    let len = (!(visible >> a)).trailing_zeros();
+                    shade(i0 + a, i0 + a + len, &mut tile.color);
+                    visible &= !(((1u128 << (a + len)) - 1) as u64);
+                }
+                i0 = i1;
             }
         }
     }
@@ -223,11 +259,36 @@ fn run_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLa
             let uv = s.uv_at(params.interp, (a + k as u32) as f64 + 0.5, y);
             (*u, *v) = (uv.x as f32, uv.y as f32);
         }
-        match params.granularity {
-            LodGranularity::Quad => quad_lanes(s, params.interp, at, n, run),
+        match (params.granularity, params.grid.virtual_quads) {
+            (LodGranularity::Quad, None) => {
+                quad_lanes(s, params.interp, at, n, run);
+                let scale = params.grid.scale;
+                if scale != 1.0 {
+                    for k in lane..lane + n {
+                        let d = scaled(run.derivatives(k), scale);
+                        run.set_derivatives(k, d);
+                    }
+                }
+            }
+            (LodGranularity::Quad, Some((f, [sa, sb]))) => {
+                // The block of virtual pixels (F i + a, F j + b) aligned to
+                // even virtual indices; in the pass's coordinates the
+                // pixel's sample sits at its centre, one virtual pixel is
+                // 1 / F, and the block's first sample is (I & 1) / F back.
+                let step = 1.0 / f as f64;
+                let back_y = ((f * j + sb) & 1) as f64 * step;
+                for k in 0..n {
+                    let i = a + k as u32;
+                    let back_x = ((f * i + sa) & 1) as f64 * step;
+                    let (x0, y0) = (i as f64 + 0.5 - back_x, y - back_y);
+                    let (dx, dy) = s.quad_derivatives_at(params.interp, x0, y0, step);
+                    run.set_derivatives(lane + k, to_uv_derivatives(dx, dy));
+                }
+            }
             _ => {
                 let d = piece.triangle_derivatives.unwrap_or_default();
                 let d = to_uv_derivatives(d.0, d.1);
+                let d = scaled(d, params.grid.scale);
                 for k in lane..lane + n {
                     run.set_derivatives(k, d);
                 }
@@ -235,6 +296,7 @@ fn run_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLa
         }
         return;
     }
+    let scale = params.grid.scale;
     let Run { u, v, dudx, dvdx, dudy, dvdy, .. } = run;
     let span = lane..lane + n;
     let (u, v) = (&mut u[span.clone()], &mut v[span.clone()]);
@@ -270,12 +332,30 @@ fn run_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLa
             }
             if DERIVS {
                 let d = to_uv_derivatives(DVec2::new(s.u.dx, s.v.dx), DVec2::new(s.u.dy, s.v.dy));
+                let d = scaled(d, scale);
                 for k in span {
                     run.set_derivatives(k, d);
                 }
             }
+            return;
         }
     }
+    if DERIVS && scale != 1.0 {
+        // A finer shading grid (supersampling): its derivatives, after the
+        // loop so the one-sample loop is unchanged.
+        let Run { dudx, dvdx, dudy, dvdy, .. } = run;
+        for d in [dudx, dvdx, dudy, dvdy] {
+            for x in &mut d[lane..lane + n] {
+                *x *= scale;
+            }
+        }
+    }
+}
+
+/// Derivatives in units of a grid `scale` times the pixel.
+#[inline(always)]
+fn scaled(d: UvDerivatives, scale: f32) -> UvDerivatives {
+    UvDerivatives { duv_dx: d.duv_dx * scale, duv_dy: d.duv_dy * scale }
 }
 
 #[cfg(test)]
@@ -295,7 +375,7 @@ mod tests {
         let plane = grazing_plane(96, 64, 15.0, 2.0, Wrap::both(WrapMode::Repeat)).unwrap();
         for interp in [Interpolation::Perspective, Interpolation::Affine] {
             for granularity in [LodGranularity::Quad, LodGranularity::Triangle] {
-                let params = ShadeParams { interp, granularity };
+                let params = ShadeParams::new(interp, granularity);
                 for piece in prepare(&plane, interp, granularity) {
                     let s = &piece.setup;
                     for (a, b, j, lane) in [(0, 64, 40, 0), (3, 40, 41, 5), (17, 18, 50, 63), (30, 93, 63, 1)] {

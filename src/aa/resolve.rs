@@ -1,0 +1,118 @@
+//! The resolve: sample colours to one output pixel, in f32, rounded once
+//! (docs/scene-format.md: q = floor(clamp(x, 0, 1) * 255 + 0.5)).
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Sample colours in 8-bit units summed per channel (exact integers in
+/// f32: up to 64 passes of 255 is far below 2^24).
+pub(crate) type ColorSum = [f32; 4];
+
+/// The channels of a packed RGBA8 colour as f32 in 8-bit units.
+#[inline(always)]
+pub(crate) fn unpack(c: u32) -> ColorSum {
+    [(c & 0xFF) as f32, ((c >> 8) & 0xFF) as f32, ((c >> 16) & 0xFF) as f32, (c >> 24) as f32]
+}
+
+/// `acc += weight * c`.
+#[inline(always)]
+pub(crate) fn add_weighted(acc: &mut ColorSum, c: u32, weight: f32) {
+    let c = unpack(c);
+    for k in 0..4 {
+        acc[k] += weight * c[k];
+    }
+}
+
+/// How resolved pixels are written: linear, or sRGB-encoded after the
+/// mean (the average is of linear light, as GL_FRAMEBUFFER_SRGB resolves).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Resolve {
+    /// Encode R, G and B to sRGB before the rounding.
+    pub srgb: bool,
+}
+
+impl Resolve {
+    /// `sum / n` (8-bit units) rounded once to RGBA8.
+    #[inline(always)]
+    pub(crate) fn mean(self, sum: ColorSum, n: f32) -> u32 {
+        self.pack(sum.map(|s| s / n))
+    }
+
+    /// A colour in 8-bit units rounded to RGBA8: in those units directly, so
+    /// a mean that is exactly k + 0.5 rounds up as the rule says (going
+    /// through x / 255 * 255 in f32 could land just below it).
+    #[inline(always)]
+    pub(crate) fn pack(self, c: ColorSum) -> u32 {
+        let q = |x: f32| (x.clamp(0.0, 255.0) + 0.5).floor() as u32;
+        let e = |x: f32| {
+            if !self.srgb {
+                return q(x);
+            }
+            let l = f64::from(x.clamp(0.0, 255.0)) / 255.0;
+            q((crate::texture::linear_to_srgb(l) * 255.0) as f32)
+        };
+        // NaN clamps to NaN and floors to 0 as `as u32` saturates.
+        e(c[0]) | (e(c[1]) << 8) | (e(c[2]) << 16) | (q(c[3]) << 24)
+    }
+}
+
+/// The sample storage of a render (colour, depth, masks, fragments and
+/// accumulators of the tiles being rendered), all workers together: its
+/// current size and the largest it reached.
+#[derive(Debug, Default)]
+pub(crate) struct SampleMemory {
+    current: AtomicUsize,
+    peak: AtomicUsize,
+}
+
+impl SampleMemory {
+    /// A worker's storage went from `old` to `new` bytes.
+    pub(crate) fn resize(&self, old: usize, new: usize) {
+        if new >= old {
+            let now = self.current.fetch_add(new - old, Ordering::Relaxed) + (new - old);
+            self.peak.fetch_max(now, Ordering::Relaxed);
+        } else {
+            self.current.fetch_sub(old - new, Ordering::Relaxed);
+        }
+    }
+
+    /// The largest total reached.
+    pub(crate) fn peak(&self) -> usize {
+        self.peak.load(Ordering::Relaxed)
+    }
+}
+
+/// Bytes of a vector's allocation.
+pub(crate) fn bytes_of<T>(v: &Vec<T>) -> usize {
+    v.capacity() * std::mem::size_of::<T>()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_mean_of_exactly_half_rounds_up_once() {
+        let r = Resolve { srgb: false };
+        // (10 + 11) / 2 = 10.5 -> 11; (0 + 255 + 255 + 255) / 4 = 191.25 -> 191.
+        assert_eq!(r.mean([21.0, 765.0, 0.0, 1020.0], 2.0) & 0xFF, 11);
+        assert_eq!(r.mean([765.0, 0.0, 0.0, 1020.0], 4.0) & 0xFF, 191);
+        assert_eq!(r.pack([f32::NAN, -3.0, 300.0, 255.0]), 0xFF_FF_00_00);
+    }
+
+    #[test]
+    fn srgb_resolve_encodes_the_linear_mean() {
+        let r = Resolve { srgb: true };
+        // Half of black and white is linear 0.5, sRGB 188 (not 128).
+        assert_eq!(r.mean([255.0, 255.0, 255.0, 510.0], 2.0), 0xFF_BC_BC_BC);
+    }
+
+    #[test]
+    fn sample_memory_keeps_the_peak_of_the_total() {
+        let m = SampleMemory::default();
+        m.resize(0, 100);
+        m.resize(0, 50);
+        m.resize(100, 10);
+        m.resize(0, 30);
+        assert_eq!(m.peak(), 150);
+    }
+}
