@@ -5,7 +5,7 @@ use crate::aa::AaMode;
 use crate::error::{Error, Result};
 use crate::framebuffer::{Image, OutputEncoding, TILE_SIZE, TileBuffers, TileGrid, pack_unorm8};
 use crate::aa::TileDraw;
-use crate::aa::method::{AaScratch, AaTiles, Method, TileCounts, front_to_back_keys};
+use crate::aa::method::{AaScratch, AaTiles, BufferPool, Method, TileCounts, front_to_back_keys};
 use crate::aa::resolve::Resolve;
 use crate::plan::{AaPlan, RenderPlan};
 use crate::raster::{Interpolation, LodGranularity, Piece, Target, prepare_range_on};
@@ -85,6 +85,8 @@ pub struct Renderer {
     /// Renders at the same time on one renderer take turns with it or
     /// (when it is busy) a buffer of their own.
     pieces: std::sync::Mutex<Vec<Piece>>,
+    /// Anti-aliasing's tile buffers, reused by the next job and frame.
+    aa_buffers: BufferPool,
 }
 
 impl std::fmt::Debug for Renderer {
@@ -124,13 +126,13 @@ impl Renderer {
             } else {
                 None
             };
-            Ok(Self { threads, pool, pieces: Default::default() })
+            Ok(Self { threads, pool, pieces: Default::default(), aa_buffers: Default::default() })
         }
         #[cfg(not(feature = "parallel"))]
         {
             // Serial build: the requested count is validated but unused.
             let _ = threads;
-            Ok(Self { threads: 1, pieces: Default::default() })
+            Ok(Self { threads: 1, pieces: Default::default(), aa_buffers: Default::default() })
         }
     }
 
@@ -374,10 +376,11 @@ impl DrawTiles<'_> {
             resolve: Resolve { srgb: self.srgb_output },
         };
         let mut tiles = tile_rows(self.image, &grid);
-        self.renderer.for_each_init(&mut tiles, || AaScratch::new(counts), |scratch, (t, rows)| {
+        let pool = &self.renderer.aa_buffers;
+        self.renderer.for_each_init(&mut tiles, || AaScratch::new(counts, pool), |scratch, (t, rows)| {
             aa.render(&draw, *t, scratch);
             let w = grid.rect(*t).width() as usize;
-            for (dst, src) in rows.iter_mut().zip(scratch.out.chunks_exact(w.max(1))) {
+            for (dst, src) in rows.iter_mut().zip(scratch.out().chunks_exact(w.max(1))) {
                 for (d, &c) in dst.chunks_exact_mut(4).zip(src) {
                     d.copy_from_slice(&c.to_le_bytes());
                 }

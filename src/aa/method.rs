@@ -127,9 +127,11 @@ pub(crate) struct TileCounts {
     pub memory: SampleMemory,
 }
 
-/// A worker's storage for anti-aliased tiles, reporting its size to the
-/// draw's [`SampleMemory`] as it grows and when it goes.
-pub(crate) struct AaScratch<'a> {
+/// The buffers a worker renders anti-aliased tiles in; kept by the
+/// renderer between jobs and frames ([`BufferPool`]), so tiles do not
+/// allocate or fault in fresh pages.
+#[derive(Debug, Default)]
+pub(crate) struct AaBuffers {
     pass: PassScratch,
     samples: SampleScratch,
     edge: EdgeScratch,
@@ -137,27 +139,43 @@ pub(crate) struct AaScratch<'a> {
     order: Vec<u32>,
     /// The tile's resolved colours.
     pub out: Vec<u32>,
+}
+
+impl AaBuffers {
+    fn sample_bytes(&self) -> usize {
+        self.pass.sample_bytes() + self.samples.sample_bytes() + self.edge.sample_bytes()
+    }
+}
+
+/// Idle [`AaBuffers`], taken by a worker job and given back when it ends.
+pub(crate) type BufferPool = std::sync::Mutex<Vec<AaBuffers>>;
+
+/// A worker's buffers for anti-aliased tiles while a job holds them,
+/// reporting their size to the draw's [`SampleMemory`] as they grow, and
+/// returning them to the pool when the job ends.
+pub(crate) struct AaScratch<'a> {
+    buffers: AaBuffers,
     counts: &'a TileCounts,
+    pool: &'a BufferPool,
     held: usize,
 }
 
 impl<'a> AaScratch<'a> {
-    /// Empty storage reporting to `counts`.
-    pub(crate) fn new(counts: &'a TileCounts) -> Self {
-        Self {
-            pass: PassScratch::default(),
-            samples: SampleScratch::default(),
-            edge: EdgeScratch::default(),
-            tile: TileBuffers::default(),
-            order: Vec::new(),
-            out: Vec::new(),
-            counts,
-            held: 0,
-        }
+    /// Buffers from `pool` (or new ones) reporting to `counts`.
+    pub(crate) fn new(counts: &'a TileCounts, pool: &'a BufferPool) -> Self {
+        let buffers = pool.lock().ok().and_then(|mut p| p.pop()).unwrap_or_default();
+        let mut s = Self { buffers, counts, pool, held: 0 };
+        s.account();
+        s
+    }
+
+    /// The last tile's resolved colours.
+    pub(crate) fn out(&self) -> &[u32] {
+        &self.buffers.out
     }
 
     fn account(&mut self) {
-        let now = self.pass.sample_bytes() + self.samples.sample_bytes() + self.edge.sample_bytes();
+        let now = self.buffers.sample_bytes();
         self.counts.memory.resize(self.held, now);
         self.held = now;
     }
@@ -166,6 +184,9 @@ impl<'a> AaScratch<'a> {
 impl Drop for AaScratch<'_> {
     fn drop(&mut self) {
         self.counts.memory.resize(self.held, 0);
+        if let Ok(mut p) = self.pool.lock() {
+            p.push(std::mem::take(&mut self.buffers));
+        }
     }
 }
 
@@ -187,42 +208,43 @@ impl AaTiles<'_> {
         let bin = &self.bins[t][..];
         let depth = self.depth_tiles[t];
         let n = (rect.width() * rect.height()) as usize;
-        let mut out = std::mem::take(&mut scratch.out);
+        let b = &mut scratch.buffers;
+        let mut out = std::mem::take(&mut b.out);
         out.clear();
         out.resize(n, 0);
         let counts = scratch.counts;
         let mut kept_samples = true;
         match self.method {
-            Method::Passes(passes) => render_passes(draw, rect, bin, depth, passes, &mut scratch.pass, &mut out),
+            Method::Passes(passes) => render_passes(draw, rect, bin, depth, passes, &mut b.pass, &mut out),
             Method::Virtual { .. } => {
                 let vrect = self.method.virtual_rect(&self.grid, t).unwrap_or(rect);
-                render_virtual(draw, rect, vrect, bin, depth, self.output_size, &mut scratch.pass, &mut out);
+                render_virtual(draw, rect, vrect, bin, depth, self.output_size, &mut b.pass, &mut out);
             }
             Method::Samples { positions, front_to_back } => {
                 let rule = if *front_to_back { Visibility::FrontToBack } else { Visibility::Depth { buffer: depth } };
-                let bin = self.ordered(draw.pieces, bin, *front_to_back, &mut scratch.order);
+                let bin = self.ordered(draw.pieces, bin, *front_to_back, &mut b.order);
                 match front_covering(draw.pieces, bin, rect, rule) {
                     Some(winner) => {
                         kept_samples = false;
-                        render_compressed(draw, rect, winner, &mut scratch.tile, &mut out);
+                        render_compressed(draw, rect, winner, &mut b.tile, &mut out);
                     }
-                    None => render_samples(draw, rect, bin, positions, rule, &mut scratch.samples, &mut out),
+                    None => render_samples(draw, rect, bin, positions, rule, &mut b.samples, &mut out),
                 }
             }
             Method::Edge => match front_covering(draw.pieces, bin, rect, Visibility::Depth { buffer: true }) {
                 Some(winner) => {
                     kept_samples = false;
-                    render_compressed(draw, rect, winner, &mut scratch.tile, &mut out);
+                    render_compressed(draw, rect, winner, &mut b.tile, &mut out);
                 }
                 None => {
-                    let fallback = render_edge(draw, rect, bin, &mut scratch.edge, &mut out);
+                    let fallback = render_edge(draw, rect, bin, &mut b.edge, &mut out);
                     counts.fallback_pixels.fetch_add(fallback, Ordering::Relaxed);
                 }
             },
         }
         let counter = if kept_samples { &counts.sample_tiles } else { &counts.compressed_tiles };
         counter.fetch_add(1, Ordering::Relaxed);
-        scratch.out = out;
+        b.out = out;
         scratch.account();
     }
 

@@ -15,7 +15,7 @@
 
 use super::TileDraw;
 use super::draw::{FragmentBatch, Sinks, Target};
-use super::resolve::{ColorSum, add_weighted, bytes_of};
+use super::resolve::{ColorSum, bytes_of};
 use crate::framebuffer::{TileBuffers, TileRect};
 use crate::raster::{Piece, SUBPIXEL, TriangleSetup};
 use crate::sampler::SampleKernel;
@@ -152,6 +152,11 @@ pub(crate) fn render_samples<K: SampleKernel>(
             continue;
         }
         let mut walks: Vec<_> = moved.iter().map(|m| m.as_ref().map(|m| m.span_walk(y0, rect.x0, rect.x1))).collect();
+        // Depth at sample b of pixel (i, j) = the plane at the pixel's
+        // corner plus the sample's step; a piece wholly before the far
+        // plane needs no test where the tile keeps no depth.
+        let dz: Vec<f64> = offsets.iter().map(|o| s.depth.dx * o[0] + s.depth.dy * o[1]).collect();
+        let always_visible = rule == (Visibility::Depth { buffer: false }) && s.max_depth + 1e-9 < 1.0;
         let mut centre = s.span_walk(y0, rect.x0, rect.x1);
         for j in y0..y1 {
             let (mut lo, mut hi) = (rect.x1, rect.x0);
@@ -173,12 +178,13 @@ pub(crate) fn render_samples<K: SampleKernel>(
                     continue;
                 }
                 let pixel = (j - rect.y0) as usize * w + (i - rect.x0) as usize;
-                let mut pass = 0u32;
-                let mut m = cov;
+                let mut pass = if always_visible { cov } else { 0 };
+                let mut m = if always_visible { 0 } else { cov };
+                let corner = s.depth.at(i as f64, j as f64);
                 while m != 0 {
                     let b = m.trailing_zeros() as usize;
                     m &= m - 1;
-                    let z = s.depth.at(i as f64 + offsets[b][0], j as f64 + offsets[b][1]) as f32;
+                    let z = (corner + dz[b]) as f32;
                     let visible = match rule {
                         Visibility::Depth { buffer: true } => {
                             let d = &mut depth[pixel * ns + b];
@@ -208,13 +214,8 @@ pub(crate) fn render_samples<K: SampleKernel>(
         }
     }
     batch.flush(draw, &mut sinks);
-    let n = ns as f32;
     for (p, o) in out.iter_mut().enumerate().take(w * h) {
-        let mut sum = [0.0; 4];
-        for &c in &colors[p * ns..(p + 1) * ns] {
-            add_weighted(&mut sum, c, 1.0);
-        }
-        *o = draw.resolve.mean(sum, n);
+        *o = draw.resolve.mean_of(&colors[p * ns..(p + 1) * ns]);
     }
 }
 

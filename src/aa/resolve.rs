@@ -37,12 +37,44 @@ impl Resolve {
         self.pack(sum.map(|s| s / n))
     }
 
+    /// The mean of sample colours (at most 256 of them), rounded once.
+    /// Linear output in exact integer arithmetic, which is what the f32
+    /// mean rounds to (sums of bytes and their halves are exact in f32):
+    /// a pixel whose samples all agree is that colour, and otherwise each
+    /// channel is floor(sum / n + 1/2) = (2 sum + n) div 2n.
+    #[inline(always)]
+    pub(crate) fn mean_of(self, samples: &[u32]) -> u32 {
+        let Some(&first) = samples.first() else { return 0 };
+        if self.srgb {
+            let mut sum = [0.0; 4];
+            for &c in samples {
+                add_weighted(&mut sum, c, 1.0);
+            }
+            return self.mean(sum, samples.len() as f32);
+        }
+        if samples.iter().all(|&c| c == first) {
+            return first;
+        }
+        // Two channels per u32 (R and B, G and A), 16 bits each.
+        let (mut rb, mut ga) = (0u32, 0u32);
+        for &c in samples {
+            rb += c & 0x00FF_00FF;
+            ga += (c >> 8) & 0x00FF_00FF;
+        }
+        let n = samples.len() as u32;
+        let round = |s: u32| (2 * s + n) / (2 * n);
+        let (r, b, g, a) = (round(rb & 0xFFFF), round(rb >> 16), round(ga & 0xFFFF), round(ga >> 16));
+        r | (g << 8) | (b << 16) | (a << 24)
+    }
+
     /// A colour in 8-bit units rounded to RGBA8: in those units directly, so
     /// a mean that is exactly k + 0.5 rounds up as the rule says (going
     /// through x / 255 * 255 in f32 could land just below it).
     #[inline(always)]
     pub(crate) fn pack(self, c: ColorSum) -> u32 {
-        let q = |x: f32| (x.clamp(0.0, 255.0) + 0.5).floor() as u32;
+        // Non-negative after the clamp, so truncation is the floor (and a
+        // plain conversion, where floor() is a libm call without SSE4.1).
+        let q = |x: f32| (x.clamp(0.0, 255.0) + 0.5) as u32;
         let e = |x: f32| {
             if !self.srgb {
                 return q(x);
@@ -97,6 +129,30 @@ mod tests {
         assert_eq!(r.mean([21.0, 765.0, 0.0, 1020.0], 2.0) & 0xFF, 11);
         assert_eq!(r.mean([765.0, 0.0, 0.0, 1020.0], 4.0) & 0xFF, 191);
         assert_eq!(r.pack([f32::NAN, -3.0, 300.0, 255.0]), 0xFF_FF_00_00);
+    }
+
+    #[test]
+    fn integer_mean_of_samples_equals_the_f32_mean_rounded_once() {
+        let r = Resolve { srgb: false };
+        let mut x = 0x1234_5678u32;
+        for n in [1usize, 2, 3, 4, 8, 16, 64] {
+            for _ in 0..200 {
+                let samples: Vec<u32> = (0..n)
+                    .map(|_| {
+                        x ^= x << 13;
+                        x ^= x >> 17;
+                        x ^= x << 5;
+                        x
+                    })
+                    .collect();
+                let mut sum = [0.0; 4];
+                for &c in &samples {
+                    add_weighted(&mut sum, c, 1.0);
+                }
+                assert_eq!(r.mean_of(&samples), r.mean(sum, n as f32), "{samples:x?}");
+            }
+        }
+        assert_eq!(r.mean_of(&[7; 16]), 7);
     }
 
     #[test]
