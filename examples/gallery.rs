@@ -10,10 +10,11 @@
 
 use std::path::Path;
 use std::process::ExitCode;
-use texrast::gallery::{magnified_quad, perspective_quad, side_by_side, tiled_floor};
-use texrast::scenes::{checker, grazing_plane, grid_texture};
+use texrast::gallery::{magnified_quad, perspective_quad, side_by_side, tiled_floor, tilted_square};
+use texrast::scenes::{checker, edge_scene, grazing_plane, grid_texture};
 use texrast::{
-    FilterMode, Interpolation, LodGranularity, LodModel, RenderOptions, Renderer, Scene, Texture, Wrap, WrapMode,
+    AaMode, ColorEncoding, FilterMode, Image, Interpolation, LodGranularity, LodModel, RenderOptions, Renderer,
+    Scene, Texture, Wrap, WrapMode,
 };
 
 /// Width of each panel.
@@ -30,6 +31,31 @@ struct Artifact {
     scene: Scene,
     texture: Texture,
     panels: Vec<(&'static str, RenderOptions)>,
+    /// Each panel rendered at 1/zoom of the panel size and enlarged by
+    /// pixel replication, so single pixels (staircases, samples) show.
+    zoom: u32,
+}
+
+/// `opts(mode)` with anti-aliasing `aa`.
+fn aa(mode: FilterMode, aa: &str) -> RenderOptions {
+    RenderOptions { aa: aa.parse::<AaMode>().expect("aa name"), ..opts(mode) }
+}
+
+/// `img` enlarged `k` times by pixel replication.
+fn enlarged(img: &Image, k: u32) -> Image {
+    if k == 1 {
+        return img.clone();
+    }
+    let mut out = Image::zeroed(img.width() * k, img.height() * k);
+    let w = out.width() as usize;
+    let bytes = out.as_bytes_mut();
+    for y in 0..img.height() * k {
+        for x in 0..img.width() * k {
+            let i = (y as usize * w + x as usize) * 4;
+            bytes[i..i + 4].copy_from_slice(&img.pixel(x / k, y / k));
+        }
+    }
+    out
 }
 
 #[path = "common/out_dir.rs"]
@@ -60,6 +86,7 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
             scene: magnified_quad(WIDTH, HEIGHT, 0.1, 64, 20.0)?,
             texture: with_mips(grid_texture(64, 64)?),
             panels: vec![("point", opts(FilterMode::Point)), ("bilinear", opts(FilterMode::Bilinear))],
+            zoom: 1,
         },
         Artifact {
             file: "perspective.png",
@@ -71,6 +98,7 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
                 ("affine", RenderOptions { interp: Interpolation::Affine, ..opts(FilterMode::Trilinear) }),
                 ("perspective", opts(FilterMode::Trilinear)),
             ],
+            zoom: 1,
         },
         Artifact {
             file: "moire.png",
@@ -83,6 +111,7 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
                 ("trilinear", opts(FilterMode::Trilinear)),
                 ("aniso16", opts("aniso16".parse()?)),
             ],
+            zoom: 1,
         },
         Artifact {
             file: "mip_banding.png",
@@ -94,6 +123,7 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
                 ("mip_bilinear", opts(FilterMode::MipBilinear)),
                 ("trilinear", opts(FilterMode::Trilinear)),
             ],
+            zoom: 1,
         },
         Artifact {
             file: "lod_cracking.png",
@@ -109,6 +139,7 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
                 ),
                 ("pixel", opts(FilterMode::Trilinear)),
             ],
+            zoom: 1,
         },
         Artifact {
             file: "lod_models.png",
@@ -129,6 +160,60 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
                     (name, RenderOptions { lod_model: m, ..opts(FilterMode::Trilinear) })
                 })
                 .collect(),
+            zoom: 1,
+        },
+        Artifact {
+            file: "edge_aa.png",
+            what: "silhouettes, slivers and two triangles crossing in depth, 4x enlarged: no anti-aliasing \
+                   shows staircases and broken slivers, msaa4 four steps of coverage, edge the exact area \
+                   (the crossing line smooth too)",
+            scene: edge_scene(WIDTH / 4, HEIGHT / 4)?,
+            texture: with_mips(checker(64, 64, 8)?),
+            panels: vec![
+                ("none", opts(FilterMode::Trilinear)),
+                ("msaa4", aa(FilterMode::Trilinear, "msaa4")),
+                ("edge", aa(FilterMode::Trilinear, "edge")),
+            ],
+            zoom: 4,
+        },
+        Artifact {
+            file: "grids_aa.png",
+            what: "a square turned 3 degrees, 4x enlarged: the ordered 2x2 grid has only 3 grey levels \
+                   along near-horizontal edges (its samples share rows), the rotated grid (rgss4) 5",
+            scene: tilted_square(WIDTH / 4, HEIGHT / 4)?,
+            texture: with_mips(Texture::from_fn(4, 4, ColorEncoding::Linear, |_, _| [255; 4])?),
+            panels: vec![
+                ("ssaa2x2", aa(FilterMode::Bilinear, "ssaa2x2")),
+                ("rgss4", aa(FilterMode::Bilinear, "rgss4")),
+            ],
+            zoom: 4,
+        },
+        Artifact {
+            file: "mask16.png",
+            what: "two triangles crossing in depth, 2x enlarged: msaa16 keeps depth per sample and shows \
+                   the crossing; mask16 (the lecture's coverage mask, front to back by nearest depth, no \
+                   depth per sample) lets the triangle sorted first overwrite where it is behind",
+            scene: edge_scene(WIDTH / 2, HEIGHT / 2)?,
+            texture: with_mips(checker(64, 64, 8)?),
+            panels: vec![
+                ("msaa16", aa(FilterMode::Trilinear, "msaa16")),
+                ("mask16", aa(FilterMode::Trilinear, "mask16")),
+            ],
+            zoom: 2,
+        },
+        Artifact {
+            file: "accumulation.png",
+            what: "the accumulation buffer with 1, 4, 16 and 64 jittered passes, 2x enlarged: edges \
+                   smooth out as passes add, each pass a whole frame (times on the line)",
+            scene: edge_scene(WIDTH / 2, HEIGHT / 2)?,
+            texture: with_mips(checker(64, 64, 8)?),
+            panels: vec![
+                ("accum:1", aa(FilterMode::Trilinear, "accum:1")),
+                ("accum:4", aa(FilterMode::Trilinear, "accum:4")),
+                ("accum:16", aa(FilterMode::Trilinear, "accum:16")),
+                ("accum:64", aa(FilterMode::Trilinear, "accum:64")),
+            ],
+            zoom: 2,
         },
     ])
 }
@@ -138,15 +223,20 @@ fn run(dir: &Path) -> Result<(), String> {
     let renderer = Renderer::new(0).map_err(|e| e.to_string())?;
     for a in artifacts().map_err(|e| e.to_string())? {
         let mut images = Vec::with_capacity(a.panels.len());
+        let mut names = Vec::with_capacity(a.panels.len());
         for (name, o) in &a.panels {
-            let img = renderer.render(&a.scene, &a.texture, o).map_err(|e| format!("{} {name}: {e}", a.file))?;
-            images.push(img);
+            let render = || renderer.render(&a.scene, &a.texture, o).map_err(|e| format!("{} {name}: {e}", a.file));
+            render()?;
+            // The second frame, timed (the first warms caches and pools).
+            let start = std::time::Instant::now();
+            let img = render()?;
+            names.push(format!("{name} {:.1} ms", start.elapsed().as_secs_f64() * 1e3));
+            images.push(enlarged(&img, a.zoom));
         }
         let path = dir.join(a.file);
         side_by_side(&images, GAP, [255, 255, 255, 255])
             .save_png(&path)
             .map_err(|e| format!("{}: {e}", path.display()))?;
-        let names: Vec<&str> = a.panels.iter().map(|(n, _)| *n).collect();
         println!("{} [{}]: {}", path.display(), names.join(" | "), a.what);
     }
     Ok(())

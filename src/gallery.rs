@@ -13,6 +13,21 @@ use crate::scene::{Scene, Vertex};
 use crate::scenes::{grid_quads, perspective, pixel_vertex, project, quad};
 use glam::{DMat4, DVec3};
 
+/// A square turned 3 degrees on black (`tilted_square`), its corners
+/// outside the image, texture coordinates all at the texture's centre
+/// (a constant colour): near-horizontal and near-vertical edges, where an
+/// ordered 2x2 grid has 3 levels of coverage and a rotated grid 5.
+pub fn tilted_square(width: u32, height: u32) -> Result<Scene> {
+    let (w, h) = (f64::from(width), f64::from(height));
+    let (cx, cy, r, a) = (w / 2.0, h / 2.0, 0.6 * h, 3f64.to_radians());
+    let corner = |k: f64| {
+        let t = a + k * std::f64::consts::FRAC_PI_2 + std::f64::consts::FRAC_PI_4;
+        pixel_vertex(cx + r * t.cos(), cy + r * t.sin(), width, height, 0.0, [0.5, 0.5])
+    };
+    let tris = quad(corner(0.0), corner(1.0), corner(2.0), corner(3.0));
+    Scene::new("tilted_square", width, height, Wrap::both(WrapMode::Clamp), [0.0, 0.0, 0.0, 1.0], tris.to_vec())
+}
+
 /// A screen-filling quad (w = 1) showing a texture magnified: `texels_per_pixel`
 /// (< 1 magnifies) texels of a `texture_size`-texel square texture per
 /// pixel, the texture turned by `rotation_deg` so texel edges run oblique

@@ -43,6 +43,7 @@ case_tests! {
     anisotropy_ratio_of_1e6_keeps_sigma2_and_matches_the_reference => "anisotropy_ratio_1e6",
     nan_inf_and_denormal_sampler_inputs_give_defined_finite_output => "nan_inf_denormal_sampler_inputs",
     denormal_vertices_render_like_normal_ones => "denormal_vertices",
+    anti_aliasing_is_watertight_tiling_free_and_exact_at_the_extremes => "anti_aliasing_extremes",
     huge_8192_target_is_written_everywhere_with_exact_uv => "huge_target_8192x8192",
     texture_16384_square_renders_exact_texels_and_means => "texture_16384x16384",
 }

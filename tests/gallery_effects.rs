@@ -2,7 +2,7 @@
 //! renders of the same scenes: each artifact is present in the broken mode
 //! and absent (or much weaker) in its fix.
 
-use texrast::gallery::{magnified_quad, perspective_quad, tiled_floor};
+use texrast::gallery::{magnified_quad, perspective_quad, tiled_floor, tilted_square};
 use texrast::scenes::{checker, grazing_plane, grid_texture, textured_quad};
 use texrast::{
     FilterMode, Image, Interpolation, LodGranularity, LodModel, RenderOptions, Renderer, Scene, Texture,
@@ -189,4 +189,26 @@ fn every_filter_renders_the_filters_floor() {
         // The bottom row is floor, not the clear colour.
         assert_ne!(img.pixel(32, 47), [13, 13, 51, 255], "{m}");
     }
+}
+
+/// Of the partly covered pixels (neither 0 nor 255 red), the share at a
+/// quarter or three quarters of coverage.
+fn odd_quarters(img: &Image) -> f64 {
+    let partial: Vec<u8> = img.as_bytes().chunks(4).map(|p| p[0]).filter(|&r| r != 0 && r != 255).collect();
+    partial.iter().filter(|&&r| r == 64 || r == 191).count() as f64 / partial.len().max(1) as f64
+}
+
+#[test]
+fn a_rotated_grid_has_more_coverage_levels_than_an_ordered_one_on_near_horizontal_edges() {
+    let scene = tilted_square(120, 90).unwrap();
+    let white = with_mips(Texture::from_fn(4, 4, texrast::ColorEncoding::Linear, |_, _| [255; 4]).unwrap());
+    let aa = |name: &str| RenderOptions { aa: name.parse().unwrap(), ..mode("bilinear") };
+    // The ordered grid's samples share two rows and two columns, so a
+    // near-horizontal edge crosses them in pairs: 2 of 4 covered, rarely 1
+    // or 3; the rotated grid has four rows and columns: 1, 2 or 3 alike.
+    let ordered = odd_quarters(&render(&scene, &white, aa("ssaa2x2")));
+    let rotated = odd_quarters(&render(&scene, &white, aa("rgss4")));
+    assert!(ordered < 0.2 && rotated > 0.4, "ordered {ordered:.2}, rotated {rotated:.2}");
+    let none = render(&scene, &white, mode("bilinear"));
+    assert!(none.as_bytes().chunks(4).all(|p| p[0] == 0 || p[0] == 255), "no AA: a staircase of black and white");
 }

@@ -30,7 +30,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 use texrast::reference::{Truth, TruthOptions, compare, difference_image, render_truth};
-use texrast::scenes::{checker, floor_plane, grazing_plane, grid_texture, textured_quad, tunnel};
+use texrast::scenes::{checker, edge_scene, floor_plane, grazing_plane, grid_texture, textured_quad, tunnel};
 use texrast::{AaMode, ColorEncoding, FilterMode, LodModel, RenderOptions, Renderer, Scene, Texture, Wrap, WrapMode};
 
 type Res<T> = std::result::Result<T, Box<dyn std::error::Error>>;
@@ -89,6 +89,9 @@ struct ReportScene {
     about: String,
     scene: Scene,
     texture: Texture,
+    /// An edge scene: rendered with every anti-aliasing method (trilinear)
+    /// instead of every filter.
+    edges: bool,
 }
 
 /// One way of rendering.
@@ -107,7 +110,8 @@ impl Config {
             write!(s, "_{}", self.lod).ok();
         }
         if self.aa != AaMode::None {
-            write!(s, "_{}", self.aa).ok();
+            // Without ':' (ssaa:1.5 -> ssaa1.5), so labels name files anywhere.
+            write!(s, "_{}", self.aa.to_string().replace(':', "")).ok();
         }
         s
     }
@@ -169,9 +173,25 @@ fn main() -> ExitCode {
     }
 }
 
-/// The configurations rendered for every scene: each filter mode with the
-/// default LOD model, the other LOD models with trilinear, the exact model
-/// with aniso16, and trilinear with every other AA method that is supported.
+/// The configurations rendered for an edge scene: trilinear without
+/// anti-aliasing and with every method (docs/scene-format.md's table),
+/// and point and aniso16 without, for scale.
+fn aa_configs() -> Vec<Config> {
+    let base = |mode: &str, aa: &str| Config {
+        mode: mode.parse().expect("mode name"),
+        lod: LodModel::default(),
+        aa: aa.parse().expect("aa name"),
+    };
+    let mut v = vec![base("point", "none"), base("aniso16", "none"), base("trilinear", "none")];
+    for aa in ["ssaa2x2", "ssaa4x4", "rgss4", "ssaa:1.5", "msaa4", "msaa8", "msaa16", "mask16", "accum:8", "edge"] {
+        v.push(base("trilinear", aa));
+    }
+    v
+}
+
+/// The configurations rendered for every texture scene: each filter mode
+/// with the default LOD model, the other LOD models with trilinear, and the
+/// exact model with aniso16.
 fn configs() -> Vec<Config> {
     let base = |mode, lod| Config { mode, lod, aa: AaMode::None };
     let mut v: Vec<Config> = FilterMode::all().into_iter().map(|m| base(m, LodModel::default())).collect();
@@ -182,10 +202,6 @@ fn configs() -> Vec<Config> {
     }
     if let Ok(aniso16) = "aniso16".parse::<FilterMode>() {
         v.push(base(aniso16, LodModel::Exact));
-    }
-    let aa_methods = [AaMode::Ssaa2x2, AaMode::Rgss4, AaMode::Msaa4, AaMode::Msaa16, AaMode::Edge];
-    for aa in aa_methods.into_iter().filter(|a| a.is_supported()) {
-        v.push(Config { aa, ..base(FilterMode::Trilinear, LodModel::default()) });
     }
     v
 }
@@ -200,18 +216,21 @@ fn default_scenes(quick: bool) -> texrast::Result<Vec<ReportScene>> {
             about: "plane at 15 degrees to the view, 256x256 checker of 8-texel cells repeated twice across".into(),
             scene: grazing_plane(320 / d, 240 / d, 15.0, 2.0, repeat)?,
             texture: checker(256, 256, 32)?,
+            edges: false,
         },
         ReportScene {
             name: "floor".into(),
             about: "the peers' floor_grid floor (yaw 25, 0.5 uv per unit) with the 300x200 grid texture".into(),
             scene: floor_plane(320 / d, 240 / d, 25.0, 0.5)?,
             texture: grid_texture(300, 200)?,
+            edges: false,
         },
         ReportScene {
             name: "minified_checker".into(),
             about: "screen-aligned quad at 5.3 texels per pixel of a 512x512 checker of 4-texel cells".into(),
             scene: textured_quad(160 / d, 120 / d, 5.3, texrast::TextureSize::new(512, 512)?, repeat, [0.0, 0.0])?,
             texture: checker(512, 512, 128)?,
+            edges: false,
         },
         ReportScene {
             name: "texel_quad".into(),
@@ -226,12 +245,30 @@ fn default_scenes(quick: bool) -> texrast::Result<Vec<ReportScene>> {
                 [0.0, 0.0],
             )?,
             texture: grid_texture(256, 192)?,
+            edges: false,
         },
         ReportScene {
             name: "tunnel".into(),
             about: "the peers' tunnel (96 x 30 segments, length 40) with a 256x256 grid texture".into(),
             scene: tunnel(320 / d, 240 / d, 96, 30, 40.0)?,
             texture: grid_texture(256, 256)?,
+            edges: false,
+        },
+        ReportScene {
+            name: "edges".into(),
+            about: "anti-aliasing: a tilted square, slivers and two triangles crossing in depth (scenes::edge_scene), \
+                    64x64 checker of 8-texel cells once across"
+                .into(),
+            scene: edge_scene(320 / d, 240 / d)?,
+            texture: checker(64, 64, 8)?,
+            edges: true,
+        },
+        ReportScene {
+            name: "edges_coverage".into(),
+            about: "the edge scene with one constant colour: each method's coverage error alone".into(),
+            scene: edge_scene(320 / d, 240 / d)?,
+            texture: Texture::from_fn(4, 4, ColorEncoding::Linear, |_, _| [230, 60, 40, 255])?,
+            edges: true,
         },
     ];
     for s in &mut v {
@@ -255,7 +292,7 @@ fn file_scenes(paths: &[String]) -> texrast::Result<Vec<ReportScene>> {
             name = format!("{}_{k}", sanitize(&stem));
             k += 1;
         }
-        v.push(ReportScene { name, about: format!("scene file {p}"), scene: file.scene, texture });
+        v.push(ReportScene { name, about: format!("scene file {p}"), scene: file.scene, texture, edges: false });
     }
     Ok(v)
 }
@@ -299,8 +336,10 @@ fn run(args: &Args) -> Res<()> {
     labels::register_font()?;
 
     let renderer = Renderer::new(args.threads as usize)?;
-    let configs = configs();
-    let bar = ProgressBar::new((scenes.len() * (1 + configs.len() * (frames as usize + 1))) as u64);
+    let (texture_configs, edge_configs) = (configs(), aa_configs());
+    let configs_of = |rs: &ReportScene| if rs.edges { &edge_configs } else { &texture_configs };
+    let work: usize = scenes.iter().map(|rs| 1 + configs_of(rs).len() * (frames as usize + 1)).sum();
+    let bar = ProgressBar::new(work as u64);
     bar.set_style(
         ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} {msg}")
             .map_err(|e| format!("progress bar template: {e}"))?
@@ -327,7 +366,8 @@ fn run(args: &Args) -> Res<()> {
         peer_scores.extend(peers::score(&args.peer, &rs.name, rs.scene.name(), &truth)?);
         bar.inc(1);
         bar.set_message(format!("{}: rendering", rs.name));
-        let timed = time_configs(&renderer, rs, &configs, frames, &bar)?;
+        let configs = configs_of(rs);
+        let timed = time_configs(&renderer, rs, configs, frames, &bar)?;
         for (cfg, (image, ms, min_ms)) in configs.iter().zip(timed) {
             let mut row = evaluate(args, &renderer, rs, &truth, cfg, &image, ms, frames)?;
             row.min_ms = min_ms;
@@ -967,6 +1007,17 @@ mod tests {
         assert!(f.contains("point / trilinear RMSE = 4.00x"), "{f}");
         assert!(f.contains("aniso16 / trilinear: RMSE 0.50x at 3.00x the time"), "{f}");
         assert!(f.contains("ewa loses to aniso16"), "{f}");
+    }
+
+    #[test]
+    fn edge_scenes_render_every_aa_method_once_with_file_safe_labels() {
+        let c = aa_configs();
+        for name in ["ssaa2x2", "ssaa4x4", "rgss4", "ssaa:1.5", "msaa4", "msaa8", "msaa16", "mask16", "accum:8", "edge"] {
+            let aa: AaMode = name.parse().unwrap();
+            assert_eq!(c.iter().filter(|k| k.aa == aa).count(), 1, "{name}");
+        }
+        assert!(c.iter().all(|k| !k.label().contains(':')));
+        assert!(c.iter().any(|k| k.label() == "trilinear_ssaa1.5"));
     }
 
     #[test]

@@ -175,7 +175,117 @@ pub fn cases() -> Vec<Case> {
             heavy: false,
             run: denormal_vertices,
         },
+        Case {
+            name: "anti_aliasing_extremes",
+            stable_by: "samples are passes of the exact fixed-point rasterizer (pieces moved by whole 1/256 px); per-tile sample storage; edge areas by f64 polygon subtraction in pixel-local coordinates, msaa16 past 16 triangles",
+            heavy: false,
+            run: anti_aliasing_extremes,
+        },
     ]
+}
+
+/// The anti-aliasing methods the AA case runs.
+const AA_METHODS: [&str; 8] = ["ssaa2x2", "rgss4", "ssaa:1.5", "msaa4", "msaa16", "mask16", "accum:4", "edge"];
+
+/// The largest channel difference between two renders.
+fn max_diff(a: &Image, b: &Image) -> f64 {
+    a.as_bytes().iter().zip(b.as_bytes()).map(|(x, y)| f64::from(x.abs_diff(*y))).fold(0.0, f64::max)
+}
+
+fn anti_aliasing_extremes() -> Outcome {
+    let mut o = Outcome::default();
+    let r = Renderer::new(2).unwrap();
+    let white = white_texture();
+    let aa = |name: &str| RenderOptions { aa: name.parse().unwrap(), ..RenderOptions::with_mode(FilterMode::Bilinear) };
+    // Samples on tile borders: tiles of 7 pixels (every seventh sample row
+    // and column on a border) against one tile for the whole image.
+    let edges = scenes::edge_scene(70, 56).unwrap();
+    let mut worst_tiles = 0.0f64;
+    for m in AA_METHODS {
+        let whole = r.render(&edges, &white, &RenderOptions { tile_size: 70, ..aa(m) }).unwrap();
+        let small = r.render(&edges, &white, &RenderOptions { tile_size: 7, ..aa(m) }).unwrap();
+        worst_tiles = worst_tiles.max(max_diff(&whole, &small));
+    }
+    o.check("tiles of 7 px against one tile, every method (max channel difference)", worst_tiles, 0.0);
+    // Slivers thinner than the sample spacing tiling a square (a fan of
+    // 400 wedges, 1/50 px at the rim near the hub), and a square split on
+    // a diagonal through sample positions: every interior sample covered
+    // exactly once, so white on black stays 255 inside.
+    let (w, h) = (32u32, 32u32);
+    let v = |x: f64, y: f64| px_vertex(x, y, 1.0, w, h, [0.5, 0.5]);
+    let mut fan: Vec<Triangle> = Vec::new();
+    let rim = |k: usize| {
+        let t = k as f64 / 400.0;
+        match k / 100 {
+            0 => (4.0 + 24.0 * (t * 4.0), 4.0),
+            1 => (28.0, 4.0 + 24.0 * (t * 4.0 - 1.0)),
+            2 => (28.0 - 24.0 * (t * 4.0 - 2.0), 28.0),
+            _ => (4.0, 28.0 - 24.0 * (t * 4.0 - 3.0)),
+        }
+    };
+    for k in 0..400 {
+        let (a, b) = (rim(k), rim((k + 1) % 400));
+        fan.push([v(16.1, 15.9), v(a.0, a.1), v(b.0, b.1)]);
+    }
+    let diagonal = vec![[v(4.25, 4.25), v(28.25, 4.25), v(28.25, 28.25)], [v(4.25, 4.25), v(28.25, 28.25), v(4.25, 28.25)]];
+    let mut worst_inside = 0.0f64;
+    for tris in [fan, diagonal] {
+        let sc = scene(w, h, WrapMode::Clamp, [0.0, 0.0, 0.0, 1.0], tris);
+        for m in AA_METHODS {
+            let img = r.render(&sc, &white, &aa(m)).unwrap();
+            for y in 6..26 {
+                for x in 6..26 {
+                    worst_inside = worst_inside.max(255.0 - f64::from(img.pixel(x, y)[0]));
+                }
+            }
+        }
+    }
+    o.check("interior of slivers / a diagonal through samples: steps below 255", worst_inside, 0.0);
+    // Sub-pixel triangles: edge's pixel equals the exact area (8-bit step).
+    let mut worst_area = 0.0f64;
+    let mut rng = Rng(41);
+    for _ in 0..200 {
+        let c = (rng.range(2.0, 14.0).floor(), rng.range(2.0, 14.0).floor());
+        let p = |rng: &mut Rng| ((c.0 + rng.range(0.0, 256.0).floor() / 256.0), (c.1 + rng.range(0.0, 256.0).floor() / 256.0));
+        let (a, b, d) = (p(&mut rng), p(&mut rng), p(&mut rng));
+        let area = ((b.0 - a.0) * (d.1 - a.1) - (d.0 - a.0) * (b.1 - a.1)).abs() / 2.0;
+        let sc = scene(16, 16, WrapMode::Clamp, [0.0, 0.0, 0.0, 1.0], vec![[v2(a, 16), v2(b, 16), v2(d, 16)]]);
+        let img = r.render(&sc, &white, &aa("edge")).unwrap();
+        let got = f64::from(img.pixel(c.0 as u32, c.1 as u32)[0]);
+        worst_area = worst_area.max((got - area * 255.0).abs());
+    }
+    o.check("edge: sub-pixel triangle's pixel against its exact area (1/255)", worst_area, 0.5 + 1e-9);
+    // Near-plane crossing with msaa and edge: same image as none but at edges.
+    let near = scenes::near_plane_crossing(64, 48).unwrap();
+    let none = r.render(&near, &white, &RenderOptions::with_mode(FilterMode::Bilinear)).unwrap();
+    let mut worst_mean = 0.0f64;
+    for m in ["msaa4", "msaa16", "edge"] {
+        let img = r.render(&near, &white, &aa(m)).unwrap();
+        let d: f64 = none.as_bytes().iter().zip(img.as_bytes()).map(|(x, y)| f64::from(x.abs_diff(*y))).sum();
+        worst_mean = worst_mean.max(d / none.as_bytes().len() as f64);
+    }
+    o.check("near-plane crossing, msaa4/msaa16/edge against none (mean channel difference)", worst_mean, 8.0);
+    // Thousands of fragments in one pixel: 3000 slivers through pixel (8, 8).
+    let mut many: Vec<Triangle> = Vec::new();
+    for k in 0..3000 {
+        let t = k as f64 * std::f64::consts::TAU / 3000.0;
+        let (dx, dy) = (t.cos() * 0.49, t.sin() * 0.49);
+        many.push([v2((8.5, 8.5), 16), v2((8.5 + dx, 8.5 + dy), 16), v2((8.5 + dx * 0.99 - dy * 0.01, 8.5 + dy * 0.99 + dx * 0.01), 16)]);
+    }
+    let sc = scene(16, 16, WrapMode::Clamp, [0.0, 0.0, 0.0, 1.0], many);
+    let mut frame = Image::zeroed(16, 16);
+    let report = r.render_frame(&sc, &white, &aa("edge"), &mut frame).unwrap();
+    let msaa16 = r.render(&sc, &white, &aa("msaa16")).unwrap();
+    o.check("3000 fragments in one pixel: edge (its msaa16 fallback) against msaa16", max_diff(&frame, &msaa16), 0.0);
+    let fallbacks = report.plan.aa_tiles.map_or(0, |a| a.fallback_pixels);
+    o.check("3000 fragments in one pixel: edge pixels not bounded by the fallback", (fallbacks != 1) as u8 as f64, 0.0);
+    o.detail = format!("{} methods; tiles of 7 and 70 px", AA_METHODS.len());
+    o
+}
+
+/// A vertex at pixel position `p` of a `size`-pixel square target, w = 1.
+fn v2(p: (f64, f64), size: u32) -> Vertex {
+    px_vertex(p.0, p.1, 1.0, size, size, [0.5, 0.5])
 }
 
 /// Looks a case up by name and runs it.
