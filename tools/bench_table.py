@@ -2,7 +2,7 @@
 """Writes docs/perf.md from criterion's results, so no throughput number in
 the README is typed by hand.
 
-    cargo bench --bench sampler && cargo bench --bench raster
+    cargo bench --bench sampler && cargo bench --bench raster && cargo bench --bench antialiasing
     python3 tools/bench_table.py [--criterion target/criterion] [--out docs/perf.md]
     python3 tools/readme_tables.py      (copies the tables into README.md)
 
@@ -14,6 +14,7 @@ Tables:
   (`Sampler::sample_batch_rgba8`), one thread, 512x512 texture.
 - `## mips`: mip-chain build time.
 - `## raster`: ms per frame and Mpixels/s per scene, filter and thread count.
+- `## anti-aliasing`: ms per frame per scene and method, 1 and 2 threads.
 The machine, the load average and the commit are written above the tables:
 numbers are comparable only within one run on one machine.
 """
@@ -97,6 +98,24 @@ def paths_table(res):
     return lines
 
 
+AA_ORDER = ["none", "ssaa2x2", "ssaa4x4", "rgss4", "ssaa:1.5", "msaa4", "msaa8", "msaa16", "mask16",
+            "accum:1", "accum:8", "edge"]
+
+
+def aa_table(res):
+    lines = ["| scene | aa | 1 thread ms | 2 threads ms | / none (1 thread) |", "| --- | --- | ---: | ---: | ---: |"]
+    groups = sorted({k[0] for k in res if k[0].startswith("aa/") and len(k) == 3})
+    for g in groups:
+        none = res.get((g, "none", "1t"))
+        for aa in AA_ORDER:
+            one, two = res.get((g, aa, "1t")), res.get((g, aa, "2t"))
+            if not one or not two or not none:
+                continue
+            lines.append(f"| {g.split('/', 1)[1]} | {aa} | {one[0] / 1e6:.2f} | {two[0] / 1e6:.2f} | "
+                         f"{one[0] / none[0]:.1f}x |")
+    return lines
+
+
 MODE_ORDER = ["point", "bilinear", "mip_point", "mip_bilinear", "mip_linear", "trilinear",
               "aniso2", "aniso4", "aniso8", "aniso16", "ewa"]
 
@@ -151,6 +170,14 @@ def main():
         "round with AVX2).",
         "",
         *paths_table(res),
+        "",
+        "## anti-aliasing",
+        "",
+        "`benches/antialiasing.rs`: trilinear with every `--aa` method against `none`, 1024x768, the edge "
+        "scene (`scenes::edge_scene`) and the tunnel (edges in every tile). Each method's error against the "
+        "truth is in [report/report.md](report/report.md) (scenes `edges` and `edges_coverage`).",
+        "",
+        *aa_table(res),
         "",
         "Each set against Mesa llvmpipe in one run (point, bilinear, trilinear; 1 and 2 threads): "
         "[peers_isa.md](peers_isa.md), written by `python3 tools/compare_peers.py --isa sse4.1,avx2 "

@@ -5,12 +5,12 @@
 //! - Supersampling (`ssaa2x2`, `ssaa4x4`, `rgss4`, `accum:N`, integer
 //!   `ssaa:F`): one pass of the ordinary one-sample tile loop per sample
 //!   position, the geometry moved so the sample sits at each pixel's
-//!   centre, summed in an f32 tile accumulator ([`supersample`]).
+//!   centre, summed in an f32 tile accumulator (`supersample`).
 //! - Fractional `ssaa:F`: the scene rendered at a virtual size, tile by
 //!   tile, and each output pixel the area-weighted mean of the virtual
-//!   pixels its square overlaps ([`supersample`]).
+//!   pixels its square overlaps (`supersample`).
 //! - Multisampling (`msaa4`, `msaa8`, `msaa16`, `mask16`) and `edge`
-//!   ([`multisample`], [`edge`]): one shade per pixel per triangle.
+//!   (`multisample`, `edge`): one shade per pixel per triangle.
 
 pub(crate) mod draw;
 pub(crate) mod edge;

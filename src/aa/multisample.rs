@@ -96,6 +96,8 @@ pub(crate) struct SampleScratch {
     /// Per tile row pixel: the samples a piece covers.
     row: Vec<u32>,
     moved: Vec<Option<TriangleSetup>>,
+    walks: Vec<Option<crate::raster::setup::SpanWalk>>,
+    dz: Vec<f64>,
     batch: FragmentBatch,
     no_sums: Vec<ColorSum>,
 }
@@ -124,7 +126,7 @@ pub(crate) fn render_samples<K: SampleKernel>(
     let (w, h) = (rect.width() as usize, rect.height() as usize);
     let fixed: Vec<[i64; 2]> = samples.iter().map(|&p| super::pattern::to_fixed(p)).collect();
     let offsets: Vec<[f64; 2]> = fixed.iter().map(|f| f.map(|c| c as f64 / SUBPIXEL as f64)).collect();
-    let SampleScratch { colors, depth, written, row, moved, batch, no_sums } = scratch;
+    let SampleScratch { colors, depth, written, row, moved, walks, dz, batch, no_sums } = scratch;
     colors.clear();
     colors.resize(w * h * ns, draw.clear);
     written.clear();
@@ -151,11 +153,13 @@ pub(crate) fn render_samples<K: SampleKernel>(
         if y0 >= y1 {
             continue;
         }
-        let mut walks: Vec<_> = moved.iter().map(|m| m.as_ref().map(|m| m.span_walk(y0, rect.x0, rect.x1))).collect();
+        walks.clear();
+        walks.extend(moved.iter().map(|m| m.as_ref().map(|m| m.span_walk(y0, rect.x0, rect.x1))));
         // Depth at sample b of pixel (i, j) = the plane at the pixel's
         // corner plus the sample's step; a piece wholly before the far
         // plane needs no test where the tile keeps no depth.
-        let dz: Vec<f64> = offsets.iter().map(|o| s.depth.dx * o[0] + s.depth.dy * o[1]).collect();
+        dz.clear();
+        dz.extend(offsets.iter().map(|o| s.depth.dx * o[0] + s.depth.dy * o[1]));
         let always_visible = rule == (Visibility::Depth { buffer: false }) && s.max_depth + 1e-9 < 1.0;
         let mut centre = s.span_walk(y0, rect.x0, rect.x1);
         for j in y0..y1 {
