@@ -124,6 +124,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--criterion", default=str(ROOT / "target" / "criterion"))
     ap.add_argument("--out", default=str(ROOT / "docs" / "perf.md"))
+    ap.add_argument("--aa-only", action="store_true",
+                    help="write only the anti-aliasing table (cargo bench --bench antialiasing alone)")
     a = ap.parse_args()
     folder = pathlib.Path(a.criterion)
     if not folder.is_dir():
@@ -132,6 +134,28 @@ def main():
     if not res:
         sys.exit(f"bench_table: {folder} holds no finished benchmarks")
     load = os.getloadavg()
+    stamp = (f"- Written {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%dT%H:%M:%SZ')}, "
+             f"texrast {commit()}, {os.cpu_count()} cores ({cpu_model()}); load average when written "
+             f"{load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f}.")
+    if a.aa_only:
+        text = [
+            "# Anti-aliasing frame times",
+            "",
+            "Written by `python3 tools/bench_table.py --aa-only --out docs/perf_aa.md` from the latest "
+            "`cargo bench --bench antialiasing`; do not edit by hand.",
+            "",
+            stamp,
+            "- Medians of criterion's samples. Compare rows within one run only.",
+            "",
+            "`benches/antialiasing.rs`: trilinear with every `--aa` method against `none`, 1024x768, the edge "
+            "scene (`scenes::edge_scene`) and the tunnel (edges in every tile). Each method's error against the "
+            "truth is in [report/report.md](report/report.md) (scenes `edges` and `edges_coverage`).",
+            "",
+            *aa_table(res),
+            "",
+        ]
+        pathlib.Path(a.out).write_text("\n".join(text))
+        return
     text = [
         "# Measured throughput",
         "",

@@ -13,6 +13,14 @@ pub(crate) fn unpack(c: u32) -> ColorSum {
     [(c & 0xFF) as f32, ((c >> 8) & 0xFF) as f32, ((c >> 16) & 0xFF) as f32, (c >> 24) as f32]
 }
 
+/// A packed RGBA8 colour's channels in four 16-bit lanes, so up to 257
+/// colours sum without carries.
+#[inline(always)]
+pub(crate) fn spread(c: u32) -> u64 {
+    let c = u64::from(c);
+    (c & 0xFF) | ((c & 0xFF00) << 8) | ((c & 0xFF_0000) << 16) | ((c & 0xFF00_0000) << 24)
+}
+
 /// `acc += weight * c`.
 #[inline(always)]
 pub(crate) fn add_weighted(acc: &mut ColorSum, c: u32, weight: f32) {
@@ -37,34 +45,31 @@ impl Resolve {
         self.pack(sum.map(|s| s / n))
     }
 
-    /// The mean of sample colours (at most 256 of them), rounded once.
-    /// Linear output in exact integer arithmetic, which is what the f32
-    /// mean rounds to (sums of bytes and their halves are exact in f32):
-    /// a pixel whose samples all agree is that colour, and otherwise each
-    /// channel is floor(sum / n + 1/2) = (2 sum + n) div 2n.
+    /// The mean of sample colours (at most 257 of them), rounded once: a
+    /// pixel whose samples all agree is that colour.
     #[inline(always)]
     pub(crate) fn mean_of(self, samples: &[u32]) -> u32 {
         let Some(&first) = samples.first() else { return 0 };
-        if self.srgb {
-            let mut sum = [0.0; 4];
-            for &c in samples {
-                add_weighted(&mut sum, c, 1.0);
-            }
-            return self.mean(sum, samples.len() as f32);
-        }
-        if samples.iter().all(|&c| c == first) {
+        if !self.srgb && samples.iter().all(|&c| c == first) {
             return first;
         }
-        // Two channels per u32 (R and B, G and A), 16 bits each.
-        let (mut rb, mut ga) = (0u32, 0u32);
-        for &c in samples {
-            rb += c & 0x00FF_00FF;
-            ga += (c >> 8) & 0x00FF_00FF;
+        let sum = samples.iter().fold(0u64, |s, &c| s + spread(c));
+        self.mean_of_sum(sum, samples.len() as u32)
+    }
+
+    /// The mean of `n` colours (at most 257) whose channels were summed by
+    /// [`spread`], rounded once. Linear output in exact integer
+    /// arithmetic, which is what the f32 mean rounds to (a byte sum is
+    /// exact in f32, and sum / n is never within f32's step of a half
+    /// without being one): floor(sum / n + 1/2) = (2 sum + n) div 2n.
+    #[inline(always)]
+    pub(crate) fn mean_of_sum(self, sum: u64, n: u32) -> u32 {
+        let lane = |k: u32| ((sum >> (16 * k)) & 0xFFFF) as u32;
+        if self.srgb {
+            return self.mean([0, 1, 2, 3].map(|k| lane(k) as f32), n as f32);
         }
-        let n = samples.len() as u32;
         let round = |s: u32| (2 * s + n) / (2 * n);
-        let (r, b, g, a) = (round(rb & 0xFFFF), round(rb >> 16), round(ga & 0xFFFF), round(ga >> 16));
-        r | (g << 8) | (b << 16) | (a << 24)
+        (0..4).fold(0, |c, k| c | (round(lane(k)) << (8 * k)))
     }
 
     /// A colour in 8-bit units rounded to RGBA8: in those units directly, so

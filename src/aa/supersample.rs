@@ -16,7 +16,7 @@
 //! pixel as the area-weighted mean of them.
 
 use super::TileDraw;
-use super::resolve::{ColorSum, add_weighted, bytes_of};
+use super::resolve::{add_weighted, bytes_of, spread};
 use crate::framebuffer::{TileBuffers, TileRect};
 use crate::raster::Piece;
 use crate::sampler::SampleKernel;
@@ -38,7 +38,8 @@ pub(crate) struct PassScratch {
     bin: Vec<u32>,
     /// One pass's (or the virtual tile's) colour and depth.
     pub(crate) pass: TileBuffers,
-    sums: Vec<ColorSum>,
+    /// Per pixel, the passes' colours summed in 16-bit lanes.
+    sums: Vec<u64>,
 }
 
 impl PassScratch {
@@ -62,7 +63,7 @@ pub(crate) fn render_passes<K: SampleKernel>(
 ) {
     let n = (rect.width() * rect.height()) as usize;
     scratch.sums.clear();
-    scratch.sums.resize(n, [0.0; 4]);
+    scratch.sums.resize(n, 0);
     let [w, h] = draw.target;
     for pass in passes {
         scratch.pieces.clear();
@@ -78,12 +79,12 @@ pub(crate) fn render_passes<K: SampleKernel>(
         let params = crate::shade::ShadeParams { grid: pass.grid, ..draw.params };
         draw.shade(&scratch.pieces, &scratch.bin, params, &mut scratch.pass);
         for (s, &c) in scratch.sums.iter_mut().zip(&scratch.pass.color) {
-            add_weighted(s, c, 1.0);
+            *s += spread(c);
         }
     }
-    let count = passes.len() as f32;
-    for (o, s) in out.iter_mut().zip(&scratch.sums) {
-        *o = draw.resolve.mean(*s, count);
+    let count = passes.len() as u32;
+    for (o, &s) in out.iter_mut().zip(&scratch.sums) {
+        *o = draw.resolve.mean_of_sum(s, count);
     }
 }
 
