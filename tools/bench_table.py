@@ -116,6 +116,17 @@ def aa_table(res):
     return lines
 
 
+def aa_section(res):
+    return [
+        "`benches/antialiasing.rs`: trilinear with every `--aa` method against `none`, 1024x768, the edge "
+        "scene (`scenes::edge_scene`) and the tunnel (edges in every tile). Each method's error against the "
+        "truth is in [report/report.md](report/report.md) (scenes `edges` and `edges_coverage`).",
+        "",
+        *aa_table(res),
+        "",
+    ]
+
+
 MODE_ORDER = ["point", "bilinear", "mip_point", "mip_bilinear", "mip_linear", "trilinear",
               "aniso2", "aniso4", "aniso8", "aniso16", "ewa"]
 
@@ -147,12 +158,7 @@ def main():
             stamp,
             "- Medians of criterion's samples. Compare rows within one run only.",
             "",
-            "`benches/antialiasing.rs`: trilinear with every `--aa` method against `none`, 1024x768, the edge "
-            "scene (`scenes::edge_scene`) and the tunnel (edges in every tile). Each method's error against the "
-            "truth is in [report/report.md](report/report.md) (scenes `edges` and `edges_coverage`).",
-            "",
-            *aa_table(res),
-            "",
+            *aa_section(res),
         ]
         pathlib.Path(a.out).write_text("\n".join(text))
         return
@@ -195,18 +201,13 @@ def main():
         "",
         *paths_table(res),
         "",
-        "## anti-aliasing",
-        "",
-        "`benches/antialiasing.rs`: trilinear with every `--aa` method against `none`, 1024x768, the edge "
-        "scene (`scenes::edge_scene`) and the tunnel (edges in every tile). Each method's error against the "
-        "truth is in [report/report.md](report/report.md) (scenes `edges` and `edges_coverage`).",
-        "",
-        *aa_table(res),
-        "",
         "Each set against Mesa llvmpipe in one run (point, bilinear, trilinear; 1 and 2 threads): "
         "[peers_isa.md](peers_isa.md), written by `python3 tools/compare_peers.py --isa sse4.1,avx2 "
         "--out docs/peers_isa.md --work-dir target/peers_isa` (add avx512 on a machine that has it).",
         "",
+        "## anti-aliasing",
+        "",
+        *aa_section(res),
     ]
     pathlib.Path(a.out).write_text("\n".join(text))
     print(f"wrote {a.out} ({len(res)} benchmarks)")
