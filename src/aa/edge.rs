@@ -52,9 +52,8 @@ pub(crate) fn render_edge<K: SampleKernel>(
     scratch: &mut EdgeScratch,
     out: &mut [u32],
 ) -> usize {
-    let (w, h) = (rect.width() as usize, rect.height() as usize);
-    let n = w * h;
-    let _ = h;
+    let w = rect.width() as usize;
+    let n = w * rect.height() as usize;
     let EdgeScratch { touches, starts, by_pixel, sums, covered, candidates, fragments, clip, batch } = scratch;
     sums.clear();
     sums.resize(n, [0.0; 4]);
