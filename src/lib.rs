@@ -74,6 +74,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod aa;
+pub mod bump;
 pub mod camera;
 pub mod error;
 pub mod framebuffer;
@@ -96,6 +97,7 @@ pub mod simd;
 pub mod texture;
 
 pub use aa::AaMode;
+pub use bump::{BumpMaps, BumpMethod, BumpTextures, DudvMap, Embm, Emboss, HeightMap, Material};
 /// The vector types of the API (`Vec2` uv, `Vec4` colours).
 pub use glam;
 pub use error::{Error, Result};

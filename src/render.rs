@@ -14,7 +14,7 @@ use crate::sampler::{FilterMode, KernelVisitor, LodModel, SampleKernel, Sampler,
 use crate::scene::Scene;
 use crate::shade::{ShadeParams, shade_tile};
 use crate::simd::{InstructionSet, Lanes};
-use crate::texture::Texture;
+use crate::bump::Material;
 use glam::Vec4;
 
 /// Triangles per setup task: small enough to spread a few thousand
@@ -147,9 +147,9 @@ impl Renderer {
 
     /// Renders `scene` with `texture` (whose mip chain must exist if the
     /// mode uses mips) into a new image.
-    pub fn render(&self, scene: &Scene, texture: &Texture, opts: &RenderOptions) -> Result<Image> {
+    pub fn render<'m>(&self, scene: &Scene, material: impl Into<Material<'m>>, opts: &RenderOptions) -> Result<Image> {
         let mut image = Image::zeroed(scene.width(), scene.height());
-        self.render_into(scene, texture, opts, &mut image)?;
+        self.render_into(scene, material, opts, &mut image)?;
         Ok(image)
     }
 
@@ -158,13 +158,16 @@ impl Renderer {
     /// that reuses one image pays no allocation or page faults per frame.
     /// `image` is resized to the scene when it differs; on error nothing
     /// has been drawn into it (errors come before the first tile).
-    pub fn render_into(&self, scene: &Scene, texture: &Texture, opts: &RenderOptions, image: &mut Image) -> Result<()> {
-        self.render_frame(scene, texture, opts, image).map(|_| ())
+    pub fn render_into<'m>(&self, scene: &Scene, material: impl Into<Material<'m>>, opts: &RenderOptions, image: &mut Image) -> Result<()> {
+        self.render_frame(scene, material, opts, image).map(|_| ())
     }
 
     /// [`Self::render_into`], returning what the frame did: its plan (what
     /// it built and what it left out) and its peak sample storage.
-    pub fn render_frame(&self, scene: &Scene, texture: &Texture, opts: &RenderOptions, image: &mut Image) -> Result<FrameReport> {
+    pub fn render_frame<'m>(&self, scene: &Scene, material: impl Into<Material<'m>>, opts: &RenderOptions, image: &mut Image) -> Result<FrameReport> {
+        let material = material.into();
+        material.validate()?;
+        let texture = material.base;
         if !(1..=MAX_TILE_SIZE).contains(&opts.tile_size) {
             return Err(Error::InvalidTarget(format!("tile size {} is outside 1..={MAX_TILE_SIZE}", opts.tile_size)));
         }
@@ -224,7 +227,7 @@ impl Renderer {
             keys: &keys,
             output_size: [scene.width(), scene.height()],
         });
-        sampler.dispatch(
+        sampler.dispatch_color(
             texture,
             DrawTiles {
                 lanes,
@@ -419,8 +422,8 @@ pub struct FrameReport {
 }
 
 /// Renders with a one-off renderer of `threads` workers (0 = all cores).
-pub fn render(scene: &Scene, texture: &Texture, opts: &RenderOptions, threads: usize) -> Result<Image> {
-    Renderer::new(threads)?.render(scene, texture, opts)
+pub fn render<'m>(scene: &Scene, material: impl Into<Material<'m>>, opts: &RenderOptions, threads: usize) -> Result<Image> {
+    Renderer::new(threads)?.render(scene, material, opts)
 }
 
 #[cfg(test)]

@@ -36,6 +36,9 @@ pub struct Scene {
     wrap: Wrap,
     clear: [f32; 4],
     triangles: Vec<Triangle>,
+    /// Environment-map coordinates `(s, t)` per vertex of each triangle
+    /// (EMBM's 8-number vertices), when the scene has them.
+    env: Option<Vec<[[f64; 2]; 3]>>,
 }
 
 impl Scene {
@@ -71,7 +74,7 @@ impl Scene {
                 }
             }
         }
-        Ok(Self { name: name.into(), width, height, wrap, clear, triangles })
+        Ok(Self { name: name.into(), width, height, wrap, clear, triangles, env: None })
     }
 
     /// The scene's name.
@@ -97,6 +100,39 @@ impl Scene {
     /// The triangles in drawing order.
     pub fn triangles(&self) -> &[Triangle] {
         &self.triangles
+    }
+
+    /// The scene with environment-map coordinates `(s, t)` for every vertex
+    /// (one entry per triangle, in order), as EMBM reads them; they follow
+    /// every rule of uv (f64, rebased per triangle, perspective-correct).
+    /// Errors name a count mismatch or a non-finite value.
+    pub fn with_env_coords(mut self, env: Vec<[[f64; 2]; 3]>) -> Result<Self> {
+        if env.len() != self.triangles.len() {
+            return Err(Error::InvalidScene(format!(
+                "{} environment coordinate triples for {} triangles",
+                env.len(),
+                self.triangles.len()
+            )));
+        }
+        for (t, tri) in env.iter().enumerate() {
+            for (k, st) in tri.iter().enumerate() {
+                for (c, &x) in st.iter().enumerate() {
+                    if !x.is_finite() || x.abs() > f32::MAX as f64 {
+                        let field = ["s", "t"][c];
+                        return Err(Error::InvalidScene(format!(
+                            "triangle {t} vertex {k}: {field} = {x} is not a finite f32-range number"
+                        )));
+                    }
+                }
+            }
+        }
+        self.env = Some(env);
+        Ok(self)
+    }
+
+    /// The environment-map coordinates, when the scene has them.
+    pub fn env_coords(&self) -> Option<&[[[f64; 2]; 3]]> {
+        self.env.as_deref()
     }
 }
 

@@ -44,6 +44,7 @@ fn tolerance(mode: FilterMode, encoding: ColorEncoding) -> f64 {
     let quant = match encoding {
         ColorEncoding::Linear => 0.5 / 255.0,
         ColorEncoding::Srgb => 1.15 / 255.0,
+        ColorEncoding::Pair16 => 0.5 / 65535.0,
     };
     match mode {
         FilterMode::Point | FilterMode::Bilinear => 2e-5,

@@ -46,7 +46,7 @@ pub use wrap::wrap_index_i64;
 
 use crate::error::{Error, Result};
 use crate::simd::{InstructionSet, Simd, WithSimd};
-use crate::texture::{ColorEncoding, SrgbDecode, TexelDecode, Texture, UnormDecode};
+use crate::texture::{ColorEncoding, Pair16Decode, SrgbDecode, TexelDecode, Texture, UnormDecode};
 use glam::{Vec2, Vec4};
 
 /// The largest |LOD bias| accepted (GL's MAX_TEXTURE_LOD_BIAS is >= 2; 16
@@ -211,16 +211,39 @@ impl Sampler {
     /// Binds the sampler to `texture` and runs `visitor` with the kernel for
     /// this draw. A mip mode on a texture without its chain is an error.
     pub(crate) fn dispatch<V: KernelVisitor>(&self, texture: &Texture, visitor: V) -> Result<V::Output> {
+        self.check_mips(texture)?;
+        Ok(match texture.encoding() {
+            ColorEncoding::Linear => self.with_decode(texture, UnormDecode, visitor),
+            ColorEncoding::Srgb => self.with_decode(texture, SrgbDecode::default(), visitor),
+            ColorEncoding::Pair16 => self.with_decode(texture, Pair16Decode, visitor),
+        })
+    }
+
+    /// [`Self::dispatch`] for colour textures only (UNORM or sRGB bytes):
+    /// the renderer's tile loops, compiled once per kernel, are not
+    /// instantiated for [`ColorEncoding::Pair16`] maps, which only the bump
+    /// stages sample. A map here is an error.
+    pub(crate) fn dispatch_color<V: KernelVisitor>(&self, texture: &Texture, visitor: V) -> Result<V::Output> {
+        self.check_mips(texture)?;
+        Ok(match texture.encoding() {
+            ColorEncoding::Linear => self.with_decode(texture, UnormDecode, visitor),
+            ColorEncoding::Srgb => self.with_decode(texture, SrgbDecode::default(), visitor),
+            ColorEncoding::Pair16 => {
+                return Err(Error::InvalidTexture(
+                    "a two-channel 16-bit map (height or du/dv) is not a colour texture".into(),
+                ));
+            }
+        })
+    }
+
+    fn check_mips(&self, texture: &Texture) -> Result<()> {
         if self.desc.mode.uses_mips() && !texture.has_mips() {
             return Err(Error::InvalidTexture(format!(
                 "mode {} needs the mip chain; call Texture::build_mips first",
                 self.desc.mode
             )));
         }
-        Ok(match texture.encoding() {
-            ColorEncoding::Linear => self.with_decode(texture, UnormDecode, visitor),
-            ColorEncoding::Srgb => self.with_decode(texture, SrgbDecode::default(), visitor),
-        })
+        Ok(())
     }
 
     fn with_decode<D: TexelDecode, V: KernelVisitor>(&self, tex: &Texture, d: D, v: V) -> V::Output {
@@ -315,7 +338,7 @@ impl Sampler {
         out: &mut [u32],
     ) -> Result<()> {
         batch_lengths(uvs.len(), derivs.len(), out.len())?;
-        self.dispatch(texture, Rgba8Batch { uvs, derivs, out, lanes: None }).map(|_| ())
+        self.dispatch_color(texture, Rgba8Batch { uvs, derivs, out, lanes: None }).map(|_| ())
     }
 
     /// Samples `uvs[i]` with derivatives `derivs[i]` straight to packed
@@ -335,7 +358,7 @@ impl Sampler {
     ) -> Result<InstructionSet> {
         batch_lengths(uvs.len(), derivs.len(), out.len())?;
         let lanes = self.desc.isa.resolve()?;
-        let ran = self.dispatch(texture, Rgba8Batch { uvs, derivs, out, lanes: Some(lanes) })?;
+        let ran = self.dispatch_color(texture, Rgba8Batch { uvs, derivs, out, lanes: Some(lanes) })?;
         Ok(ran.unwrap_or(InstructionSet::Portable))
     }
 }

@@ -16,6 +16,10 @@ pub enum ColorEncoding {
     /// Bytes are sRGB-encoded; RGB are decoded to linear before filtering,
     /// alpha stays linear.
     Srgb,
+    /// Two UNORM16 channels per texel (R in the low half, G in the high
+    /// half; B 0 and A 1 when decoded): height and du/dv maps at the 16 bits
+    /// their files may have (`Texture::from_pair16`).
+    Pair16,
 }
 
 /// sRGB EOTF (IEC 61966-2-1), in f64 for the reference path.
@@ -91,6 +95,23 @@ impl TexelDecode for SrgbDecode {
     }
 }
 
+/// Decode of [`ColorEncoding::Pair16`]: `(lo / 65535, hi / 65535, 0, 1)`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Pair16Decode;
+
+impl TexelDecode for Pair16Decode {
+    #[inline(always)]
+    fn decode(&self, texel: u32) -> Vec4 {
+        Vec4::new((texel & 0xffff) as f32 * (1.0 / 65535.0), (texel >> 16) as f32 * (1.0 / 65535.0), 0.0, 1.0)
+    }
+}
+
+/// Packs two UNORM16 channels into a [`ColorEncoding::Pair16`] texel.
+#[inline(always)]
+pub fn pack_pair16(c: [u16; 2]) -> u32 {
+    c[0] as u32 | (c[1] as u32) << 16
+}
+
 /// The four bytes of a packed texel as floats 0..=255.
 #[inline(always)]
 fn unorm_bytes_to_vec4(texel: u32) -> Vec4 {
@@ -148,6 +169,13 @@ mod tests {
         }
         let v = SrgbDecode::default().decode(pack_rgba8([255, 0, 188, 128]));
         assert!((v.z - 0.5029).abs() < 1e-3 && v.w == 128.0 / 255.0 && v.x == 1.0);
+    }
+
+    #[test]
+    fn pair16_decode_reads_both_halves_at_sixteen_bits() {
+        let v = Pair16Decode.decode(pack_pair16([65535, 257]));
+        assert_eq!(v, Vec4::new(1.0, 257.0 / 65535.0, 0.0, 1.0));
+        assert_eq!(Pair16Decode.decode(pack_pair16([1, 0])).x, 1.0 / 65535.0);
     }
 
     #[test]

@@ -9,8 +9,8 @@ mod mip;
 mod size;
 
 pub use encoding::{
-    ColorEncoding, SrgbDecode, TexelDecode, UnormDecode, decode_channel_f64, linear_to_srgb,
-    pack_rgba8, quantize_unorm8, srgb_to_linear,
+    ColorEncoding, Pair16Decode, SrgbDecode, TexelDecode, UnormDecode, decode_channel_f64, linear_to_srgb,
+    pack_pair16, pack_rgba8, quantize_unorm8, srgb_to_linear,
 };
 pub use io::{load_png, load_png_with_reference};
 pub use level::Level;
@@ -71,6 +71,23 @@ impl Texture {
         Ok(Self { encoding, levels: vec![Level::new(size, texels)], level0_wide: Some(wide) })
     }
 
+    /// A [`ColorEncoding::Pair16`] texture from two UNORM16 channels per
+    /// texel (`width * height` pairs, row 0 first): heights and du/dv maps,
+    /// whose differences and signed values need more than 8 bits. Its mip
+    /// chain is the same box filter, rounded to 16 bits per level.
+    pub fn from_pair16(width: u32, height: u32, data: &[[u16; 2]]) -> Result<Self> {
+        let size = TextureSize::new(width, height)?;
+        if data.len() != size.texel_count() {
+            return Err(Error::InvalidTexture(format!(
+                "{} texels given for {width}x{height}, expected {}",
+                data.len(),
+                size.texel_count()
+            )));
+        }
+        let texels = data.iter().map(|&c| pack_pair16(c)).collect();
+        Ok(Self { encoding: ColorEncoding::Pair16, levels: vec![Level::new(size, texels)], level0_wide: None })
+    }
+
     /// A texture whose texel `(x, y)` is `f(x, y)` (RGBA8).
     pub fn from_fn(
         width: u32,
@@ -96,8 +113,12 @@ impl Texture {
         self.encoding
     }
 
-    /// Reinterprets the stored bytes under another encoding (drops mips).
+    /// Reinterprets the stored bytes under another encoding (drops mips);
+    /// RGBA8 and [`ColorEncoding::Pair16`] stores keep their own layout.
     pub fn with_encoding(mut self, encoding: ColorEncoding) -> Self {
+        if (self.encoding == ColorEncoding::Pair16) != (encoding == ColorEncoding::Pair16) {
+            return self;
+        }
         self.encoding = encoding;
         self.levels.truncate(1);
         self
@@ -174,6 +195,11 @@ impl Texture {
                     *o = Vec4::from_array(std::array::from_fn(|c| decode(c, t[c] as f64 / 65535.0) as f32));
                 }
             }
+            None if self.encoding == ColorEncoding::Pair16 => {
+                for (o, &t) in row.iter_mut().zip(&self.levels[0].texels()[range]) {
+                    *o = Pair16Decode.decode(t);
+                }
+            }
             None => {
                 for (o, t) in row.iter_mut().zip(&self.levels[0].texels()[range]) {
                     let b = t.to_le_bytes();
@@ -185,6 +211,10 @@ impl Texture {
 
     /// Encodes a linear value to a stored texel under this texture's encoding.
     fn encode(&self, v: Vec4) -> u32 {
+        if self.encoding == ColorEncoding::Pair16 {
+            let q = |x: f32| (x.clamp(0.0, 1.0) * 65535.0 + 0.5) as u16;
+            return pack_pair16([q(v.x), q(v.y)]);
+        }
         let a = v.to_array();
         pack_rgba8(std::array::from_fn(|c| match self.encoding {
             ColorEncoding::Srgb if c < 3 => quantize_unorm8(linear_to_srgb(a[c] as f64) as f32),
@@ -247,6 +277,27 @@ mod tests {
         assert_eq!(t.levels()[0].texel(0, 0).to_le_bytes(), [0, 255, 128, 1]);
         let r = t.reference_image();
         assert!((r.texel(0, 0).z - 32896.0 / 65535.0).abs() < 1e-7);
+    }
+
+    #[test]
+    fn pair16_chain_is_the_box_mean_at_sixteen_bits() {
+        let data: Vec<[u16; 2]> = (0..16u32).map(|k| [(k * 4000) as u16, (65535 - k * 1000) as u16]).collect();
+        let mut t = Texture::from_pair16(4, 4, &data).unwrap();
+        t.build_mips();
+        assert_eq!(t.levels().len(), 3);
+        let l1 = &t.levels()[1];
+        let mean = |c: usize, x: u32, y: u32| {
+            let at = |xx: u32, yy: u32| data[(yy * 4 + xx) as usize][c] as f64;
+            (at(2 * x, 2 * y) + at(2 * x + 1, 2 * y) + at(2 * x, 2 * y + 1) + at(2 * x + 1, 2 * y + 1)) / 4.0
+        };
+        for (x, y) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+            let t = l1.texel(x, y);
+            assert!(((t & 0xffff) as f64 - mean(0, x, y)).abs() <= 0.5);
+            assert!(((t >> 16) as f64 - mean(1, x, y)).abs() <= 0.5);
+        }
+        let r = t.reference_image();
+        assert_eq!(r.texel(1, 0).x, 4000.0 / 65535.0);
+        assert!(Texture::from_pair16(2, 2, &data).is_err());
     }
 
     #[test]

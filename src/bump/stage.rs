@@ -1,0 +1,1 @@
+//! The bump stages a draw runs after its base colours (filled in below).
