@@ -14,7 +14,8 @@ use crate::sampler::{FilterMode, KernelVisitor, LodModel, SampleKernel, Sampler,
 use crate::scene::Scene;
 use crate::shade::{ShadeParams, shade_tile};
 use crate::simd::{InstructionSet, Lanes};
-use crate::bump::Material;
+use crate::bump::stage::{BumpStage, Bumped, with_stage};
+use crate::bump::{BumpMethod, Material};
 use glam::Vec4;
 
 /// Triangles per setup task: small enough to spread a few thousand
@@ -167,6 +168,14 @@ impl Renderer {
     pub fn render_frame<'m>(&self, scene: &Scene, material: impl Into<Material<'m>>, opts: &RenderOptions, image: &mut Image) -> Result<FrameReport> {
         let material = material.into();
         material.validate()?;
+        if material.bump.is_some() && opts.output == OutputEncoding::Srgb {
+            return Err(Error::InvalidTarget("sRGB output is not supported with bump mapping".into()));
+        }
+        if material.method() == BumpMethod::Embm && scene.env_coords().is_none() {
+            return Err(Error::InvalidScene(
+                "an EMBM material needs environment coordinates (s, t) on every vertex (Scene::with_env_coords)".into(),
+            ));
+        }
         let texture = material.base;
         if !(1..=MAX_TILE_SIZE).contains(&opts.tile_size) {
             return Err(Error::InvalidTarget(format!("tile size {} is outside 1..={MAX_TILE_SIZE}", opts.tile_size)));
@@ -227,9 +236,11 @@ impl Renderer {
             keys: &keys,
             output_size: [scene.width(), scene.height()],
         });
-        sampler.dispatch_color(
+        with_stage(&sampler, &material, |bump| {
+          sampler.dispatch_color(
             texture,
             DrawTiles {
+                bump,
                 lanes,
                 renderer: self,
                 pieces,
@@ -242,7 +253,8 @@ impl Renderer {
                 srgb_output,
                 aa: aa.as_ref().map(|aa| (aa, &counts, target)),
             },
-        )?;
+          )
+        })?;
         if let Some(m) = &method {
             plan.record_aa(AaPlan {
                 passes: m.passes(),
@@ -292,6 +304,8 @@ impl Renderer {
 }
 
 struct DrawTiles<'a> {
+    /// The material's bump stage, if any.
+    bump: Option<&'a dyn BumpStage>,
     lanes: Lanes,
     renderer: &'a Renderer,
     pieces: &'a [Piece],
@@ -318,6 +332,11 @@ impl<K: SampleKernel> SampleKernel for SrgbEncoded<'_, K> {
     fn sample(&self, uv: glam::Vec2, d: &crate::sampler::UvDerivatives) -> Vec4 {
         encode_srgb(self.0.sample(uv, d))
     }
+
+    #[inline(always)]
+    fn slope(&self, uv: glam::Vec2, d: &crate::sampler::UvDerivatives) -> glam::Vec2 {
+        self.0.slope(uv, d)
+    }
 }
 
 /// R, G and B of a linear colour encoded to sRGB (clamped to [0, 1] first;
@@ -331,13 +350,15 @@ impl KernelVisitor for DrawTiles<'_> {
     type Output = ();
     /// Draws with the kernel, or with its sRGB-encoding wrapper.
     fn visit<K: SampleKernel>(self, kernel: &K) {
+        let bumped = Bumped { base: kernel, stage: self.bump };
         if let Some(aa) = self.aa {
             // Samples stay linear; the resolve encodes.
-            self.draw_aa(kernel, aa);
+            self.draw_aa(&bumped, aa);
         } else if self.srgb_output {
+            // (sRGB output with a bump stage is refused before the draw.)
             self.draw(&SrgbEncoded(kernel));
         } else {
-            self.draw(kernel);
+            self.draw(&bumped);
         }
     }
 }

@@ -43,8 +43,7 @@ impl<K: SampleKernel> TileDraw<'_, K> {
 
     /// uv and derivatives of piece `k` at pixel position `(x, y)` inside
     /// pixel `(i, j)` (quad granularity takes the pixel's quad).
-    fn coords_at(&self, k: u32, (x, y): (f64, f64), (i, j): (u32, u32)) -> (Vec2, UvDerivatives) {
-        let piece = &self.pieces[k as usize];
+    fn coords_at(&self, piece: &Piece, (x, y): (f64, f64), (i, j): (u32, u32)) -> (Vec2, UvDerivatives) {
         let s = &piece.setup;
         let interp = self.params.interp;
         let (uv, d) = match (self.derivs, self.params.granularity) {
@@ -82,6 +81,9 @@ pub(crate) enum Target {
 pub(crate) struct FragmentBatch {
     uvs: Vec<Vec2>,
     derivs: Vec<UvDerivatives>,
+    /// Environment coordinates and derivatives (EMBM draws only).
+    env_uvs: Vec<Vec2>,
+    env_derivs: Vec<UvDerivatives>,
     targets: Vec<Target>,
     colors: Vec<u32>,
 }
@@ -91,6 +93,8 @@ impl Default for FragmentBatch {
         Self {
             uvs: Vec::with_capacity(RUN_LEN),
             derivs: Vec::with_capacity(RUN_LEN),
+            env_uvs: Vec::new(),
+            env_derivs: Vec::new(),
             targets: Vec::with_capacity(RUN_LEN),
             colors: vec![0; RUN_LEN],
         }
@@ -124,9 +128,15 @@ impl FragmentBatch {
         if self.uvs.len() == RUN_LEN {
             self.flush(draw, sinks);
         }
-        let (uv, d) = draw.coords_at(k, at, pixel);
+        let piece = &draw.pieces[k as usize];
+        let (uv, d) = draw.coords_at(piece, at, pixel);
         self.uvs.push(uv);
         self.derivs.push(d);
+        if let Some(env) = piece.env_view() {
+            let (st, e) = draw.coords_at(&env, at, pixel);
+            self.env_uvs.push(st);
+            self.env_derivs.push(e);
+        }
         self.targets.push(target);
     }
 
@@ -136,7 +146,8 @@ impl FragmentBatch {
         if n == 0 {
             return;
         }
-        shade_points(draw.lanes, draw.kernel, &self.uvs, &self.derivs, &mut self.colors[..n]);
+        let env = (self.env_uvs.len() == n).then_some((&self.env_uvs[..], &self.env_derivs[..]));
+        shade_points(draw.lanes, draw.kernel, &self.uvs, &self.derivs, env, &mut self.colors[..n]);
         for (t, &c) in self.targets.iter().zip(&self.colors) {
             match *t {
                 Target::Samples { pixel, mask } => {
@@ -153,6 +164,8 @@ impl FragmentBatch {
         }
         self.uvs.clear();
         self.derivs.clear();
+        self.env_uvs.clear();
+        self.env_derivs.clear();
         self.targets.clear();
     }
 }

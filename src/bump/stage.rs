@@ -1,1 +1,233 @@
-//! The bump stages a draw runs after its base colours (filled in below).
+//! The bump stages: what a draw of a bump-mapped material does to each
+//! run's base colours, with kernels bound to its maps by the draw's
+//! sampler (same filter, LOD model, granularity and wrap as the base).
+//!
+//! The base kernel is a type parameter of the tile loop; the maps'
+//! kernels are trait objects ([`MapKernel`]) called per pixel, so the
+//! loop is compiled once per base kernel and not once per combination of
+//! base and map kernels (thousands of loops).
+
+use super::{BumpMaps, Embm, Emboss, Material};
+use crate::error::Result;
+use crate::framebuffer::pack_unorm8;
+use crate::sampler::{KernelVisitor, Run, SampleKernel, Sampler, UvDerivatives};
+use crate::simd::Simd;
+use glam::{Vec2, Vec3, Vec4};
+
+/// A kernel bound to one map, as a trait object.
+pub(crate) trait MapKernel: Sync {
+    /// The filtered value (linear f32).
+    fn value(&self, uv: Vec2, d: &UvDerivatives) -> Vec4;
+    /// The emboss height slopes ([`SampleKernel::slope`]).
+    fn slopes(&self, uv: Vec2, d: &UvDerivatives) -> Vec2;
+}
+
+impl<K: SampleKernel> MapKernel for K {
+    #[inline]
+    fn value(&self, uv: Vec2, d: &UvDerivatives) -> Vec4 {
+        self.sample(uv, d)
+    }
+    #[inline]
+    fn slopes(&self, uv: Vec2, d: &UvDerivatives) -> Vec2 {
+        self.slope(uv, d)
+    }
+}
+
+/// A bump stage: the bump-mapped colours of a run from its base colours.
+pub(crate) trait BumpStage: Sync {
+    /// `out[k]`, the base colour of pixel `k` of `run` (RGBA8, linear), becomes
+    /// its bump-mapped colour; `env` holds the pixels' environment
+    /// coordinates (EMBM; lane for lane with `run`).
+    fn apply(&self, run: &Run, env: &Run, out: &mut [u32]);
+}
+
+/// The RGBA of a packed linear colour.
+#[inline]
+fn unpack(c: u32) -> Vec4 {
+    let [r, g, b, a] = c.to_le_bytes();
+    Vec4::new(r as f32, g as f32, b as f32, a as f32) * (1.0 / 255.0)
+}
+
+/// Emboss (docs/scene-format.md): `n = normalize(scale g.x, scale g.y, 1)`,
+/// colour = base x `(ambient + (1 - ambient) max(0, n . light))`.
+pub(crate) struct EmbossStage<'k> {
+    height: &'k dyn MapKernel,
+    scale: f32,
+    light: Vec3,
+    ambient: f32,
+}
+
+impl<'k> EmbossStage<'k> {
+    pub(crate) fn new(height: &'k dyn MapKernel, p: &Emboss) -> Self {
+        let l = p.light;
+        Self { height, scale: p.scale as f32, light: Vec3::new(l[0] as f32, l[1] as f32, l[2] as f32), ambient: p.ambient as f32 }
+    }
+
+    /// The intensity for slopes `g` (level-0 texels).
+    #[inline]
+    pub(crate) fn intensity(&self, g: Vec2) -> f32 {
+        let n = Vec3::new(self.scale * g.x, self.scale * g.y, 1.0);
+        // |n| >= 1, so the division is safe; a huge scale makes n the
+        // slope direction, and inf / inf is NaN, which max drops to 0.
+        let d = n.dot(self.light) / n.length();
+        self.ambient + (1.0 - self.ambient) * d.max(0.0)
+    }
+}
+
+impl BumpStage for EmbossStage<'_> {
+    fn apply(&self, run: &Run, _env: &Run, out: &mut [u32]) {
+        for (k, o) in out.iter_mut().enumerate().take(run.len()) {
+            let g = self.height.slopes(run.uv(k), &run.derivatives(k));
+            let base = unpack(*o);
+            let i = self.intensity(g);
+            *o = pack_unorm8(Vec4::new(base.x * i, base.y * i, base.z * i, base.w));
+        }
+    }
+}
+
+/// EMBM (docs/scene-format.md): the signed du/dv sample moves the
+/// environment lookup through the matrix; the luminance optionally scales
+/// the reflection; base and reflection blend by `reflect`.
+pub(crate) struct EmbmStage<'k> {
+    dudv: &'k dyn MapKernel,
+    luminance: Option<&'k dyn MapKernel>,
+    env: &'k dyn MapKernel,
+    /// `m00, m01, m10, m11`.
+    matrix: [f32; 4],
+    reflect: f32,
+    lum: [f32; 2],
+    /// Signed `d = f a + c` of a filtered stored value `f`.
+    signed: (f32, f32),
+}
+
+impl<'k> EmbmStage<'k> {
+    pub(crate) fn new(
+        dudv: &'k dyn MapKernel,
+        luminance: Option<&'k dyn MapKernel>,
+        env: &'k dyn MapKernel,
+        p: &Embm,
+        signed: (f64, f64),
+    ) -> Self {
+        let m = p.matrix.map(|r| r.map(|x| x as f32));
+        let lum = p.luminance.map_or([0.0, 1.0], |l| l.map(|x| x as f32));
+        Self {
+            dudv,
+            luminance: if p.luminance.is_some() { luminance } else { None },
+            env,
+            matrix: [m[0][0], m[0][1], m[1][0], m[1][1]],
+            reflect: p.reflect as f32,
+            lum,
+            signed: (signed.0 as f32, signed.1 as f32),
+        }
+    }
+}
+
+impl BumpStage for EmbmStage<'_> {
+    fn apply(&self, run: &Run, env: &Run, out: &mut [u32]) {
+        let (a, c) = self.signed;
+        let [m00, m01, m10, m11] = self.matrix;
+        for (k, o) in out.iter_mut().enumerate().take(run.len()) {
+            let (uv, d) = (run.uv(k), run.derivatives(k));
+            let q = self.dudv.value(uv, &d);
+            #[allow(clippy::manual_clamp)] // max/min: NaN becomes -1, not NaN
+            let (du, dv) = ((q.x * a + c).max(-1.0).min(1.0), (q.y * a + c).max(-1.0).min(1.0));
+            let st = env.uv(k);
+            let moved = Vec2::new(st.x + m00 * du + m01 * dv, st.y + m10 * du + m11 * dv);
+            let mut e = self.env.value(moved, &env.derivatives(k));
+            if let Some(l) = self.luminance {
+                let f = (l.value(uv, &d).x * self.lum[0] + self.lum[1]).clamp(0.0, 1.0);
+                e *= f;
+            }
+            let base = unpack(*o);
+            let r = self.reflect;
+            let mix = base * (1.0 - r) + e * r;
+            *o = pack_unorm8(Vec4::new(mix.x, mix.y, mix.z, base.w));
+        }
+    }
+}
+
+/// A draw's kernel with its material's bump stage (or none): the base
+/// colours from the kernel's own fast path, then the stage.
+pub(crate) struct Bumped<'a, K> {
+    pub(crate) base: &'a K,
+    pub(crate) stage: Option<&'a dyn BumpStage>,
+}
+
+impl<K: SampleKernel> SampleKernel for Bumped<'_, K> {
+    const PADDED_TAIL: bool = K::PADDED_TAIL;
+
+    #[inline(always)]
+    fn sample(&self, uv: Vec2, d: &UvDerivatives) -> Vec4 {
+        self.base.sample(uv, d)
+    }
+
+    #[inline(always)]
+    fn slope(&self, uv: Vec2, d: &UvDerivatives) -> Vec2 {
+        self.base.slope(uv, d)
+    }
+
+    #[inline(always)]
+    fn shade_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [u32]) {
+        self.shade_run_env(simd, run, run, out);
+    }
+
+    #[inline(always)]
+    fn shade_run_env<S: Simd>(&self, simd: S, run: &Run, env: &Run, out: &mut [u32]) {
+        self.base.shade_run(simd, run, out);
+        if let Some(stage) = self.stage {
+            stage.apply(run, env, out);
+        }
+    }
+
+    #[inline(always)]
+    fn shade_run_scalar(&self, run: &Run, out: &mut [u32]) {
+        self.base.shade_run_scalar(run, out);
+        if let Some(stage) = self.stage {
+            stage.apply(run, run, out);
+        }
+    }
+}
+
+/// Binds a kernel to a map and hands it on as a trait object.
+struct Bind<F>(F);
+
+impl<R, F: FnOnce(&dyn MapKernel) -> R> KernelVisitor for Bind<F> {
+    type Output = R;
+    fn visit<K: SampleKernel>(self, kernel: &K) -> R {
+        (self.0)(kernel)
+    }
+}
+
+/// Runs `draw` with the material's bump stage (`None` for a plain
+/// material), its maps' kernels bound by `sampler`. A map without the mip
+/// chain a mip mode needs is an error.
+pub(crate) fn with_stage<R>(
+    sampler: &Sampler,
+    material: &Material<'_>,
+    draw: impl FnOnce(Option<&dyn BumpStage>) -> Result<R>,
+) -> Result<R> {
+    match material.bump {
+        None => draw(None),
+        Some(BumpMaps::Emboss(height, p)) => {
+            sampler.dispatch(height.texture(), Bind(|h: &dyn MapKernel| draw(Some(&EmbossStage::new(h, &p)))))?
+        }
+        Some(BumpMaps::Embm(dudv, env, p)) => {
+            let signed = dudv.signed_map();
+            sampler.dispatch(
+                dudv.texture(),
+                Bind(|d: &dyn MapKernel| {
+                    let with_env = |l: Option<&dyn MapKernel>| {
+                        sampler.dispatch(env, Bind(|e: &dyn MapKernel| draw(Some(&EmbmStage::new(d, l, e, &p, signed)))))?
+                    };
+                    match (p.luminance, dudv.luminance()) {
+                        (Some(_), Some(lum)) => sampler.dispatch(lum, Bind(|l: &dyn MapKernel| with_env(Some(l))))?,
+                        (Some(_), None) => Err(crate::error::Error::InvalidTexture(
+                            "bump.luminance needs the du/dv map's third channel (load_dudv with luminance)".into(),
+                        )),
+                        (None, _) => with_env(None),
+                    }
+                }),
+            )?
+        }
+    }
+}

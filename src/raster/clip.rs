@@ -15,6 +15,8 @@ pub struct ClipVertex {
     pub pos: DVec4,
     /// Texture coordinates, already rebased by whole periods.
     pub uv: DVec2,
+    /// Environment-map coordinates (EMBM), rebased as uv; zero without.
+    pub st: DVec2,
 }
 
 /// The most vertices a triangle can have after seven planes.
@@ -29,7 +31,7 @@ pub struct Polygon {
 
 impl Polygon {
     fn empty() -> Self {
-        let z = ClipVertex { pos: DVec4::ZERO, uv: DVec2::ZERO };
+        let z = ClipVertex { pos: DVec4::ZERO, uv: DVec2::ZERO, st: DVec2::ZERO };
         Self { verts: [z; MAX_CLIPPED + 1], len: 0 }
     }
 
@@ -106,7 +108,7 @@ pub fn clip_triangle(tri: &[ClipVertex; 3], g: f64) -> Polygon {
                 // computed point is the same whichever edge direction.
                 let (p, q, dp, dq) = if da >= 0.0 { (a, b, da, db) } else { (b, a, db, da) };
                 let t = dp / (dp - dq);
-                out.push(ClipVertex { pos: p.pos.lerp(q.pos, t), uv: p.uv.lerp(q.uv, t) });
+                out.push(ClipVertex { pos: p.pos.lerp(q.pos, t), uv: p.uv.lerp(q.uv, t), st: p.st.lerp(q.st, t) });
             }
         }
         poly = out;
@@ -123,7 +125,7 @@ mod tests {
     use super::*;
 
     fn v(x: f64, y: f64, z: f64, w: f64) -> ClipVertex {
-        ClipVertex { pos: DVec4::new(x, y, z, w), uv: DVec2::new(x, y) }
+        ClipVertex { pos: DVec4::new(x, y, z, w), uv: DVec2::new(x, y), st: DVec2::ZERO }
     }
 
     #[test]

@@ -16,6 +16,21 @@ pub struct Piece {
     pub setup: TriangleSetup,
     /// Per-triangle `(d uv/dx, d uv/dy)` when the LOD is per triangle.
     pub triangle_derivatives: Option<(DVec2, DVec2)>,
+    /// The same for the environment coordinates (EMBM).
+    pub env_triangle_derivatives: Option<(DVec2, DVec2)>,
+}
+
+impl Piece {
+    /// The piece whose texture coordinates are its environment
+    /// coordinates ([`TriangleSetup::env_view`]); `None` without them.
+    #[inline]
+    pub fn env_view(&self) -> Option<Self> {
+        Some(Self {
+            setup: self.setup.env_view()?,
+            triangle_derivatives: self.env_triangle_derivatives,
+            env_triangle_derivatives: None,
+        })
+    }
 }
 
 /// Shifts `values` by a whole number of `period`s so their midrange is
@@ -32,8 +47,13 @@ pub fn rebase(values: [f64; 3], mode: WrapMode) -> [f64; 3] {
 
 /// The rebased uv of a triangle's vertices.
 pub fn rebased_uv(t: &Triangle, wrap: Wrap) -> [DVec2; 3] {
-    let u = rebase([t[0].uv[0], t[1].uv[0], t[2].uv[0]], wrap.u);
-    let v = rebase([t[0].uv[1], t[1].uv[1], t[2].uv[1]], wrap.v);
+    rebased_pairs([t[0].uv, t[1].uv, t[2].uv], wrap)
+}
+
+/// Three coordinate pairs (uv, or EMBM's st) rebased per axis.
+pub fn rebased_pairs(c: [[f64; 2]; 3], wrap: Wrap) -> [DVec2; 3] {
+    let u = rebase([c[0][0], c[1][0], c[2][0]], wrap.u);
+    let v = rebase([c[0][1], c[1][1], c[2][1]], wrap.v);
     [0, 1, 2].map(|k| DVec2::new(u[k], v[k]))
 }
 
@@ -108,10 +128,13 @@ pub fn prepare_range_on(
     let g = guard_band(w, h);
     let triangles = scene.triangles().get(range.clone()).unwrap_or_default();
     let mut out = Vec::with_capacity(triangles.len());
+    let env = scene.env_coords();
     for (index, t) in range.zip(triangles) {
         let uv = rebased_uv(t, scene.wrap());
+        let st = env.and_then(|e| e.get(index)).map(|e| rebased_pairs(*e, scene.wrap()));
         let pos = normalize_clip([0, 1, 2].map(|k| DVec4::from_array(t[k].clip)));
-        let cv: [ClipVertex; 3] = [0, 1, 2].map(|k| ClipVertex { pos: pos[k], uv: uv[k] });
+        let cv: [ClipVertex; 3] =
+            [0, 1, 2].map(|k| ClipVertex { pos: pos[k], uv: uv[k], st: st.map_or(DVec2::ZERO, |s| s[k]) });
         let poly = clip_triangle(&cv, g);
         let verts = poly.vertices();
         if verts.len() < 3 {
@@ -139,7 +162,8 @@ pub fn prepare_range_on(
                 TriangleSetup::new(v, w, h, index as u32)
             };
             if let Some(setup) = setup {
-                out.push(Piece { setup, triangle_derivatives: None });
+                let setup = if st.is_some() { setup.with_env(&v) } else { setup };
+                out.push(Piece { setup, triangle_derivatives: None, env_triangle_derivatives: None });
             }
         }
         if granularity == LodGranularity::Triangle && out.len() > first {
@@ -147,8 +171,10 @@ pub fn prepare_range_on(
             // centroid of its visible polygon.
             let c = screen.iter().map(|s| s.exact).sum::<DVec2>() / screen.len() as f64;
             let d = out[first].setup.uv_and_derivatives(interp, c.x, c.y);
+            let e = out[first].setup.env_view().map(|s| s.uv_and_derivatives(interp, c.x, c.y));
             for p in &mut out[first..] {
                 p.triangle_derivatives = Some((d.duv_dx, d.duv_dy));
+                p.env_triangle_derivatives = e.map(|e| (e.duv_dx, e.duv_dy));
             }
         }
     }

@@ -34,6 +34,8 @@ pub struct ScreenVertex {
     pub inv_w: f64,
     /// Texture coordinates (rebased).
     pub uv: DVec2,
+    /// Environment-map coordinates (rebased; zero without EMBM).
+    pub st: DVec2,
 }
 
 impl ScreenVertex {
@@ -43,7 +45,7 @@ impl ScreenVertex {
         let ndc = DVec2::new(v.pos.x * inv_w, v.pos.y * inv_w);
         let px = ndc_to_pixel(ndc, width, height);
         let fixed = [(px.x * SUBPIXEL as f64).round() as i64, (px.y * SUBPIXEL as f64).round() as i64];
-        Self { fixed, exact: px, depth: (v.pos.z * inv_w + 1.0) * 0.5, inv_w, uv: v.uv }
+        Self { fixed, exact: px, depth: (v.pos.z * inv_w + 1.0) * 0.5, inv_w, uv: v.uv, st: v.st }
     }
 
     /// The snapped position in pixels.
@@ -208,6 +210,23 @@ pub struct TriangleSetup {
     pub max_depth: f64,
     /// The smallest vertex depth (the front-to-back order of `mask16`).
     pub min_depth: f64,
+    /// The environment coordinates' planes (EMBM), when the draw has them.
+    pub env: Option<EnvPlanes>,
+}
+
+/// The planes of EMBM's environment coordinates `(s, t)`, which follow
+/// every rule of uv: `s / w` and `t / w` for perspective, `s` and `t` for
+/// affine interpolation, over the same `1 / w`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EnvPlanes {
+    /// `s / w`.
+    pub s_w: Plane,
+    /// `t / w`.
+    pub t_w: Plane,
+    /// s interpolated affinely.
+    pub s: Plane,
+    /// t interpolated affinely.
+    pub t: Plane,
 }
 
 impl TriangleSetup {
@@ -258,7 +277,31 @@ impl TriangleSetup {
             vertices: p,
             max_depth: v[0].depth.max(v[1].depth).max(v[2].depth),
             min_depth: v[0].depth.min(v[1].depth).min(v[2].depth),
+            env: None,
         })
+    }
+
+    /// The setup with environment-coordinate planes fitted to the `st` of
+    /// its vertices `v` (the vertices it was set up from, in any order).
+    pub fn with_env(mut self, v: &[ScreenVertex; 3]) -> Self {
+        let pos = [v[0].exact, v[1].exact, v[2].exact];
+        let plane = |f: [f64; 3]| Plane::fit(pos, f);
+        self.env = Some(EnvPlanes {
+            s_w: plane([v[0].st.x * v[0].inv_w, v[1].st.x * v[1].inv_w, v[2].st.x * v[2].inv_w]),
+            t_w: plane([v[0].st.y * v[0].inv_w, v[1].st.y * v[1].inv_w, v[2].st.y * v[2].inv_w]),
+            s: plane([v[0].st.x, v[1].st.x, v[2].st.x]),
+            t: plane([v[0].st.y, v[1].st.y, v[2].st.y]),
+        });
+        self
+    }
+
+    /// The setup whose texture coordinates are its environment
+    /// coordinates, so every uv rule (interpolation, derivatives, quads)
+    /// applies to `(s, t)` unchanged; `None` without them.
+    #[inline]
+    pub fn env_view(&self) -> Option<Self> {
+        let e = self.env?;
+        Some(Self { u_w: e.s_w, v_w: e.t_w, u: e.s, v: e.t, env: None, ..*self })
     }
 
     /// True when no pixel centre can be inside both `self` and `other`: a
@@ -331,6 +374,7 @@ impl TriangleSetup {
             u: moved(self.u),
             v: moved(self.v),
             vertices: p,
+            env: self.env.map(|e| EnvPlanes { s_w: moved(e.s_w), t_w: moved(e.t_w), s: moved(e.s), t: moved(e.t) }),
             ..*self
         })
     }
@@ -430,7 +474,7 @@ mod tests {
 
     fn sv(x: f64, y: f64) -> ScreenVertex {
         let f = |c: f64| (c * SUBPIXEL as f64).round() as i64;
-        ScreenVertex { fixed: [f(x), f(y)], exact: DVec2::new(x, y), depth: 0.5, inv_w: 1.0, uv: DVec2::new(x, y) }
+        ScreenVertex { fixed: [f(x), f(y)], exact: DVec2::new(x, y), depth: 0.5, inv_w: 1.0, uv: DVec2::new(x, y), st: DVec2::ZERO }
     }
 
     fn covered(t: &TriangleSetup, w: u32, h: u32) -> Vec<(u32, u32)> {

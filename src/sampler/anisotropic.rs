@@ -21,7 +21,7 @@ use super::LodParams;
 use super::SampleKernel;
 use super::lod::UvDerivatives;
 use super::run::{Run, each_pixel};
-use super::texels::{Arith, FixedArith, FloatArith, Texels};
+use super::texels::{Arith, Colors, FixedArith, FloatArith, LevelField, Slopes, Texels};
 use super::trilinear::GroupLevels;
 use super::wrap::WrapAxis;
 use crate::simd::Simd;
@@ -90,6 +90,18 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for AnisoKernel<'_
     #[inline(always)]
     fn sample(&self, uv: Vec2, d: &UvDerivatives) -> Vec4 {
         self.filter::<FloatArith>(uv, d)
+    }
+
+    /// Each probe's slopes by the trilinear level rule, averaged.
+    #[inline(always)]
+    fn slope(&self, uv: Vec2, d: &UvDerivatives) -> Vec2 {
+        let (p, lambda) = self.plan_for(d);
+        let f = Slopes::new(&self.texels);
+        if p.probes == 1 {
+            return Self::probe_in(&f, uv, lambda);
+        }
+        let sum: Vec2 = (0..p.probes).map(|i| Self::probe_in(&f, Self::probe_at(&p, uv, i), lambda)).sum();
+        sum / p.probes as f32
     }
 
     #[inline(always)]
@@ -204,8 +216,13 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// target features of the function they are inlined into.)
     #[inline(always)]
     fn probe<A: Arith>(&self, at: Vec2, lambda: f32) -> A::Value {
-        let t = &self.texels;
-        if lambda <= 0.0 { t.bilinear_in::<A>(0, at) } else { t.trilinear_in::<A>(lambda.min(t.last_level() as f32), at) }
+        Self::probe_in(&Colors::<_, _, _, A>::new(&self.texels), at, lambda)
+    }
+
+    /// [`Self::probe`] over any field (colours, height slopes).
+    #[inline(always)]
+    fn probe_in<F: LevelField>(f: &F, at: Vec2, lambda: f32) -> F::Value {
+        if lambda <= 0.0 { f.bilinear(0, at) } else { f.trilinear(lambda.min(f.last_level() as f32), at) }
     }
 
     /// [`Self::filter`] in fixed point with the probes four at a time: the

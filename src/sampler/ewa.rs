@@ -27,6 +27,8 @@
 
 use super::LodParams;
 use super::SampleKernel;
+use super::texels::{LevelField, Slopes};
+use crate::texture::Level;
 use super::lod::UvDerivatives;
 use super::texels::Texels;
 use super::wrap::{WrapAxis, floor_i64};
@@ -125,8 +127,13 @@ pub struct EwaKernel<'a, WU, WV, D> {
 }
 
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> EwaKernel<'_, WU, WV, D> {
-    /// The weighted sum, weight total and texel count of one level.
-    fn level_sum(&self, l: usize, uv: Vec2, e: &Ellipse) -> (Vec4, f32, usize) {
+    /// The weighted sum of `texel` over level `l`'s ellipse, the weight
+    /// total and the texel count (`texel(level, i, j)` is the value of
+    /// texel `(i, j)`: its colour, or its height slopes).
+    fn level_sum<V>(&self, l: usize, uv: Vec2, e: &Ellipse, texel: impl Fn(&Level, i32, i32) -> V) -> (V, f32, usize)
+    where
+        V: Copy + Default + std::ops::Add<Output = V> + std::ops::Mul<f32, Output = V>,
+    {
         let t = &self.texels;
         let level = t.level(l);
         let (w, h) = (level.width() as f64, level.height() as f64);
@@ -134,7 +141,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> EwaKernel<'_, WU, WV, D> {
         let [sxx, sxy, syy] = e.level_covariance(scale);
         let det = sxx * syy - sxy * sxy;
         if !(det > 0.0) || !det.is_finite() {
-            return (Vec4::ZERO, 0.0, 0);
+            return (V::default(), 0.0, 0);
         }
         // Q = Sigma^-1; r^2 = A dx^2 + 2 B dx dy + C dy^2.
         let (qa, qb, qc) = (syy / det, -sxy / det, sxx / det);
@@ -144,11 +151,11 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> EwaKernel<'_, WU, WV, D> {
         let cx = (uv.x as f64 * w - 0.5).clamp(-lim, lim);
         let cy = (uv.y as f64 * h - 0.5).clamp(-lim, lim);
         if !cx.is_finite() || !cy.is_finite() {
-            return (Vec4::ZERO, 0.0, 0);
+            return (V::default(), 0.0, 0);
         }
         let ey = syy.sqrt();
         let table = &*WEIGHTS;
-        let (mut sum, mut wsum, mut count) = (Vec4::ZERO, 0.0f32, 0usize);
+        let (mut sum, mut wsum, mut count) = (V::default(), 0.0f32, 0usize);
         let t0 = floor_i64(-(cy - ey)).saturating_neg();
         let t1 = floor_i64(cy + ey);
         for tj in t0..=t1 {
@@ -170,7 +177,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> EwaKernel<'_, WU, WV, D> {
                 let x = r2.max(0.0) * (TABLE_SIZE - 1) as f32;
                 let k = x as usize;
                 let wgt = table[k] + (table[k + 1] - table[k]) * (x - k as f32);
-                sum += t.fetch(level, clamp_i32(si), clamp_i32(tj)) * wgt;
+                sum = sum + texel(level, clamp_i32(si), clamp_i32(tj)) * wgt;
                 wsum += wgt;
                 count += 1;
             }
@@ -180,8 +187,18 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> EwaKernel<'_, WU, WV, D> {
 
     /// One level's normalised average (bilinear if no texel centre fell inside).
     fn level_average(&self, l: usize, uv: Vec2, e: &Ellipse) -> Vec4 {
-        let (sum, wsum, _) = self.level_sum(l, uv, e);
-        if wsum > 0.0 { sum / wsum } else { self.texels.bilinear(l, uv) }
+        let t = &self.texels;
+        let (sum, wsum, _) = self.level_sum(l, uv, e, |level, i, j| t.fetch(level, i, j));
+        if wsum > 0.0 { sum / wsum } else { t.bilinear(l, uv) }
+    }
+
+    /// [`Self::level_average`] of the height slopes: the same weights on
+    /// each texel's central differences (by linearity, the slopes of the
+    /// filtered height).
+    fn level_slope(&self, l: usize, uv: Vec2, e: &Ellipse) -> Vec2 {
+        let f = Slopes::new(&self.texels);
+        let (sum, wsum, _) = self.level_sum(l, uv, e, |level, i, j| f.at_texel(level, i, j));
+        if wsum > 0.0 { sum / wsum } else { f.bilinear(l, uv) }
     }
 
     /// The texels one sample reads (for the budget test).
@@ -189,7 +206,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> EwaKernel<'_, WU, WV, D> {
         match self.plan(d) {
             Some((e, d0, _)) => {
                 let next = (d0 + 1).min(self.texels.last_level());
-                self.level_sum(d0, uv, &e).2 + if next != d0 { self.level_sum(next, uv, &e).2 } else { 0 }
+                let count = |l| self.level_sum(l, uv, &e, |_, _, _| 0.0f32).2;
+                count(d0) + if next != d0 { count(next) } else { 0 }
             }
             None => 4,
         }
@@ -223,6 +241,17 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for EwaKernel<'_, 
             return fine;
         }
         fine.lerp(self.level_average(d0 + 1, uv, &e), f)
+    }
+
+    fn slope(&self, uv: Vec2, d: &UvDerivatives) -> Vec2 {
+        let Some((e, d0, f)) = self.plan(d) else {
+            return Slopes::new(&self.texels).bilinear(0, uv);
+        };
+        let fine = self.level_slope(d0, uv, &e);
+        if d0 >= self.texels.last_level() || f <= 0.0 {
+            return fine;
+        }
+        fine.lerp(self.level_slope(d0 + 1, uv, &e), f)
     }
 
     fn texels_read(&self, uv: Vec2, d: &UvDerivatives) -> Option<usize> {

@@ -132,6 +132,12 @@ pub(crate) trait SampleKernel: Sync {
     /// The filtered linear RGBA value at `uv` for a pixel with derivatives `d`.
     fn sample(&self, uv: Vec2, d: &UvDerivatives) -> Vec4;
 
+    /// The emboss height slopes at `uv` (the first channel as the height),
+    /// in level-0 texels: the central differences one texel of each level
+    /// read apart, with the same filter, levels, probes or weights as
+    /// [`Self::sample`] (docs/scene-format.md, "Bump mapping").
+    fn slope(&self, uv: Vec2, d: &UvDerivatives) -> Vec2;
+
     /// Shades a run of pixels to RGBA8: `out[k]` is `sample` of pixel `k`
     /// quantised by SCENES.md's rule (`out.len() == run.len()`), with the
     /// vector groups the token `simd` proves the CPU runs. Kernels with a
@@ -142,6 +148,16 @@ pub(crate) trait SampleKernel: Sync {
     fn shade_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [u32]) {
         let _ = simd;
         shade_run_f32(self, run, out);
+    }
+
+    /// [`Self::shade_run`] for a draw whose pixels also have environment
+    /// coordinates (`env`, lane for lane with `run`: EMBM's (s, t)); the
+    /// renderer's loops call this. Kernels that read no environment
+    /// coordinates ignore them.
+    #[inline(always)]
+    fn shade_run_env<S: Simd>(&self, simd: S, run: &Run, env: &Run, out: &mut [u32]) {
+        let _ = env;
+        self.shade_run(simd, run, out);
     }
 
     /// [`Self::shade_run`] without any vector code: one pixel at a time
@@ -388,15 +404,45 @@ impl KernelVisitor for Rgba8Batch<'_> {
 
 /// Shades `uvs` with derivatives `derivs` into `out` (equal lengths) with
 /// kernel `k` on `lanes`: points anywhere (anti-aliasing's sample and
-/// fragment positions), through the same instantiation the batch API uses.
+/// fragment positions). `env` are the points' environment coordinates
+/// and derivatives (EMBM), when the draw has them.
 pub(crate) fn shade_points<K: SampleKernel>(
     lanes: crate::simd::Lanes,
     k: &K,
     uvs: &[Vec2],
     derivs: &[UvDerivatives],
+    env: Option<(&[Vec2], &[UvDerivatives])>,
     out: &mut [u32],
 ) {
-    lanes.dispatch(BatchOp { k, uvs, derivs, out });
+    lanes.dispatch(PointsOp { k, uvs, derivs, env, out });
+}
+
+/// [`shade_points`] compiled for one instruction set.
+struct PointsOp<'a, K> {
+    k: &'a K,
+    uvs: &'a [Vec2],
+    derivs: &'a [UvDerivatives],
+    env: Option<(&'a [Vec2], &'a [UvDerivatives])>,
+    out: &'a mut [u32],
+}
+
+impl<K: SampleKernel> WithSimd for PointsOp<'_, K> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let Self { k, uvs, derivs, env, out } = self;
+        let Some((env_uvs, env_derivs)) = env else {
+            batch_runs::<K>(uvs, derivs, out, |run, out| k.shade_run_env(simd, run, run, out));
+            return;
+        };
+        let mut env = Run::default();
+        let mut start = 0;
+        batch_runs::<K>(uvs, derivs, out, |run, out| {
+            fill_run(&mut env, &env_uvs[start..start + run.len()], &env_derivs[start..start + run.len()]);
+            start += run.len();
+            k.shade_run_env(simd, run, &env, out);
+        });
+    }
 }
 
 /// The fast batch compiled for one instruction set.
@@ -429,15 +475,21 @@ fn batch_runs<K: SampleKernel>(
     let mut run = Run::default();
     let chunks = uvs.chunks(RUN_LEN).zip(derivs.chunks(RUN_LEN));
     for ((uvs, ds), out) in chunks.zip(out.chunks_mut(RUN_LEN)) {
-        run.set_len(uvs.len());
-        for (i, (uv, d)) in uvs.iter().zip(ds).enumerate() {
-            run.set_uv(i, *uv);
-            run.set_derivatives(i, *d);
-        }
+        fill_run(&mut run, uvs, ds);
         if K::PADDED_TAIL {
             run.pad_tail();
         }
         shade(&run, out);
+    }
+}
+
+/// `run` holds `uvs` and `derivs` (at most [`RUN_LEN`], equal lengths).
+#[inline(always)]
+fn fill_run(run: &mut Run, uvs: &[Vec2], derivs: &[UvDerivatives]) {
+    run.set_len(uvs.len());
+    for (i, (uv, d)) in uvs.iter().zip(derivs).enumerate() {
+        run.set_uv(i, *uv);
+        run.set_derivatives(i, *d);
     }
 }
 

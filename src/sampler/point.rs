@@ -3,7 +3,7 @@
 use super::SampleKernel;
 use super::lod::UvDerivatives;
 use super::run::{Run, by_groups_from, each_pixel};
-use super::texels::{Arith, FixedArith, Texels};
+use super::texels::{Arith, FixedArith, LevelField, Slopes, Texels};
 use super::wrap::WrapAxis;
 #[cfg(target_arch = "x86_64")]
 use crate::simd::Sse41;
@@ -19,6 +19,11 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for PointKernel<'_
     #[inline(always)]
     fn sample(&self, uv: Vec2, _: &UvDerivatives) -> Vec4 {
         self.0.nearest(0, uv)
+    }
+
+    #[inline(always)]
+    fn slope(&self, uv: Vec2, _: &UvDerivatives) -> Vec2 {
+        Slopes::new(&self.0).nearest(0, uv)
     }
 
     #[inline(always)]
@@ -40,6 +45,11 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for BilinearKernel
     #[inline(always)]
     fn sample(&self, uv: Vec2, _: &UvDerivatives) -> Vec4 {
         self.0.bilinear(0, uv)
+    }
+
+    #[inline(always)]
+    fn slope(&self, uv: Vec2, _: &UvDerivatives) -> Vec2 {
+        Slopes::new(&self.0).bilinear(0, uv)
     }
 
     #[inline(always)]

@@ -188,17 +188,11 @@ impl<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Texels<'a, WU, WV, D> {
     #[inline(always)]
     pub fn bilinear_in<A: Arith>(&self, l: usize, uv: Vec2) -> A::Value {
         let level = self.level(l);
-        let tx = uv.x * level.width() as f32 - 0.5;
-        let ty = uv.y * level.height() as f32 - 0.5;
-        let (i0, j0) = (floor_index(tx), floor_index(ty));
         // Weights from the coordinate clamped as floor_index clamps it, so an
         // infinite (or beyond +-2^30) coordinate has weight 0 at index
         // +-2^30, as the reference documents (unclamped, inf - 2^30 gave
         // weight 1). max/min (not clamp) so NaN yields weight 0, not a NaN colour.
-        #[allow(clippy::manual_clamp)]
-        let wx = (tx.clamp(-INDEX_LIMIT, INDEX_LIMIT) - i0 as f32).max(0.0).min(1.0);
-        #[allow(clippy::manual_clamp)]
-        let wy = (ty.clamp(-INDEX_LIMIT, INDEX_LIMIT) - j0 as f32).max(0.0).min(1.0);
+        let ([i0, j0], [wx, wy]) = Self::bilinear_cell(level, uv);
         // Four wraps (not eight) and two row offsets for the 2x2 footprint.
         let [ax, ay] = level.axes();
         let (x0, x1) = (self.wrap_u.wrap(i0, ax), self.wrap_u.wrap(i0 + 1, ax));
@@ -208,27 +202,160 @@ impl<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Texels<'a, WU, WV, D> {
         A::bilinear(&self.decode, t, wx, wy)
     }
 
-    /// Bilinear in the two levels around `lambda`, lerped by its fraction;
-    /// `lambda` is already clamped to `[0, last level]`.
+    /// The index of the texel below-left of `uv` on `level` and the
+    /// bilinear weights: GL LINEAR's `i0 = floor(u W - 0.5)` and `fract`.
     #[inline(always)]
-    pub fn trilinear_in<A: Arith>(&self, lambda: f32, uv: Vec2) -> A::Value {
+    fn bilinear_cell(level: &Level, uv: Vec2) -> ([i32; 2], [f32; 2]) {
+        let tx = uv.x * level.width() as f32 - 0.5;
+        let ty = uv.y * level.height() as f32 - 0.5;
+        let (i0, j0) = (floor_index(tx), floor_index(ty));
+        #[allow(clippy::manual_clamp)]
+        let wx = (tx.clamp(-INDEX_LIMIT, INDEX_LIMIT) - i0 as f32).max(0.0).min(1.0);
+        #[allow(clippy::manual_clamp)]
+        let wy = (ty.clamp(-INDEX_LIMIT, INDEX_LIMIT) - j0 as f32).max(0.0).min(1.0);
+        ([i0, j0], [wx, wy])
+    }
+}
+
+/// A quantity filtered over a texture's levels with the texel filters of
+/// one level (nearest, bilinear): the texture's colours ([`Colors`]) or
+/// the emboss height slopes ([`Slopes`]). The level rules of the mip
+/// modes (which levels, the lerp between two) are written once over it.
+pub(crate) trait LevelField {
+    /// The filtered value.
+    type Value: Copy;
+    /// The index of the last level present.
+    fn last_level(&self) -> usize;
+    /// GL NEAREST on level `l`.
+    fn nearest(&self, l: usize, uv: Vec2) -> Self::Value;
+    /// GL LINEAR on level `l`.
+    fn bilinear(&self, l: usize, uv: Vec2) -> Self::Value;
+    /// `a + (b - a) w`.
+    fn lerp(a: Self::Value, b: Self::Value, w: f32) -> Self::Value;
+
+    /// Bilinear in the two levels around `lambda` (clamped to `[0, last
+    /// level]`), lerped by its fraction.
+    #[inline(always)]
+    fn trilinear(&self, lambda: f32, uv: Vec2) -> Self::Value {
         let d = lambda as usize;
         if d >= self.last_level() {
-            return self.bilinear_in::<A>(self.last_level(), uv);
+            return self.bilinear(self.last_level(), uv);
         }
-        let f = lambda - d as f32;
-        A::lerp(self.bilinear_in::<A>(d, uv), self.bilinear_in::<A>(d + 1, uv), f)
+        Self::lerp(self.bilinear(d, uv), self.bilinear(d + 1, uv), lambda - d as f32)
     }
 
-    /// Nearest texel in the two levels around `lambda`, lerped by its
-    /// fraction, in arithmetic `A`.
+    /// Nearest texels in the two levels around `lambda`, lerped.
     #[inline(always)]
-    pub fn mip_linear_in<A: Arith>(&self, lambda: f32, uv: Vec2) -> A::Value {
+    fn mip_linear(&self, lambda: f32, uv: Vec2) -> Self::Value {
         let d = lambda as usize;
         if d >= self.last_level() {
-            return self.nearest_in::<A>(self.last_level(), uv);
+            return self.nearest(self.last_level(), uv);
         }
-        let f = lambda - d as f32;
-        A::lerp(self.nearest_in::<A>(d, uv), self.nearest_in::<A>(d + 1, uv), f)
+        Self::lerp(self.nearest(d, uv), self.nearest(d + 1, uv), lambda - d as f32)
+    }
+}
+
+/// A texture's colours in arithmetic `A`, as a [`LevelField`].
+pub(crate) struct Colors<'t, 'a, WU, WV, D, A> {
+    texels: &'t Texels<'a, WU, WV, D>,
+    arith: PhantomData<A>,
+}
+
+impl<'t, 'a, WU, WV, D, A> Colors<'t, 'a, WU, WV, D, A> {
+    #[inline(always)]
+    pub(crate) fn new(texels: &'t Texels<'a, WU, WV, D>) -> Self {
+        Self { texels, arith: PhantomData }
+    }
+}
+
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, A: Arith> LevelField for Colors<'_, '_, WU, WV, D, A> {
+    type Value = A::Value;
+    #[inline(always)]
+    fn last_level(&self) -> usize {
+        self.texels.last_level()
+    }
+    #[inline(always)]
+    fn nearest(&self, l: usize, uv: Vec2) -> A::Value {
+        self.texels.nearest_in::<A>(l, uv)
+    }
+    #[inline(always)]
+    fn bilinear(&self, l: usize, uv: Vec2) -> A::Value {
+        self.texels.bilinear_in::<A>(l, uv)
+    }
+    #[inline(always)]
+    fn lerp(a: A::Value, b: A::Value, w: f32) -> A::Value {
+        A::lerp(a, b, w)
+    }
+}
+
+/// The emboss height slopes of a height map (h in the first channel):
+/// `(h(u - 1/W_l, v) - h(u + 1/W_l, v), h(u, v - 1/H_l) - h(u, v + 1/H_l))`
+/// with the texel filter of level `l`, scaled to level-0 texels by `(W_l /
+/// W_0, H_l / H_0)` (docs/scene-format.md). One texel's step moves the
+/// filter's footprint by one index, so the four lookups are one read of
+/// the neighbourhood (for bilinear, a 4x4 block less its corners), each
+/// index wrapped as the shifted lookup wraps it.
+pub(crate) struct Slopes<'t, 'a, WU, WV, D> {
+    texels: &'t Texels<'a, WU, WV, D>,
+}
+
+impl<'t, 'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Slopes<'t, 'a, WU, WV, D> {
+    #[inline(always)]
+    pub(crate) fn new(texels: &'t Texels<'a, WU, WV, D>) -> Self {
+        Self { texels }
+    }
+
+    /// `(W_l / W_0, H_l / H_0)`.
+    #[inline(always)]
+    fn to_level0(&self, level: &Level) -> Vec2 {
+        let l0 = self.texels.level(0);
+        Vec2::new(level.width() as f32 / l0.width() as f32, level.height() as f32 / l0.height() as f32)
+    }
+
+    /// The height of texel `(i, j)` of `level`, wrapped.
+    #[inline(always)]
+    fn h(&self, level: &Level, i: i32, j: i32) -> f32 {
+        self.texels.fetch(level, i, j).x
+    }
+
+    /// The central differences at texel `(i, j)` of level `l`, scaled to
+    /// level-0 texels: what EWA weights per texel.
+    #[inline(always)]
+    pub(crate) fn at_texel(&self, level: &Level, i: i32, j: i32) -> Vec2 {
+        let d = Vec2::new(self.h(level, i - 1, j) - self.h(level, i + 1, j), self.h(level, i, j - 1) - self.h(level, i, j + 1));
+        d * self.to_level0(level)
+    }
+}
+
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LevelField for Slopes<'_, '_, WU, WV, D> {
+    type Value = Vec2;
+    #[inline(always)]
+    fn last_level(&self) -> usize {
+        self.texels.last_level()
+    }
+    #[inline(always)]
+    fn nearest(&self, l: usize, uv: Vec2) -> Vec2 {
+        let level = self.texels.level(l);
+        let i = floor_index(uv.x * level.width() as f32);
+        let j = floor_index(uv.y * level.height() as f32);
+        self.at_texel(level, i, j)
+    }
+    #[inline(always)]
+    fn bilinear(&self, l: usize, uv: Vec2) -> Vec2 {
+        let level = self.texels.level(l);
+        let ([i0, j0], [wx, wy]) = Texels::<WU, WV, D>::bilinear_cell(level, uv);
+        let h = |i: i32, j: i32| self.h(level, i, j);
+        let lx = |a: f32, b: f32| a + (b - a) * wx;
+        let ly = |a: f32, b: f32| a + (b - a) * wy;
+        // Rows j0, j0 + 1 at columns i0 - 1 ..= i0 + 2 for x; columns i0,
+        // i0 + 1 at rows j0 - 1 ..= j0 + 2 for y.
+        let gx_row = |j: i32| lx(h(i0 - 1, j), h(i0, j)) - lx(h(i0 + 1, j), h(i0 + 2, j));
+        let gy_col = |i: i32| ly(h(i, j0 - 1), h(i, j0)) - ly(h(i, j0 + 1), h(i, j0 + 2));
+        let g = Vec2::new(ly(gx_row(j0), gx_row(j0 + 1)), lx(gy_col(i0), gy_col(i0 + 1)));
+        g * self.to_level0(level)
+    }
+    #[inline(always)]
+    fn lerp(a: Vec2, b: Vec2, w: f32) -> Vec2 {
+        a + (b - a) * w
     }
 }

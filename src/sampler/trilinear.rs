@@ -4,7 +4,7 @@
 use super::SampleKernel;
 use super::lod::UvDerivatives;
 use super::run::{Run, each_pixel};
-use super::texels::{Arith, FixedArith, FloatArith, Texels};
+use super::texels::{Arith, Colors, FixedArith, FloatArith, LevelField, Slopes, Texels};
 use super::wrap::WrapAxis;
 use super::LodParams;
 use crate::simd::Simd;
@@ -34,6 +34,11 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     #[inline(always)]
     fn sample(&self, uv: Vec2, d: &UvDerivatives) -> Vec4 {
         self.filter::<FloatArith>(uv, d)
+    }
+
+    #[inline(always)]
+    fn slope(&self, uv: Vec2, d: &UvDerivatives) -> Vec2 {
+        Self::in_levels(&Slopes::new(&self.texels), uv, self.lod.lambda_texels(d.to_texels(self.size)))
     }
 
     #[inline(always)]
@@ -249,19 +254,24 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     /// The filter at a clamped LOD `lambda` (from [`LodParams::lambda_texels`]).
     #[inline(always)]
     fn filter_at<A: Arith>(&self, uv: Vec2, lambda: f32) -> A::Out {
-        let t = &self.texels;
+        A::finish(Self::in_levels(&Colors::<_, _, _, A>::new(&self.texels), uv, lambda))
+    }
+
+    /// The filter's level rule over any field (colours, height slopes) at
+    /// a clamped LOD `lambda`.
+    #[inline(always)]
+    fn in_levels<F: LevelField>(f: &F, uv: Vec2, lambda: f32) -> F::Value {
         if lambda <= 0.0 {
             // Magnification filter: same texel filter, level 0.
-            return A::finish(if LINEAR_TEXEL { t.bilinear_in::<A>(0, uv) } else { t.nearest_in::<A>(0, uv) });
+            return if LINEAR_TEXEL { f.bilinear(0, uv) } else { f.nearest(0, uv) };
         }
-        let last = t.last_level() as f32;
-        let lambda = lambda.min(last);
-        A::finish(if LINEAR_MIP {
-            if LINEAR_TEXEL { t.trilinear_in::<A>(lambda, uv) } else { t.mip_linear_in::<A>(lambda, uv) }
+        let lambda = lambda.min(f.last_level() as f32);
+        if LINEAR_MIP {
+            if LINEAR_TEXEL { f.trilinear(lambda, uv) } else { f.mip_linear(lambda, uv) }
         } else {
             let level = nearest_level(lambda);
-            if LINEAR_TEXEL { t.bilinear_in::<A>(level, uv) } else { t.nearest_in::<A>(level, uv) }
-        })
+            if LINEAR_TEXEL { f.bilinear(level, uv) } else { f.nearest(level, uv) }
+        }
     }
 }
 

@@ -35,6 +35,8 @@ struct Span {
 /// groups of the instruction set `S` the tile loop runs on.
 pub(super) struct SpanPacker {
     run: Run,
+    /// The environment coordinates of the run's pixels (EMBM draws).
+    env: Run,
     spans: [Span; RUN_LEN],
     count: usize,
     /// The shaded run before its spans are copied out; eight lanes of
@@ -46,6 +48,7 @@ impl Default for SpanPacker {
     fn default() -> Self {
         Self {
             run: Run::default(),
+            env: Run::default(),
             spans: [Span::default(); RUN_LEN],
             count: 0,
             out: [0; RUN_LEN + 8],
@@ -76,6 +79,9 @@ impl SpanPacker {
         let lane = self.run.len();
         let at = SpanLanes { a, b, j, lane };
         run_coords_on::<DERIVS, S>(simd, piece, params, at, &mut self.run);
+        if let Some(env) = piece.env_view() {
+            run_coords_on::<DERIVS, S>(simd, &env, params, at, &mut self.env);
+        }
         self.spans[self.count] = Span { dst: dst as u32, lane: lane as u8, len: n as u8 };
         self.count += 1;
     }
@@ -97,9 +103,9 @@ impl SpanPacker {
         let n = self.run.len();
         if self.count == 1 {
             let dst = self.spans[0].dst as usize;
-            kernel.shade_run(simd, &self.run, &mut color[dst..dst + n]);
+            kernel.shade_run_env(simd, &self.run, &self.env, &mut color[dst..dst + n]);
         } else {
-            kernel.shade_run(simd, &self.run, &mut self.out[..n]);
+            kernel.shade_run_env(simd, &self.run, &self.env, &mut self.out[..n]);
             for s in &self.spans[..self.count] {
                 let (dst, lane, len) = (s.dst as usize, s.lane as usize, s.len as usize);
                 copy_span(simd, &mut color[dst..dst + len], &self.out[lane..lane + len + 8]);

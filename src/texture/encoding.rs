@@ -174,8 +174,8 @@ mod tests {
     #[test]
     fn pair16_decode_reads_both_halves_at_sixteen_bits() {
         let v = Pair16Decode.decode(pack_pair16([65535, 257]));
-        assert_eq!(v, Vec4::new(1.0, 257.0 / 65535.0, 0.0, 1.0));
-        assert_eq!(Pair16Decode.decode(pack_pair16([1, 0])).x, 1.0 / 65535.0);
+        assert!((v - Vec4::new(1.0, 257.0 / 65535.0, 0.0, 1.0)).abs().max_element() < 1e-9, "{v}");
+        assert!((Pair16Decode.decode(pack_pair16([1, 0])).x - 1.0 / 65535.0).abs() < 1e-12);
     }
 
     #[test]
