@@ -501,3 +501,297 @@ fn timing_floor_grid_and_plane() {
     t.save_png(std::env::temp_dir().join("truth_plane.png"))
         .unwrap();
 }
+
+// ---- Bump-mapped materials (docs/scene-format.md, "Bump mapping") ----
+
+use texrast::reference::{TruthMaterial, render_truth_material};
+use texrast::{BumpMaps, DudvMap, Embm, Emboss, HeightMap, Material};
+
+fn colour_texture(w: u32, h: u32, f: impl Fn(u32, u32) -> [u8; 4]) -> Texture {
+    Texture::from_fn(w, h, ColorEncoding::Linear, f).unwrap()
+}
+
+/// Options that sample every pixel exactly on the probe (4x4) and one 8x8
+/// level, whatever the colours: two materials see the same samples.
+fn fixed_grid() -> TruthOptions {
+    TruthOptions {
+        min_grid: 4,
+        max_grid: 8,
+        ..Default::default()
+    }
+}
+
+/// Max absolute difference over RGBA between two truths (linear units).
+fn max_diff(a: &Truth, b: &Truth, f: impl Fn([f64; 4]) -> [f64; 4]) -> f64 {
+    a.pixels()
+        .iter()
+        .zip(b.pixels())
+        .flat_map(|(p, q)| {
+            let q = f(*q);
+            (0..4).map(move |c| (p[c] - q[c]).abs())
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn constant_height_is_the_plain_truth_times_the_flat_intensity() {
+    let base = colour_texture(16, 16, noise);
+    let height = HeightMap::from_unorm16(8, 8, &[23_456; 64]).unwrap();
+    let emboss = Emboss::new(4.0, [0.4, -0.3, 0.87], 0.15).unwrap();
+    let k = emboss.ambient + (1.0 - emboss.ambient) * emboss.light[2];
+    let material = Material::bumped(&base, BumpMaps::Emboss(&height, emboss));
+    let truth_material = TruthMaterial::new(&material).unwrap();
+    for mode in [WrapMode::Repeat, WrapMode::Clamp, WrapMode::Mirror] {
+        let wrap = Wrap::both(mode);
+        // A perspective floor over a quad, so coverage and clear vary too.
+        let mut tris = quad([-2.0, 2.0], [-2.0, 2.0], 0.999, [0.0, 3.0], [0.0, 3.0]);
+        tris.extend(floor(24, 20, 0.0, 60.0));
+        let scene = Scene::new("flat", 24, 20, wrap, [0.2, 0.4, 0.6, 1.0], tris).unwrap();
+        let opts = fixed_grid();
+        let plain = render_truth(&scene, &base.reference_image(), &opts).unwrap();
+        let bumped = render_truth_material(&scene, &truth_material, &opts).unwrap();
+        assert_eq!(plain.samples(), bumped.samples());
+        let d = max_diff(&bumped, &plain, |p| [p[0] * k, p[1] * k, p[2] * k, p[3]]);
+        assert!(d < 1e-9, "{mode}: {d}");
+    }
+    // With the default criterion the images agree within a fraction of a
+    // step (the bumped colours converge on their own).
+    let wrap = Wrap::both(WrapMode::Repeat);
+    let tris = quad([-1.0, 1.0], [-1.0, 1.0], 0.5, [0.0, 1.5], [0.0, 1.5]);
+    let scene = Scene::new("flat", 24, 24, wrap, [0.0; 4], tris).unwrap();
+    let opts = TruthOptions::default();
+    let plain = render_truth(&scene, &base.reference_image(), &opts).unwrap();
+    let bumped = render_truth_material(&scene, &truth_material, &opts).unwrap();
+    let d = max_diff(&bumped, &plain, |p| [p[0] * k, p[1] * k, p[2] * k, p[3]]);
+    assert!(255.0 * d < 1.0, "{}", 255.0 * d);
+}
+
+#[test]
+fn linear_height_ramp_gives_the_analytic_intensity_inside() {
+    // h = (kx x + ky y) / 65535 on texel (x, y): the bilinear field is that
+    // plane inside the texel centres, so x_gradient = -2 kx / 65535 and
+    // y_gradient = -2 ky / 65535 wherever the +-1 texel steps stay inside.
+    let (w, h) = (32u32, 32u32);
+    let (kx, ky) = (1200.0f64, -600.0f64);
+    let q: Vec<u16> = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (kx * x as f64 + ky * y as f64 + 20_000.0) as u16))
+        .collect();
+    assert!(
+        q.iter().all(|&x| x > 0 && x < u16::MAX),
+        "the ramp must not saturate"
+    );
+    let height = HeightMap::from_unorm16(w, h, &q).unwrap();
+    let base = colour_texture(4, 4, |_, _| [200, 120, 40, 180]);
+    let (scale, ambient, light): (f64, f64, [f64; 3]) = (6.0, 0.2, [0.4, -0.3, 0.87]);
+    let emboss = Emboss::new(scale, light, ambient).unwrap();
+    let material =
+        TruthMaterial::new(&Material::bumped(&base, BumpMaps::Emboss(&height, emboss))).unwrap();
+    // Independent of Emboss::intensity: the formulas by hand.
+    let (gx, gy) = (-2.0 * kx / 65535.0, -2.0 * ky / 65535.0);
+    let n = [scale * gx, scale * gy, 1.0];
+    let len = (n[0] * n[0] + n[1] * n[1] + 1.0).sqrt();
+    let l = {
+        let ll = (light[0] * light[0] + light[1] * light[1] + light[2] * light[2]).sqrt();
+        light.map(|c| c / ll)
+    };
+    let dot = (n[0] * l[0] + n[1] * l[1] + n[2] * l[2]) / len;
+    let intensity = ambient + (1.0 - ambient) * dot.max(0.0);
+    assert!(intensity < 0.95 && intensity > 0.3, "{intensity}");
+    let b = base.reference_image().texel(0, 0);
+    let want = [
+        b.x as f64 * intensity,
+        b.y as f64 * intensity,
+        b.z as f64 * intensity,
+        b.w as f64,
+    ];
+    // One texel per pixel: pixel i covers texel-space x in [i - 0.5, i +
+    // 0.5] (centre-relative), so i in 2..=29 keeps x +- 1 in [0, 31].
+    for mode in [WrapMode::Clamp, WrapMode::Repeat] {
+        let tris = quad([-1.0, 1.0], [-1.0, 1.0], 0.5, [0.0, 1.0], [0.0, 1.0]);
+        let scene = Scene::new("ramp", w, h, Wrap::both(mode), [0.0; 4], tris).unwrap();
+        let t = render_truth_material(&scene, &material, &TruthOptions::default()).unwrap();
+        for j in 2..=29 {
+            for i in 2..=29 {
+                let p = t.pixel(i, j);
+                for c in 0..4 {
+                    assert!(
+                        (p[c] - want[c]).abs() < 1e-6,
+                        "{mode} ({i},{j}) {p:?} {want:?}"
+                    );
+                }
+            }
+        }
+        // At the clamped border the gradient halves or vanishes: brighter
+        // or darker, but not the interior value.
+        if mode == WrapMode::Clamp {
+            assert!((t.pixel(0, 15)[0] - want[0]).abs() > 1e-3);
+        }
+    }
+}
+
+/// A full-screen quad with uv `[0, 1.25]^2` and environment coordinates
+/// `st(u, v)` per vertex.
+fn env_scene(wrap: Wrap, st: impl Fn([f64; 2]) -> [f64; 2]) -> (Scene, Scene) {
+    let tris = quad([-1.0, 1.0], [-1.0, 1.0], 0.5, [0.0, 1.25], [0.0, 1.25]);
+    let env: Vec<[[f64; 2]; 3]> = tris.iter().map(|t| t.map(|v| st(v.uv))).collect();
+    // The same quad with (s, t) as its uv: its plain truth is env(s, t).
+    let as_uv: Vec<Triangle> = tris
+        .iter()
+        .map(|t| {
+            t.map(|mut v| {
+                v.uv = st(v.uv);
+                v
+            })
+        })
+        .collect();
+    let scene = Scene::new("embm", 20, 20, wrap, [0.0; 4], tris)
+        .unwrap()
+        .with_env_coords(env)
+        .unwrap();
+    let env_scene = Scene::new("env", 20, 20, wrap, [0.0; 4], as_uv).unwrap();
+    (scene, env_scene)
+}
+
+#[test]
+fn zero_dudv_blends_the_base_with_the_unmoved_environment() {
+    let base = colour_texture(8, 8, noise);
+    let env = colour_texture(16, 12, |x, y| noise(x + 100, y + 7));
+    let st = |uv: [f64; 2]| [0.7 * uv[1] + 0.3, 0.9 * uv[0] - 0.2];
+    for (lum, l_q, factor) in [
+        (None, 0u16, 1.0),
+        (Some([0.5, 0.25]), 200, 0.5 * 200.0 / 255.0 + 0.25),
+    ] {
+        // q = 128 at 8 bits is signed (128 - 128) / 127 = 0.
+        let dudv = DudvMap::from_channels(4, 4, 8, &[[128, 128, l_q]; 16], lum.is_some()).unwrap();
+        let params = Embm::new([[0.05, 0.02], [-0.03, 0.05]], 0.6, lum).unwrap();
+        let material = TruthMaterial::new(&Material::bumped(
+            &base,
+            BumpMaps::Embm(&dudv, &env, params),
+        ))
+        .unwrap();
+        for mode in [WrapMode::Repeat, WrapMode::Mirror, WrapMode::Clamp] {
+            let wrap = Wrap::both(mode);
+            let (scene, on_env) = env_scene(wrap, st);
+            let opts = fixed_grid();
+            let t = render_truth_material(&scene, &material, &opts).unwrap();
+            let b = render_truth(&scene, &base.reference_image(), &opts).unwrap();
+            let e = render_truth(&on_env, &env.reference_image(), &opts).unwrap();
+            let r = params.reflect;
+            for (k, p) in t.pixels().iter().enumerate() {
+                let (b, e) = (b.pixels()[k], e.pixels()[k]);
+                for c in 0..3 {
+                    let want = b[c] * (1.0 - r) + e[c] * factor * r;
+                    assert!((p[c] - want).abs() < 1e-6, "{mode} {lum:?} {k}: {p:?}");
+                }
+                assert_eq!(p[3], b[3]);
+            }
+        }
+    }
+}
+
+#[test]
+fn full_scale_dudv_moves_the_environment_by_the_matrix() {
+    // q = 255 at 8 bits is d = +1 on both: s' = s + m00 + m01, t' = t +
+    // m10 + m11.
+    let base = colour_texture(8, 8, noise);
+    let env = colour_texture(16, 16, |x, y| noise(x + 3, y + 50));
+    let m = [[0.05, 0.02], [-0.03, 0.07]];
+    let dudv = DudvMap::from_channels(2, 2, 8, &[[255, 255, 0]; 4], false).unwrap();
+    let params = Embm::new(m, 1.0, None).unwrap();
+    let material = TruthMaterial::new(&Material::bumped(
+        &base,
+        BumpMaps::Embm(&dudv, &env, params),
+    ))
+    .unwrap();
+    let wrap = Wrap::both(WrapMode::Repeat);
+    let (scene, _) = env_scene(wrap, |uv| [uv[0] * 0.8, uv[1] * 1.1 + 0.1]);
+    let (_, moved) = env_scene(wrap, |uv| {
+        [
+            uv[0] * 0.8 + m[0][0] + m[0][1],
+            uv[1] * 1.1 + 0.1 + m[1][0] + m[1][1],
+        ]
+    });
+    let opts = fixed_grid();
+    let t = render_truth_material(&scene, &material, &opts).unwrap();
+    let e = render_truth(&moved, &env.reference_image(), &opts).unwrap();
+    let b = render_truth(&scene, &base.reference_image(), &opts).unwrap();
+    let d = max_diff(&t, &e, |p| p);
+    // Alpha is the base's; the colour is the moved environment alone.
+    let rgb = t
+        .pixels()
+        .iter()
+        .zip(e.pixels())
+        .flat_map(|(p, q)| (0..3).map(move |c| (p[c] - q[c]).abs()))
+        .fold(0.0, f64::max);
+    assert!(rgb < 1e-9, "{rgb} (rgba {d})");
+    assert!(t.pixels().iter().zip(b.pixels()).all(|(p, q)| p[3] == q[3]));
+    // Environment coordinates are rebased by whole periods like uv.
+    let (far, _) = env_scene(wrap, |uv| [uv[0] * 0.8 + 1e6, uv[1] * 1.1 + 0.1 - 3e6]);
+    let a = render_truth_material(&far, &material, &opts).unwrap();
+    let e = truth_rmse(&a, &t).unwrap();
+    assert!(e < 0.05, "{e}");
+}
+
+#[test]
+fn embm_needs_environment_coordinates() {
+    let base = colour_texture(4, 4, noise);
+    let env = colour_texture(4, 4, noise);
+    let dudv = DudvMap::from_channels(2, 2, 8, &[[128, 128, 0]; 4], false).unwrap();
+    let params = Embm::new([[0.1, 0.0], [0.0, 0.1]], 0.5, None).unwrap();
+    let material = TruthMaterial::new(&Material::bumped(
+        &base,
+        BumpMaps::Embm(&dudv, &env, params),
+    ))
+    .unwrap();
+    let tris = quad([-1.0, 1.0], [-1.0, 1.0], 0.5, [0.0, 1.0], [0.0, 1.0]);
+    let scene = Scene::new("no_env", 8, 8, Wrap::both(WrapMode::Repeat), [0.0; 4], tris).unwrap();
+    let err = render_truth_material(&scene, &material, &TruthOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("environment coordinates"), "{err}");
+    // Emboss and plain materials do not need them.
+    let height = HeightMap::from_unorm8(2, 2, &[9; 4]).unwrap();
+    let emboss = Emboss::new(1.0, [0.0, 0.0, 1.0], 0.1).unwrap();
+    let m =
+        TruthMaterial::new(&Material::bumped(&base, BumpMaps::Emboss(&height, emboss))).unwrap();
+    assert!(render_truth_material(&scene, &m, &TruthOptions::default()).is_ok());
+    // Luminance scaling on a du/dv map that did not keep L is an error.
+    let params = Embm::new([[0.1, 0.0], [0.0, 0.1]], 0.5, Some([1.0, 0.0])).unwrap();
+    let bad = TruthMaterial::new(&Material::bumped(
+        &base,
+        BumpMaps::Embm(&dudv, &env, params),
+    ));
+    assert!(bad.is_err());
+}
+
+#[test]
+fn plain_material_is_render_truth_bit_for_bit() {
+    let base = colour_texture(16, 16, noise);
+    let img = base.reference_image();
+    let wrap = Wrap::both(WrapMode::Repeat);
+    let scene = Scene::new(
+        "f",
+        24,
+        16,
+        wrap,
+        [0.1, 0.2, 0.3, 1.0],
+        floor(24, 16, 0.0, 80.0),
+    )
+    .unwrap();
+    for box_strata in [false, true] {
+        let opts = TruthOptions {
+            box_strata,
+            ..Default::default()
+        };
+        let a = render_truth(&scene, &img, &opts).unwrap();
+        let b = render_truth_material(
+            &scene,
+            &TruthMaterial::new(&Material::from(&base)).unwrap(),
+            &opts,
+        )
+        .unwrap();
+        assert_eq!(a.pixels(), b.pixels());
+        assert_eq!(a.samples(), b.samples());
+        assert_eq!(a.residual(), b.residual());
+    }
+}

@@ -13,6 +13,14 @@
 //! reconstruction, so at one texel per pixel the truth is the texture
 //! filtered by `[1, 6, 1] / 8` on each axis.
 //!
+//! Bump-mapped materials ([`render_truth_material`], [`TruthMaterial`])
+//! show, instead of the base texture, the colour the bump formulas give
+//! with every texture (base, heights, du/dv, luminance, environment)
+//! reconstructed bilinearly from level 0 under the scene's wrap; the
+//! environment coordinates `(s, t)` are interpolated exactly like uv
+//! (rebased per triangle, perspective-correct); [`TruthMaterial`] gives
+//! the formulas.
+//!
 //! # Point evaluation (no clipping needed)
 //!
 //! Each triangle is set up in 2D homogeneous screen coordinates
@@ -72,6 +80,7 @@
 //! exactly the clear colour). The last level is the better of the two, so
 //! the residual is a conservative estimate of the truth's own RMSE.
 
+use super::bump::TruthMaterial;
 use super::sat::Sat;
 use crate::error::{Error, Result};
 use crate::sampler::{Wrap, WrapMode, wrap_index_i64};
@@ -268,6 +277,9 @@ struct Prepared {
     s: [f64; 3],
     nu: [f64; 3],
     nv: [f64; 3],
+    /// Numerators of the environment coordinates (zero without them).
+    ns: [f64; 3],
+    nt: [f64; 3],
     nz: [f64; 3],
     nw: [f64; 3],
     /// Conservative screen bounds `[x0, y0, x1, y1]` of the visible part.
@@ -287,8 +299,15 @@ fn rebase_shift(mode: WrapMode, coords: [f64; 3]) -> f64 {
     }
 }
 
-/// Sets up one triangle; `None` if nothing of it can be visible.
-fn prepare(tri: &Triangle, wrap: Wrap, width: f64, height: f64) -> Option<Prepared> {
+/// Sets up one triangle with its environment coordinates `env` (rebased
+/// like uv); `None` if nothing of it can be visible.
+fn prepare(
+    tri: &Triangle,
+    env: Option<&[[f64; 2]; 3]>,
+    wrap: Wrap,
+    width: f64,
+    height: f64,
+) -> Option<Prepared> {
     let c = tri.map(|v| v.clip);
     // Entirely outside the near plane (z < -w) or far plane (z > w), or
     // behind the eye: nothing visible.
@@ -326,11 +345,24 @@ fn prepare(tri: &Triangle, wrap: Wrap, width: f64, height: f64) -> Option<Prepar
     let weighted = |a: [f64; 3]| -> [f64; 3] {
         std::array::from_fn(|r| a[0] * e[0][r] + a[1] * e[1][r] + a[2] * e[2][r])
     };
+    let (ns, nt) = match env {
+        Some(st) => {
+            let ss = rebase_shift(wrap.u, st.map(|c| c[0]));
+            let st_shift = rebase_shift(wrap.v, st.map(|c| c[1]));
+            (
+                weighted(st.map(|c| c[0] - ss)),
+                weighted(st.map(|c| c[1] - st_shift)),
+            )
+        }
+        None => ([0.0; 3], [0.0; 3]),
+    };
     Some(Prepared {
         e,
         s: weighted([1.0; 3]),
         nu: weighted(tri.map(|v| v.uv[0] - su)),
         nv: weighted(tri.map(|v| v.uv[1] - sv)),
+        ns,
+        nt,
         nz: weighted(c.map(|p| p[2])),
         nw: weighted(c.map(|p| p[3])),
         bbox: visible_bbox(&c, width, height),
@@ -385,7 +417,7 @@ fn visible_bbox(c: &[[f64; 4]; 3], width: f64, height: f64) -> [f64; 4] {
 /// `i0 = floor(u W - 0.5)`, `i1 = i0 + 1`, each wrapped on the integer index
 /// as GL 4.6 section 8.14.2 does.
 #[inline]
-fn bilinear(img: &LinearImage, wrap: Wrap, u: f64, v: f64) -> [f64; 4] {
+pub(super) fn bilinear(img: &LinearImage, wrap: Wrap, u: f64, v: f64) -> [f64; 4] {
     let (w, h) = (img.size().width(), img.size().height());
     let x = u * w as f64 - 0.5;
     let y = v * h as f64 - 0.5;
@@ -411,8 +443,8 @@ fn bilinear(img: &LinearImage, wrap: Wrap, u: f64, v: f64) -> [f64; 4] {
 /// What is seen at one screen point.
 enum Hit {
     Background,
-    /// Candidate index and the point's uv.
-    Texture(usize, f64, f64),
+    /// Candidate index, the point's uv and `s = sum(E)` there.
+    Texture(usize, f64, f64, f64),
 }
 
 /// The nearest visible triangle at `(x, y)`: depth test LESS in drawing
@@ -454,7 +486,7 @@ fn resolve(cands: &[&Prepared], x: f64, y: f64) -> Hit {
         None => Hit::Background,
         Some((k, s)) => {
             let t = cands[k];
-            Hit::Texture(k, dot3(&t.nu, x, y) / s, dot3(&t.nv, x, y) / s)
+            Hit::Texture(k, dot3(&t.nu, x, y) / s, dot3(&t.nv, x, y) / s, s)
         }
     }
 }
@@ -469,6 +501,18 @@ fn jacobian(t: &Prepared, x: f64, y: f64, u: f64, v: f64, tw: f64, th: f64) -> [
         (t.nv[0] - v * t.s[0]) / s * th,
         (t.nu[1] - u * t.s[1]) / s * tw,
         (t.nv[1] - v * t.s[1]) / s * th,
+    ]
+}
+
+/// The Jacobian of the environment coordinates `(s, t)` (value `st` at
+/// `(x, y)`) in texels per pixel of a `(ew, eh)` map, as [`jacobian`].
+fn jacobian_st(p: &Prepared, x: f64, y: f64, st: [f64; 2], ew: f64, eh: f64) -> [f64; 4] {
+    let s = dot3(&p.s, x, y);
+    [
+        (p.ns[0] - st[0] * p.s[0]) / s * ew,
+        (p.nt[0] - st[1] * p.s[0]) / s * eh,
+        (p.ns[1] - st[0] * p.s[1]) / s * ew,
+        (p.nt[1] - st[1] * p.s[1]) / s * eh,
     ]
 }
 
@@ -518,12 +562,16 @@ struct Level {
 }
 
 struct PixelCtx<'a> {
-    img: &'a LinearImage,
+    material: &'a TruthMaterial<'a>,
     wrap: Wrap,
     clear: [f64; 4],
     seed: u64,
+    /// Largest width and height of the images read at uv (the base's
+    /// alone for a plain material).
     tw: f64,
     th: f64,
+    /// The environment map's size (EMBM).
+    env_size: Option<(f64, f64)>,
     sat: Option<Sat>,
 }
 
@@ -548,7 +596,38 @@ impl PixelCtx<'_> {
                 }
             }
         }
-        (bilinear(self.img, self.wrap, u, v), false)
+        (bilinear(&self.material.base, self.wrap, u, v), false)
+    }
+
+    /// The colour of a covered point of candidate `p` at `(x, y)` with uv
+    /// `(u, v)` and `s = sum(E)` there, and whether it was box-integrated;
+    /// `sigma` grows to the footprint when `want_sigma`.
+    #[inline]
+    fn shade(
+        &self,
+        p: &Prepared,
+        (x, y, s): (f64, f64, f64),
+        (u, v): (f64, f64),
+        h: f64,
+        want_sigma: bool,
+        sigma: &mut f64,
+    ) -> ([f64; 4], bool) {
+        let jac = jacobian(p, x, y, u, v, self.tw, self.th);
+        if want_sigma {
+            *sigma = sigma.max(rho(jac));
+        }
+        if self.material.is_plain() {
+            return self.stratum_value(jac, h, u, v);
+        }
+        let mut st = [0.0; 2];
+        if let Some((ew, eh)) = self.env_size {
+            st = [dot3(&p.ns, x, y) / s, dot3(&p.nt, x, y) / s];
+            if want_sigma {
+                *sigma = sigma.max(rho(jacobian_st(p, x, y, st, ew, eh)));
+            }
+        }
+        let base = bilinear(&self.material.base, self.wrap, u, v);
+        (self.material.bump_colour(self.wrap, base, u, v, st), false)
     }
 
     /// Stratified jittered estimate of pixel `(i, j)` on an `n x n` grid.
@@ -568,12 +647,8 @@ impl PixelCtx<'_> {
                 let y = j as f64 + (sy as f64 + jy) * inv;
                 let (c, boxed) = match resolve(cands, x, y) {
                     Hit::Background => (self.clear, false),
-                    Hit::Texture(k, u, v) => {
-                        let jac = jacobian(cands[k], x, y, u, v, self.tw, self.th);
-                        if want_sigma {
-                            sigma = sigma.max(rho(jac));
-                        }
-                        self.stratum_value(jac, inv, u, v)
+                    Hit::Texture(k, u, v, s) => {
+                        self.shade(cands[k], (x, y, s), (u, v), inv, want_sigma, &mut sigma)
                     }
                 };
                 for ch in 0..4 {
@@ -681,14 +756,45 @@ fn render_pixel(
 /// the definition and the convergence criterion. The result is the same
 /// with or without the `parallel` feature and for any thread count.
 pub fn render_truth(scene: &Scene, image: &LinearImage, opts: &TruthOptions) -> Result<Truth> {
+    render_truth_material(scene, &TruthMaterial::plain(image), opts)
+}
+
+/// Renders the ground truth of `scene` drawn with `material` (plain,
+/// emboss or EMBM; see [`TruthMaterial`] and docs/scene-format.md, "Bump
+/// mapping"): the same box average over each pixel and the same
+/// convergence criterion, applied to the final colour. For a plain
+/// material this is [`render_truth`], bit for bit. With bump maps, the
+/// probe's footprint is the largest over the images read at uv (and, for
+/// EMBM, the environment map through the Jacobian of `(s, t)`), and
+/// `box_strata` is ignored (the bump formulas are not linear in the
+/// texels). EMBM needs the scene's environment coordinates
+/// ([`Scene::with_env_coords`]); without them this is an error.
+pub fn render_truth_material(
+    scene: &Scene,
+    material: &TruthMaterial,
+    opts: &TruthOptions,
+) -> Result<Truth> {
     opts.validate()?;
+    material.validate()?;
+    let env = if material.needs_env_coords() {
+        Some(scene.env_coords().ok_or_else(|| {
+            Error::InvalidScene(format!(
+                "scene '{}': the EMBM truth needs environment coordinates (s, t) on every \
+                 vertex (8-number vertices, Scene::with_env_coords), and the scene has none",
+                scene.name()
+            ))
+        })?)
+    } else {
+        None
+    };
     let start = Instant::now();
     let (width, height) = (scene.width(), scene.height());
     let (wf, hf) = (width as f64, height as f64);
     let prepared: Vec<Prepared> = scene
         .triangles()
         .iter()
-        .filter_map(|t| prepare(t, scene.wrap(), wf, hf))
+        .enumerate()
+        .filter_map(|(k, t)| prepare(t, env.map(|e| &e[k]), scene.wrap(), wf, hf))
         .collect();
 
     // Bin triangles (in drawing order) into TILE x TILE screen tiles.
@@ -711,15 +817,17 @@ pub fn render_truth(scene: &Scene, image: &LinearImage, opts: &TruthOptions) -> 
     }
 
     let clear = scene.clear().map(f64::from);
+    let (tw, th) = material.uv_size();
     let ctx = PixelCtx {
-        img: image,
+        material,
         wrap: scene.wrap(),
         clear,
         seed: opts.seed,
-        tw: image.size().width() as f64,
-        th: image.size().height() as f64,
-        sat: if opts.box_strata {
-            Sat::new(image, scene.wrap())
+        tw,
+        th,
+        env_size: material.env_size(),
+        sat: if opts.box_strata && material.is_plain() {
+            Sat::new(&material.base, scene.wrap())
         } else {
             None
         },
