@@ -92,8 +92,8 @@ fn malformed_file_error_names_the_file_and_place() {
         ("binary.json", b"{\"name\": \"\xff\"}", "not UTF-8 text"),
         (
             "extra.json",
-            b"{\"name\": \"x\", \"bump\": 1}",
-            "unknown field `bump`",
+            b"{\"name\": \"x\", \"bump_map\": 1}",
+            "unknown field `bump_map`",
         ),
     ];
     for (file, bytes, expected) in cases {
