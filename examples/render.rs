@@ -14,8 +14,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 use texrast::{
-    AaMode, ColorEncoding, FilterMode, InstructionSet, Interpolation, LodGranularity, LodModel, OutputEncoding,
-    RenderOptions, Renderer,
+    AaMode, ColorEncoding, FilterMode, InstructionSet, Interpolation, LodGranularity, LodModel, Material,
+    OutputEncoding, RenderOptions, Renderer,
 };
 
 #[derive(Parser, Debug)]
@@ -112,6 +112,9 @@ fn run(args: &Args) -> texrast::Result<String> {
     let file = texrast::scene_file::load_scene(&args.scene)?;
     let encoding = if args.srgb { ColorEncoding::Srgb } else { ColorEncoding::Linear };
     let mut texture = file.load_texture(encoding)?;
+    // The bump maps (docs/scene-format.md, "Bump mapping"): `--srgb`
+    // decodes the environment map, never heights or du/dv.
+    let mut bump = file.load_bump(encoding)?;
     let opts = RenderOptions {
         mode: args.mode,
         lod_model: args.lod,
@@ -124,18 +127,31 @@ fn run(args: &Args) -> texrast::Result<String> {
         ..RenderOptions::default()
     };
     let plan = texrast::plan::RenderPlan::for_options(&opts);
-    let mip_ms = if plan.needs_mips { texture.build_mips().as_secs_f64() * 1e3 } else { 0.0 };
+    // Every texture the draw samples gets its own chain; mip_ms is their sum.
+    let mip_ms = if plan.needs_mips {
+        let mut built = texture.build_mips();
+        if let Some(b) = bump.as_mut() {
+            built += b.build_mips();
+        }
+        built.as_secs_f64() * 1e3
+    } else {
+        0.0
+    };
+    let material = match &bump {
+        Some(b) => Material::bumped(&texture, b.maps()),
+        None => Material::from(&texture),
+    };
     let renderer = Renderer::new(args.threads.unwrap_or(0) as usize)?;
     let scene = &file.scene;
     // Warm-up frame, then the timed ones into the same image (as a GPU
     // redraws its framebuffer); the last image is written.
-    let mut image = renderer.render(scene, &texture, &opts)?;
+    let mut image = renderer.render(scene, material, &opts)?;
     let mut times = Vec::with_capacity(args.frames as usize);
     let mut sample_bytes = 0;
     let mut last = None;
     for _ in 0..args.frames {
         let start = Instant::now();
-        let report = renderer.render_frame(scene, &texture, &opts, &mut image)?;
+        let report = renderer.render_frame(scene, material, &opts, &mut image)?;
         times.push(start.elapsed().as_secs_f64() * 1e3);
         sample_bytes = sample_bytes.max(report.sample_bytes);
         last = Some(report);
@@ -162,7 +178,7 @@ fn run(args: &Args) -> texrast::Result<String> {
         "median_ms": round_ms(median),
         "min_ms": round_ms(times[0]),
         "mip_ms": round_ms(mip_ms),
-        "bump": "none",
+        "bump": file.bump_method().to_string(),
         "sample_bytes": sample_bytes,
     })
     .to_string())

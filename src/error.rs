@@ -41,6 +41,19 @@ pub enum Error {
         #[source]
         source: Box<Error>,
     },
+    /// A texture a scene file's `bump` names (`field` is `bump.height`,
+    /// `bump.dudv` or `bump.env`; the path resolved against the scene
+    /// file's folder) could not be read, decoded or used.
+    #[error("the scene's bump texture (field `{field}`) {path}: {}", bump_reason(path, source))]
+    SceneBumpTexture {
+        /// The scene-file field that names the texture, e.g. `bump.height`.
+        field: &'static str,
+        /// The texture's path as resolved.
+        path: PathBuf,
+        /// Why it could not be loaded.
+        #[source]
+        source: Box<Error>,
+    },
     /// A file could not be read or written.
     #[error("{path}: {source}")]
     Io {
@@ -59,6 +72,16 @@ fn texture_reason(e: &Error) -> String {
         Error::Image { source, .. } => format!("cannot be decoded: {source}"),
         Error::InvalidTexture(m) => format!("cannot be used: {m}"),
         other => other.to_string(),
+    }
+}
+
+/// [`texture_reason`] for a bump texture, whose map loaders may already
+/// start a message with the path.
+fn bump_reason(path: &std::path::Path, e: &Error) -> String {
+    let prefix = format!("{}: ", path.display());
+    match e {
+        Error::InvalidTexture(m) => format!("cannot be used: {}", m.strip_prefix(&prefix).unwrap_or(m)),
+        other => texture_reason(other),
     }
 }
 

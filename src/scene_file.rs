@@ -14,13 +14,20 @@
 //! Every problem is an [`Error::InvalidScene`] whose message starts with the
 //! file's path (an unreadable file is [`Error::Io`]). Texture coordinates are
 //! read as f64 and kept at full precision.
+//!
+//! The optional `bump` object (docs/scene-format.md, "Bump mapping") is
+//! read as strictly: its keys are checked against its `method`, its values
+//! validated by [`Emboss::new`] and [`Embm::new`], and an `embm` scene's
+//! vertices carry 8 numbers (the environment coordinates `s, t` last).
 
+use crate::bump::{self, BumpMethod, BumpTextures, Embm, Emboss};
 use crate::error::{Error, Result};
 use crate::sampler::{Wrap, WrapMode};
 use crate::scene::{MAX_TARGET_SIDE, Scene, Triangle, Vertex};
 use crate::texture::{ColorEncoding, Texture};
 use serde::Deserialize;
-use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, SeqAccess, Visitor};
+use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
+use serde_json::Value;
 use std::fmt::{self, Write as _};
 use std::path::{Path, PathBuf};
 
@@ -28,7 +35,7 @@ use std::path::{Path, PathBuf};
 pub const DEFAULT_CLEAR: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
 
 /// The fields a scene file may have; anything else is an error.
-pub const SCENE_FIELDS: [&str; 7] = [
+pub const SCENE_FIELDS: [&str; 8] = [
     "name",
     "width",
     "height",
@@ -36,15 +43,68 @@ pub const SCENE_FIELDS: [&str; 7] = [
     "wrap",
     "clear",
     "triangles",
+    "bump",
 ];
 
-/// A loaded scene file: the validated scene and where its texture is.
+/// The keys of an `emboss` bump object (docs/scene-format.md).
+pub const EMBOSS_KEYS: [&str; 5] = ["method", "height", "light", "scale", "ambient"];
+
+/// The keys of an `embm` bump object (docs/scene-format.md).
+pub const EMBM_KEYS: [&str; 6] = ["method", "dudv", "env", "matrix", "reflect", "luminance"];
+
+/// The default `bump.scale` of an emboss bump.
+pub const DEFAULT_EMBOSS_SCALE: f64 = 1.0;
+
+/// The default `bump.ambient` of an emboss bump.
+pub const DEFAULT_EMBOSS_AMBIENT: f64 = 0.1;
+
+/// The default `bump.reflect` of an embm bump.
+pub const DEFAULT_EMBM_REFLECT: f64 = 0.5;
+
+/// A scene file's `bump` object, validated, with its texture paths resolved
+/// against the scene file's folder (as [`SceneFile::texture_path`] is).
+/// [`SceneFile::load_bump`] reads the textures.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BumpSpec {
+    /// `"method": "emboss"`.
+    Emboss {
+        /// The `height` field, resolved.
+        height: PathBuf,
+        /// `scale`, `light` (normalised) and `ambient`, defaults applied.
+        params: Emboss,
+    },
+    /// `"method": "embm"`; the scene's vertices carry `(s, t)`
+    /// ([`Scene::env_coords`]).
+    Embm {
+        /// The `dudv` field, resolved.
+        dudv: PathBuf,
+        /// The `env` field, resolved.
+        env: PathBuf,
+        /// `matrix`, `reflect` and `luminance`, defaults applied.
+        params: Embm,
+    },
+}
+
+impl BumpSpec {
+    /// The method (`emboss` or `embm`).
+    pub fn method(&self) -> BumpMethod {
+        match self {
+            Self::Emboss { .. } => BumpMethod::Emboss,
+            Self::Embm { .. } => BumpMethod::Embm,
+        }
+    }
+}
+
+/// A loaded scene file: the validated scene and where its textures are.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneFile {
-    /// The scene (target size, wrap, clear colour, triangles).
+    /// The scene (target size, wrap, clear colour, triangles; for an
+    /// `embm` bump, the environment coordinates too).
     pub scene: Scene,
     /// The `texture` field resolved against the scene file's folder.
     pub texture_path: PathBuf,
+    /// The `bump` field, when the scene has one.
+    pub bump: Option<BumpSpec>,
 }
 
 impl SceneFile {
@@ -54,6 +114,34 @@ impl SceneFile {
     pub fn load_texture(&self, encoding: ColorEncoding) -> Result<Texture> {
         crate::texture::load_png(&self.texture_path, encoding)
             .map_err(|e| Error::SceneTexture { path: self.texture_path.clone(), source: Box::new(e) })
+    }
+
+    /// The scene's bump method ([`BumpMethod::None`] without `bump`).
+    pub fn bump_method(&self) -> BumpMethod {
+        self.bump.as_ref().map_or(BumpMethod::None, BumpSpec::method)
+    }
+
+    /// Loads the textures of the scene's `bump` (`None` without one): the
+    /// height map ([`bump::load_height`]), or the du/dv map
+    /// ([`bump::load_dudv`], keeping its third channel when the bump has
+    /// `luminance`) and the environment map (a colour texture with texels
+    /// in `encoding`; `encoding` never applies to heights or du/dv). An
+    /// error names the field and the path ([`Error::SceneBumpTexture`]).
+    pub fn load_bump(&self, encoding: ColorEncoding) -> Result<Option<BumpTextures>> {
+        fn named<T>(field: &'static str, path: &Path, r: Result<T>) -> Result<T> {
+            r.map_err(|e| Error::SceneBumpTexture { field, path: path.to_path_buf(), source: Box::new(e) })
+        }
+        Ok(Some(match &self.bump {
+            None => return Ok(None),
+            Some(BumpSpec::Emboss { height, params }) => {
+                BumpTextures::Emboss(named("bump.height", height, bump::load_height(height))?, *params)
+            }
+            Some(BumpSpec::Embm { dudv, env, params }) => {
+                let d = named("bump.dudv", dudv, bump::load_dudv(dudv, params.luminance.is_some()))?;
+                let e = named("bump.env", env, crate::texture::load_png(env, encoding))?;
+                BumpTextures::Embm(d, e, *params)
+            }
+        }))
     }
 }
 
@@ -101,21 +189,56 @@ fn parse_with_origin(json: &str, base_dir: &Path, origin: &str) -> Result<SceneF
         )));
     }
     let raw: RawScene = serde_json::from_str(json).map_err(|e| fail(describe_json_error(&e)))?;
-    let scene = Scene::new(
+    let embm = matches!(raw.bump, Some(RawBump::Embm { .. }));
+    let method = match raw.bump {
+        Some(RawBump::Emboss { .. }) => "an emboss bump",
+        Some(RawBump::Embm { .. }) => "an embm bump",
+        None => "no bump",
+    };
+    for (t, tri) in raw.triangles.0.iter().enumerate() {
+        for (k, v) in tri.iter().enumerate() {
+            if embm && v.len == 6 {
+                return Err(fail(format!(
+                    "triangle {t} vertex {k} has 6 numbers, but an embm scene needs 8 [x, y, z, w, u, v, s, t] \
+                     ((s, t): the environment map's coordinates)"
+                )));
+            }
+            if !embm && v.len == 8 {
+                return Err(fail(format!(
+                    "triangle {t} vertex {k} has 8 numbers, expected 6 [x, y, z, w, u, v]: (s, t) are only for \
+                     an embm bump and this scene has {method}"
+                )));
+            }
+        }
+    }
+    let triangles: Vec<Triangle> = raw.triangles.0.iter().map(|tri| tri.map(|v| v.vertex())).collect();
+    let invalid = |e: Error| match e {
+        Error::InvalidScene(m) | Error::InvalidTarget(m) => fail(m),
+        other => fail(other.to_string()),
+    };
+    let mut scene = Scene::new(
         raw.name,
         raw.width,
         raw.height,
         raw.wrap.0,
         raw.clear,
-        raw.triangles.0,
+        triangles,
     )
-    .map_err(|e| match e {
-        Error::InvalidScene(m) | Error::InvalidTarget(m) => fail(m),
-        other => fail(other.to_string()),
-    })?;
+    .map_err(invalid)?;
+    if embm {
+        let env = raw.triangles.0.iter().map(|tri| tri.map(|v| v.env())).collect();
+        scene = scene.with_env_coords(env).map_err(invalid)?;
+    }
+    let bump = raw.bump.map(|b| match b {
+        RawBump::Emboss { height, params } => BumpSpec::Emboss { height: base_dir.join(height), params },
+        RawBump::Embm { dudv, env, params } => {
+            BumpSpec::Embm { dudv: base_dir.join(dudv), env: base_dir.join(env), params }
+        }
+    });
     Ok(SceneFile {
         scene,
         texture_path: base_dir.join(raw.texture),
+        bump,
     })
 }
 
@@ -206,7 +329,7 @@ fn check_token(token: &str) -> std::result::Result<(), String> {
 #[derive(Deserialize)]
 #[serde(
     deny_unknown_fields,
-    expecting = "a scene object with fields name, width, height, texture, wrap, triangles and optional clear"
+    expecting = "a scene object with fields name, width, height, texture, wrap, triangles and optional clear and bump"
 )]
 struct RawScene {
     name: String,
@@ -219,6 +342,8 @@ struct RawScene {
     #[serde(default = "default_clear", deserialize_with = "clear_colour")]
     clear: [f32; 4],
     triangles: Triangles,
+    #[serde(default, deserialize_with = "bump_object")]
+    bump: Option<RawBump>,
 }
 
 fn default_clear() -> [f32; 4] {
@@ -328,9 +453,144 @@ impl<'de> Deserialize<'de> for RawWrap {
     }
 }
 
-/// `triangles`: an array of triangles, each 3 vertices of 6 numbers; the
-/// visitors carry indices so errors name the triangle and vertex.
-struct Triangles(Vec<Triangle>);
+/// `bump`, validated, its texture paths as written.
+enum RawBump {
+    Emboss { height: String, params: Emboss },
+    Embm { dudv: String, env: String, params: Embm },
+}
+
+/// `bump`: an object (present means a bump; `null` is not one).
+fn bump_object<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<Option<RawBump>, D::Error> {
+    struct BumpVisitor;
+    impl<'de> Visitor<'de> for BumpVisitor {
+        type Value = RawBump;
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str("`bump` as an object with a `method` (\"emboss\" or \"embm\") and its keys")
+        }
+        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> std::result::Result<RawBump, A::Error> {
+            let mut entries: Vec<(String, Value)> = Vec::new();
+            while let Some(key) = map.next_key::<String>()? {
+                if entries.iter().any(|(k, _)| *k == key) {
+                    return Err(de::Error::custom(format!("duplicate key `bump.{key}`")));
+                }
+                let value = map.next_value::<Value>()?;
+                entries.push((key, value));
+            }
+            raw_bump(&entries).map_err(de::Error::custom)
+        }
+    }
+    d.deserialize_map(BumpVisitor).map(Some)
+}
+
+/// Checks a bump object's keys against its method, reads its values and
+/// validates them (messages name the key as `bump.KEY`).
+fn raw_bump(entries: &[(String, Value)]) -> std::result::Result<RawBump, String> {
+    let get = |key: &str| entries.iter().find(|(k, _)| k == key).map(|(_, v)| v);
+    let method = match get("method") {
+        None => return Err("missing key `bump.method` (\"emboss\" or \"embm\")".into()),
+        Some(Value::String(m)) => m.as_str(),
+        Some(v) => return Err(format!("bump.method must be \"emboss\" or \"embm\", not {v}")),
+    };
+    let (keys, required, other, other_keys): (&[&str], &[&str], &str, &[&str]) = match method {
+        "emboss" => (&EMBOSS_KEYS, &["height", "light"], "embm", &EMBM_KEYS),
+        "embm" => (&EMBM_KEYS, &["dudv", "env", "matrix"], "emboss", &EMBOSS_KEYS),
+        m => return Err(format!("unknown bump method \"{m}\" (expected \"emboss\" or \"embm\")")),
+    };
+    let takes = format!("an {method} bump takes {}", keys.join(", "));
+    for (k, _) in entries {
+        if other_keys.contains(&k.as_str()) && !keys.contains(&k.as_str()) {
+            return Err(format!("`bump.{k}` is a key of the {other} method, not of {method} ({takes})"));
+        }
+        if !keys.contains(&k.as_str()) {
+            return Err(format!("unknown key `bump.{k}` ({takes})"));
+        }
+    }
+    if let Some(k) = required.iter().find(|k| get(k).is_none()) {
+        return Err(format!("missing key `bump.{k}` (an {method} bump needs {})", required.join(", ")));
+    }
+    let string = |key: &str| match get(key) {
+        Some(Value::String(s)) => Ok(s.clone()),
+        Some(v) => Err(format!("bump.{key} must be a path (a string), not {v}")),
+        None => Err(format!("missing key `bump.{key}`")),
+    };
+    let number = |key: &str, default: f64| match get(key) {
+        None => Ok(default),
+        Some(v) => v.as_f64().ok_or_else(|| format!("bump.{key} must be a number, not {v}")),
+    };
+    let numbers = |key: &str, v: &Value, n: usize, shape: &str| -> std::result::Result<Vec<f64>, String> {
+        let bad = || format!("bump.{key} must be an array of {n} numbers {shape}, not {v}");
+        let a = v.as_array().filter(|a| a.len() == n).ok_or_else(bad)?;
+        a.iter().map(|x| x.as_f64().ok_or_else(bad)).collect()
+    };
+    let invalid = |e: Error| match e {
+        Error::InvalidScene(m) => m,
+        other => other.to_string(),
+    };
+    if method == "emboss" {
+        let light = match get("light") {
+            Some(v) => numbers("light", v, 3, "[x, y, z]")?,
+            None => return Err("missing key `bump.light`".into()),
+        };
+        let params = Emboss::new(
+            number("scale", DEFAULT_EMBOSS_SCALE)?,
+            [light[0], light[1], light[2]],
+            number("ambient", DEFAULT_EMBOSS_AMBIENT)?,
+        )
+        .map_err(invalid)?;
+        Ok(RawBump::Emboss { height: string("height")?, params })
+    } else {
+        let matrix = match get("matrix") {
+            Some(v) => {
+                let shape = "[[m00, m01], [m10, m11]]";
+                let bad = || format!("bump.matrix must be 2 rows of 2 numbers {shape}, not {v}");
+                let rows = v.as_array().filter(|r| r.len() == 2).ok_or_else(bad)?;
+                let mut m = [[0.0; 2]; 2];
+                for (row, r) in m.iter_mut().zip(rows) {
+                    let r = r.as_array().filter(|r| r.len() == 2).ok_or_else(bad)?;
+                    for (x, e) in row.iter_mut().zip(r) {
+                        *x = e.as_f64().ok_or_else(bad)?;
+                    }
+                }
+                m
+            }
+            None => return Err("missing key `bump.matrix`".into()),
+        };
+        let luminance = match get("luminance") {
+            Some(v) => {
+                let l = numbers("luminance", v, 2, "[scale, offset]")?;
+                Some([l[0], l[1]])
+            }
+            None => None,
+        };
+        let params = Embm::new(matrix, number("reflect", DEFAULT_EMBM_REFLECT)?, luminance).map_err(invalid)?;
+        Ok(RawBump::Embm { dudv: string("dudv")?, env: string("env")?, params })
+    }
+}
+
+/// One vertex as written: 6 numbers, or 8 with `s, t` (an embm scene's);
+/// which count a scene needs is checked once its `bump` is known.
+#[derive(Clone, Copy)]
+struct RawVertex {
+    a: [f64; 8],
+    len: usize,
+}
+
+impl RawVertex {
+    fn vertex(&self) -> Vertex {
+        let a = &self.a;
+        Vertex::from_array([a[0], a[1], a[2], a[3], a[4], a[5]])
+    }
+    fn env(&self) -> [f64; 2] {
+        [self.a[6], self.a[7]]
+    }
+}
+
+type RawTriangle = [RawVertex; 3];
+
+/// `triangles`: an array of triangles, each 3 vertices of 6 (or 8)
+/// numbers; the visitors carry indices so errors name the triangle and
+/// vertex.
+struct Triangles(Vec<RawTriangle>);
 
 impl<'de> Deserialize<'de> for Triangles {
     fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
@@ -359,20 +619,20 @@ impl<'de> Deserialize<'de> for Triangles {
 struct TriangleSeed(usize);
 
 impl<'de> DeserializeSeed<'de> for TriangleSeed {
-    type Value = Triangle;
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> std::result::Result<Triangle, D::Error> {
+    type Value = RawTriangle;
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> std::result::Result<RawTriangle, D::Error> {
         d.deserialize_seq(self)
     }
 }
 
 impl<'de> Visitor<'de> for TriangleSeed {
-    type Value = Triangle;
+    type Value = RawTriangle;
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "triangle {} as an array of 3 vertices", self.0)
     }
-    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<Triangle, A::Error> {
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<RawTriangle, A::Error> {
         let t = self.0;
-        let mut tri = [Vertex::from_array([0.0; 6]); 3];
+        let mut tri = [RawVertex { a: [0.0; 8], len: 6 }; 3];
         for (k, slot) in tri.iter_mut().enumerate() {
             *slot = seq.next_element_seed(VertexSeed(t, k))?.ok_or_else(|| {
                 de::Error::custom(format!("triangle {t} has {k} vertices, expected 3"))
@@ -390,43 +650,52 @@ impl<'de> Visitor<'de> for TriangleSeed {
 /// Reads vertex `.1` of triangle `.0`.
 struct VertexSeed(usize, usize);
 
-/// The names of a vertex's six numbers, in file order.
-const COMPONENTS: [&str; 6] = ["x", "y", "z", "w", "u", "v"];
+/// The names of a vertex's numbers, in file order (`s, t` only in an
+/// embm scene).
+const COMPONENTS: [&str; 8] = ["x", "y", "z", "w", "u", "v", "s", "t"];
 
 impl<'de> DeserializeSeed<'de> for VertexSeed {
-    type Value = Vertex;
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> std::result::Result<Vertex, D::Error> {
+    type Value = RawVertex;
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> std::result::Result<RawVertex, D::Error> {
         d.deserialize_seq(self)
     }
 }
 
 impl<'de> Visitor<'de> for VertexSeed {
-    type Value = Vertex;
+    type Value = RawVertex;
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "triangle {} vertex {} as an array of 6 numbers [x, y, z, w, u, v]",
+            "triangle {} vertex {} as an array of 6 numbers [x, y, z, w, u, v] \
+             (8 [x, y, z, w, u, v, s, t] in an embm scene)",
             self.0, self.1
         )
     }
-    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<Vertex, A::Error> {
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<RawVertex, A::Error> {
         let VertexSeed(t, k) = self;
-        let mut a = [0.0f64; 6];
-        for (c, slot) in a.iter_mut().enumerate() {
-            *slot = seq
-                .next_element_seed(NumberSeed(VertexPlace(t, k, c)))?
-                .ok_or_else(|| {
-                    de::Error::custom(format!(
-                        "triangle {t} vertex {k} has {c} numbers, expected 6 [x, y, z, w, u, v]"
-                    ))
-                })?;
+        let mut v = RawVertex { a: [0.0; 8], len: 0 };
+        while v.len < 8 {
+            match seq.next_element_seed(NumberSeed(VertexPlace(t, k, v.len)))? {
+                Some(x) => {
+                    v.a[v.len] = x;
+                    v.len += 1;
+                }
+                None => break,
+            }
         }
-        if seq.next_element::<IgnoredAny>()?.is_some() {
+        let expected = "expected 6 [x, y, z, w, u, v] (8 [x, y, z, w, u, v, s, t] in an embm scene)";
+        if v.len == 8 && seq.next_element::<IgnoredAny>()?.is_some() {
             return Err(de::Error::custom(format!(
-                "triangle {t} vertex {k} has more than 6 numbers, expected 6 [x, y, z, w, u, v]"
+                "triangle {t} vertex {k} has more than 8 numbers, {expected}"
             )));
         }
-        Ok(Vertex::from_array(a))
+        if v.len != 6 && v.len != 8 {
+            return Err(de::Error::custom(format!(
+                "triangle {t} vertex {k} has {} numbers, {expected}",
+                v.len
+            )));
+        }
+        Ok(v)
     }
 }
 
@@ -485,7 +754,8 @@ impl<'de, P: Place> Visitor<'de> for NumberSeed<P> {
 /// `texture` field (relative to where the file will be saved). The layout
 /// is pretty (one field per line) with one triangle per line to keep large
 /// scenes readable and small; numbers are written so they read back to the
-/// same f64 (the clear colour to the same f32).
+/// same f64 (the clear colour to the same f32). A plain scene only: no
+/// `bump` is written and environment coordinates are left out.
 pub fn write_scene(scene: &Scene, texture_rel_path: &str) -> String {
     let string = |s: &str| serde_json::to_string(s).unwrap_or_else(|_| String::from("\"\""));
     let num = |x: f64| serde_json::to_string(&x).unwrap_or_else(|_| String::from("0"));
@@ -661,7 +931,15 @@ mod tests {
             "[[[0,0,0,1,0,0],[0,0,0,1,0,0,7],[0,0,0,1,0,0]]]",
         ));
         assert!(
-            e.contains("triangle 0 vertex 1 has more than 6 numbers"),
+            e.contains("triangle 0 vertex 1 has 7 numbers, expected 6 [x, y, z, w, u, v]"),
+            "{e}"
+        );
+        let e = err(&with(
+            "triangles",
+            "[[[0,0,0,1,0,0],[0,0,0,1,0,0],[0,0,0,1,0,0,1,2,3]]]",
+        ));
+        assert!(
+            e.contains("triangle 0 vertex 2 has more than 8 numbers"),
             "{e}"
         );
     }
@@ -809,6 +1087,325 @@ mod tests {
                 .scene,
             empty
         );
+    }
+
+    // ---- bump ----
+
+    const OK_TRI: &str = "[[-1, 1, 0, 1, 0, 0], [1, 1, 0, 1, 1, 0], [1, -1, 0, 1, 1, 1]]";
+    const EMBM_TRI: &str =
+        "[[-1, 1, 0, 1, 0, 0, 0.25, 0.5], [1, 1, 0, 1, 1, 0, 0.75, 0.5], [1, -1, 0, 1, 1, 1, 0.75, 1]]";
+    const EMBOSS: &str = r#"{"method": "emboss", "height": "maps/h.png", "light": [0, 0, 2]}"#;
+    const EMBM: &str =
+        r#"{"method": "embm", "dudv": "maps/d.png", "env": "sky.png", "matrix": [[0.05, 0.5], [-1, 2]]}"#;
+
+    /// OK with `bump` (JSON text) and its one triangle replaced.
+    fn bumped(bump: &str, triangle: &str) -> String {
+        OK.replacen("\"wrap\": \"repeat\",", &format!("\"wrap\": \"repeat\",\n  \"bump\": {bump},"), 1)
+            .replacen(OK_TRI, triangle, 1)
+    }
+
+    /// The bump object `base` with `key` set to `value` (JSON) or removed.
+    fn bump_with(base: &str, key: &str, value: Option<&str>) -> String {
+        let mut v: serde_json::Value = serde_json::from_str(base).unwrap();
+        let o = v.as_object_mut().unwrap();
+        match value {
+            Some(x) => o.insert(key.into(), serde_json::from_str(x).unwrap()),
+            None => o.remove(key),
+        };
+        v.to_string()
+    }
+
+    fn emboss_err(key: &str, value: Option<&str>) -> String {
+        err(&bumped(&bump_with(EMBOSS, key, value), OK_TRI))
+    }
+
+    fn embm_err(key: &str, value: Option<&str>) -> String {
+        err(&bumped(&bump_with(EMBM, key, value), EMBM_TRI))
+    }
+
+    #[test]
+    fn plain_scene_has_no_bump_and_no_env_coords() {
+        let f = parse_scene(OK, Path::new("base")).unwrap();
+        assert_eq!(f.bump, None);
+        assert_eq!(f.bump_method(), BumpMethod::None);
+        assert_eq!(f.scene.env_coords(), None);
+        assert!(f.load_bump(ColorEncoding::Linear).unwrap().is_none());
+        assert!(SCENE_FIELDS.contains(&"bump"));
+    }
+
+    #[test]
+    fn emboss_bump_loads_with_defaults_and_resolved_path() {
+        let f = parse_scene(&bumped(EMBOSS, OK_TRI), Path::new("base")).unwrap();
+        let want = Emboss::new(DEFAULT_EMBOSS_SCALE, [0.0, 0.0, 1.0], DEFAULT_EMBOSS_AMBIENT).unwrap();
+        assert_eq!(f.bump, Some(BumpSpec::Emboss { height: Path::new("base").join("maps/h.png"), params: want }));
+        assert_eq!((want.scale, want.ambient, want.light), (1.0, 0.1, [0.0, 0.0, 1.0]));
+        assert_eq!(f.bump_method(), BumpMethod::Emboss);
+        assert_eq!(f.bump_method().to_string(), "emboss");
+        assert_eq!(f.scene.env_coords(), None);
+        assert_eq!(f.scene.triangles().len(), 1);
+        // Every key given: light normalised on load.
+        let all = r#"{"ambient": 0.15, "scale": 4.0, "light": [3, 0, 4], "height": "h.png", "method": "emboss"}"#;
+        let f = parse_scene(&bumped(all, OK_TRI), Path::new("")).unwrap();
+        let Some(BumpSpec::Emboss { params, .. }) = f.bump else { panic!("{:?}", f.bump) };
+        assert_eq!((params.scale, params.ambient), (4.0, 0.15));
+        assert!((params.light[0] - 0.6).abs() < 1e-15 && (params.light[2] - 0.8).abs() < 1e-15);
+        // The boundaries are allowed.
+        for (k, v) in [("scale", "0"), ("ambient", "0"), ("ambient", "1")] {
+            parse_scene(&bumped(&bump_with(EMBOSS, k, Some(v)), OK_TRI), Path::new("")).unwrap();
+        }
+    }
+
+    #[test]
+    fn embm_bump_loads_with_defaults_and_env_coords() {
+        let f = parse_scene(&bumped(EMBM, EMBM_TRI), Path::new("base")).unwrap();
+        let want = Embm::new([[0.05, 0.5], [-1.0, 2.0]], DEFAULT_EMBM_REFLECT, None).unwrap();
+        assert_eq!(
+            f.bump,
+            Some(BumpSpec::Embm {
+                dudv: Path::new("base").join("maps/d.png"),
+                env: Path::new("base").join("sky.png"),
+                params: want
+            })
+        );
+        assert_eq!((want.reflect, want.luminance), (0.5, None));
+        assert_eq!(f.bump_method().to_string(), "embm");
+        let tri = f.scene.triangles()[0];
+        assert_eq!(tri[1].clip, [1.0, 1.0, 0.0, 1.0]);
+        assert_eq!(tri[1].uv, [1.0, 0.0]);
+        assert_eq!(f.scene.env_coords(), Some(&[[[0.25, 0.5], [0.75, 0.5], [0.75, 1.0]]][..]));
+        let f = parse_scene(
+            &bumped(&bump_with(&bump_with(EMBM, "luminance", Some("[2, -0.5]")), "reflect", Some("1")), EMBM_TRI),
+            Path::new(""),
+        )
+        .unwrap();
+        let Some(BumpSpec::Embm { params, .. }) = f.bump else { panic!("{:?}", f.bump) };
+        assert_eq!((params.reflect, params.luminance), (1.0, Some([2.0, -0.5])));
+        // (s, t) keep full f64 precision, like (u, v).
+        let precise = EMBM_TRI.replacen("0.25, 0.5]", "10000000.12345679, 0.5]", 1);
+        let f = parse_scene(&bumped(EMBM, &precise), Path::new("")).unwrap();
+        assert_eq!(f.scene.env_coords().unwrap()[0][0][0], 10_000_000.123_456_79);
+        // An empty triangle list is a valid embm scene.
+        let f = parse_scene(&bumped(EMBM, OK_TRI).replacen(&format!("[\n    {OK_TRI}\n  ]"), "[]", 1), Path::new(""));
+        assert_eq!(f.unwrap().scene.env_coords(), Some(&[][..]));
+    }
+
+    #[test]
+    fn bump_field_order_does_not_matter() {
+        let json = OK.replacen("{", &format!("{{\"bump\": {EMBM},"), 1).replacen(OK_TRI, EMBM_TRI, 1);
+        let f = parse_scene(&json, Path::new("")).unwrap();
+        assert_eq!(f.bump_method(), BumpMethod::Embm);
+        assert!(f.scene.env_coords().is_some());
+    }
+
+    #[test]
+    fn unknown_bump_key_is_rejected_naming_it() {
+        let e = emboss_err("shine", Some("2"));
+        assert!(e.contains("unknown key `bump.shine`") && e.contains("an emboss bump takes"), "{e}");
+        let e = embm_err("Reflect", Some("0.5"));
+        assert!(e.contains("unknown key `bump.Reflect`"), "{e}");
+        assert!(e.starts_with("invalid scene: scene JSON: ") && e.contains("line"), "{e}");
+    }
+
+    #[test]
+    fn a_key_of_the_other_method_is_rejected_naming_it() {
+        for (key, value) in [("dudv", "\"d.png\""), ("env", "\"e.png\""), ("matrix", "[[1, 0], [0, 1]]"), ("reflect", "0.5"), ("luminance", "[1, 0]")] {
+            let e = emboss_err(key, Some(value));
+            assert!(e.contains(&format!("`bump.{key}` is a key of the embm method, not of emboss")), "{e}");
+        }
+        for (key, value) in [("height", "\"h.png\""), ("light", "[0, 0, 1]"), ("scale", "1"), ("ambient", "0.1")] {
+            let e = embm_err(key, Some(value));
+            assert!(e.contains(&format!("`bump.{key}` is a key of the emboss method, not of embm")), "{e}");
+        }
+    }
+
+    #[test]
+    fn each_missing_required_bump_key_is_named() {
+        for key in ["method", "height", "light"] {
+            let e = emboss_err(key, None);
+            assert!(e.contains(&format!("missing key `bump.{key}`")), "{key}: {e}");
+        }
+        for key in ["method", "dudv", "env", "matrix"] {
+            let e = embm_err(key, None);
+            assert!(e.contains(&format!("missing key `bump.{key}`")), "{key}: {e}");
+        }
+    }
+
+    #[test]
+    fn unknown_bump_method_is_rejected_naming_it() {
+        let e = emboss_err("method", Some("\"phong\""));
+        assert!(e.contains("unknown bump method \"phong\" (expected \"emboss\" or \"embm\")"), "{e}");
+        let e = emboss_err("method", Some("\"Emboss\""));
+        assert!(e.contains("unknown bump method \"Emboss\""), "{e}");
+        let e = emboss_err("method", Some("1"));
+        assert!(e.contains("bump.method must be \"emboss\" or \"embm\", not 1"), "{e}");
+    }
+
+    #[test]
+    fn light_needs_a_positive_third_component() {
+        for light in ["[0, 0, 0]", "[0.4, -0.3, -0.87]", "[1, 0, -0.0]"] {
+            let e = emboss_err("light", Some(light));
+            assert!(e.contains("bump.light") && e.contains("third component > 0"), "{light}: {e}");
+        }
+        for light in ["[0, 1]", "[0, 0, 1, 0]", "\"up\"", "[0, \"0\", 1]"] {
+            let e = emboss_err("light", Some(light));
+            assert!(e.contains("bump.light must be an array of 3 numbers [x, y, z]"), "{light}: {e}");
+        }
+    }
+
+    #[test]
+    fn non_finite_bump_numbers_are_rejected() {
+        let cases = [
+            (EMBOSS, OK_TRI, "\"light\": [0, 0, 2]", "\"light\": [0, NaN, 2]", "`NaN` is not a JSON number"),
+            (EMBOSS, OK_TRI, "\"light\": [0, 0, 2]", "\"light\": [0, 0, 2], \"scale\": Infinity", "`Infinity` is not a JSON number"),
+            (EMBOSS, OK_TRI, "\"light\": [0, 0, 2]", "\"light\": [0, 0, 1e39]", "number 1e39 overflows f32"),
+            (EMBM, EMBM_TRI, "[-1, 2]", "[-inf, 2]", "`-inf` is not a JSON number"),
+            (EMBM, EMBM_TRI, "\"matrix\"", "\"reflect\": -1e400, \"matrix\"", "number -1e400 overflows f32"),
+            (EMBM, EMBM_TRI, "\"matrix\"", "\"luminance\": [nan, 0], \"matrix\"", "`nan` is not a JSON number"),
+        ];
+        for (bump, tri, from, to, want) in cases {
+            let json = bumped(&bump.replacen(from, to, 1), tri);
+            let e = err(&json);
+            assert!(e.contains(want) && e.contains("line 6 column"), "{to}: {e}");
+        }
+        // In (s, t) as in (u, v).
+        let e = err(&bumped(EMBM, &EMBM_TRI.replacen("0.75, 1]", "0.75, NaN]", 1)));
+        assert!(e.contains("`NaN` is not a JSON number"), "{e}");
+        let e = err(&bumped(EMBM, &EMBM_TRI.replacen("0.25, 0.5]", "3.5e38, 0.5]", 1)));
+        assert!(e.contains("number 3.5e38 overflows f32"), "{e}");
+    }
+
+    #[test]
+    fn bump_scale_ambient_and_reflect_are_range_checked() {
+        let e = emboss_err("scale", Some("-1"));
+        assert!(e.contains("bump.scale -1 must be finite and >= 0"), "{e}");
+        let e = emboss_err("scale", Some("-1e-300"));
+        assert!(e.contains("bump.scale"), "{e}");
+        for a in ["1.5", "-0.1"] {
+            let e = emboss_err("ambient", Some(a));
+            assert!(e.contains(&format!("bump.ambient {a} is outside [0, 1]")), "{e}");
+        }
+        for r in ["2", "-0.5", "1.0000001"] {
+            let e = embm_err("reflect", Some(r));
+            assert!(e.contains("bump.reflect") && e.contains("outside [0, 1]"), "{r}: {e}");
+        }
+        for (k, v) in [("scale", "\"4\""), ("ambient", "null"), ("reflect", "[0.5]")] {
+            let e = if k == "reflect" { embm_err(k, Some(v)) } else { emboss_err(k, Some(v)) };
+            assert!(e.contains(&format!("bump.{k} must be a number")), "{e}");
+        }
+    }
+
+    #[test]
+    fn bump_shapes_are_checked_naming_the_key() {
+        for m in ["[[1, 0]]", "[[1, 0], [0]]", "[[1, 0], [0, 1], [0, 0]]", "[1, 0, 0, 1]", "[[1, 0], [0, \"1\"]]"] {
+            let e = embm_err("matrix", Some(m));
+            assert!(e.contains("bump.matrix must be 2 rows of 2 numbers [[m00, m01], [m10, m11]]"), "{m}: {e}");
+        }
+        for l in ["[1]", "[1, 0, 0]", "null", "1"] {
+            let e = embm_err("luminance", Some(l));
+            assert!(e.contains("bump.luminance must be an array of 2 numbers [scale, offset]"), "{l}: {e}");
+        }
+        for k in ["dudv", "env"] {
+            let e = embm_err(k, Some("3"));
+            assert!(e.contains(&format!("bump.{k} must be a path (a string), not 3")), "{e}");
+        }
+        let e = emboss_err("height", Some("[\"h.png\"]"));
+        assert!(e.contains("bump.height must be a path"), "{e}");
+        for b in ["null", "1", "\"emboss\"", "[]"] {
+            let e = err(&bumped(b, OK_TRI));
+            assert!(e.contains("expected `bump` as an object"), "{b}: {e}");
+        }
+        let e = err(&bumped(&EMBOSS.replacen("{", "{\"scale\": 1, \"scale\": 2, ", 1), OK_TRI));
+        assert!(e.contains("duplicate key `bump.scale`"), "{e}");
+        let e = err(&bumped(&EMBOSS.replacen("{", "{\"bump\": 1, ", 1), OK_TRI));
+        assert!(e.contains("unknown key `bump.bump`"), "{e}");
+    }
+
+    #[test]
+    fn eight_number_vertices_need_an_embm_bump() {
+        let tri = "[[-1, 1, 0, 1, 0, 0], [1, 1, 0, 1, 1, 0, 0.5, 0.5], [1, -1, 0, 1, 1, 1]]";
+        for scene in [OK.replacen(OK_TRI, tri, 1), bumped(EMBOSS, tri)] {
+            let e = err(&scene);
+            assert!(e.contains("triangle 0 vertex 1 has 8 numbers, expected 6 [x, y, z, w, u, v]"), "{e}");
+        }
+        assert!(err(&bumped(EMBOSS, tri)).contains("this scene has an emboss bump"));
+        assert!(err(&OK.replacen(OK_TRI, tri, 1)).contains("this scene has no bump"));
+    }
+
+    #[test]
+    fn six_number_vertices_are_an_error_in_an_embm_scene() {
+        let tri = EMBM_TRI.replacen("[1, -1, 0, 1, 1, 1, 0.75, 1]", "[1, -1, 0, 1, 1, 1]", 1);
+        let e = err(&bumped(EMBM, &tri));
+        assert!(e.contains("triangle 0 vertex 2 has 6 numbers, but an embm scene needs 8 [x, y, z, w, u, v, s, t]"), "{e}");
+        let e = err(&bumped(EMBM, OK_TRI));
+        assert!(e.contains("triangle 0 vertex 0 has 6 numbers"), "{e}");
+        let e = err(&bumped(EMBM, &EMBM_TRI.replacen(", 0.75, 1]", ", 0.75]", 1)));
+        assert!(e.contains("triangle 0 vertex 2 has 7 numbers"), "{e}");
+        let e = err(&bumped(EMBM, &EMBM_TRI.replacen(", 0.75, 1]", ", 0.75, \"t\"]", 1)));
+        assert!(e.contains("expected a number for triangle 0 vertex 2 t"), "{e}");
+    }
+
+    /// A fresh folder under the system's temporary directory.
+    fn temp_dir(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("texrast_scene_file_{}_{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    #[test]
+    fn load_bump_reads_each_map_and_names_the_field_on_failure() {
+        let dir = temp_dir("load_bump");
+        std::fs::create_dir_all(dir.join("maps")).unwrap();
+        image::ImageBuffer::<image::Luma<u16>, _>::from_fn(4, 2, |x, _| image::Luma([x as u16 * 1000]))
+            .save(dir.join("maps/h.png"))
+            .unwrap();
+        image::RgbImage::from_pixel(2, 2, image::Rgb([128, 255, 7])).save(dir.join("maps/d.png")).unwrap();
+        image::RgbaImage::from_pixel(8, 4, image::Rgba([200, 100, 50, 255])).save(dir.join("sky.png")).unwrap();
+
+        let f = parse_scene(&bumped(EMBOSS, OK_TRI), &dir).unwrap();
+        let Some(BumpTextures::Emboss(h, p)) = f.load_bump(ColorEncoding::Srgb).unwrap() else { panic!() };
+        assert_eq!(p.light, [0.0, 0.0, 1.0]);
+        assert_eq!(h.texture().encoding(), ColorEncoding::Pair16, "heights are never sRGB-decoded");
+        assert!((h.texture().reference_image().texel(3, 0).x - 3000.0 / 65535.0).abs() < 1e-7, "16 bits kept");
+
+        let lum = bump_with(EMBM, "luminance", Some("[1, 0]"));
+        for (bump, with_l) in [(EMBM, false), (lum.as_str(), true)] {
+            let f = parse_scene(&bumped(bump, EMBM_TRI), &dir).unwrap();
+            let Some(BumpTextures::Embm(d, env, _)) = f.load_bump(ColorEncoding::Srgb).unwrap() else { panic!() };
+            assert_eq!(d.luminance().is_some(), with_l);
+            assert_eq!(d.bits(), 8);
+            assert_eq!(env.encoding(), ColorEncoding::Srgb, "env is a colour texture");
+            assert_eq!((env.size().width(), env.size().height()), (8, 4));
+        }
+        let f = parse_scene(&bumped(EMBM, EMBM_TRI), &dir).unwrap();
+        let Some(BumpTextures::Embm(_, env, _)) = f.load_bump(ColorEncoding::Linear).unwrap() else { panic!() };
+        assert_eq!(env.encoding(), ColorEncoding::Linear);
+
+        // Missing files: the field and the path, once.
+        for (bump, tri, key, file) in [
+            (bump_with(EMBOSS, "height", Some("\"nope_h.png\"")), OK_TRI, "bump.height", "nope_h.png"),
+            (bump_with(EMBM, "dudv", Some("\"nope_d.png\"")), EMBM_TRI, "bump.dudv", "nope_d.png"),
+            (bump_with(EMBM, "env", Some("\"nope_e.png\"")), EMBM_TRI, "bump.env", "nope_e.png"),
+        ] {
+            let f = parse_scene(&bumped(&bump, tri), &dir).unwrap();
+            let e = f.load_bump(ColorEncoding::Linear).unwrap_err();
+            assert!(matches!(&e, Error::SceneBumpTexture { field, .. } if *field == key), "{e:?}");
+            let msg = e.to_string();
+            assert!(msg.starts_with(&format!("the scene's bump texture (field `{key}`) ")), "{msg}");
+            assert!(msg.contains(&format!("{file}: cannot be read: ")), "{msg}");
+            assert_eq!(msg.matches(file).count(), 1, "the path once: {msg}");
+        }
+        // A du/dv map that is not RGB: the field, the path once, the reason.
+        let f = parse_scene(&bumped(&bump_with(EMBM, "dudv", Some("\"maps/h.png\"")), EMBM_TRI), &dir).unwrap();
+        let msg = f.load_bump(ColorEncoding::Linear).unwrap_err().to_string();
+        assert!(msg.contains("(field `bump.dudv`)") && msg.contains("cannot be used: a du/dv map must be RGB"), "{msg}");
+        assert_eq!(msg.matches("h.png").count(), 1, "the path once: {msg}");
+        // A corrupt PNG.
+        std::fs::write(dir.join("bad.png"), b"\x89PNG\r\n\x1a\nnot really").unwrap();
+        let f = parse_scene(&bumped(&bump_with(EMBM, "env", Some("\"bad.png\"")), EMBM_TRI), &dir).unwrap();
+        let msg = f.load_bump(ColorEncoding::Linear).unwrap_err().to_string();
+        assert!(msg.contains("(field `bump.env`)") && msg.contains("bad.png: cannot be decoded"), "{msg}");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]

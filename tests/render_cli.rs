@@ -313,3 +313,69 @@ fn every_aa_method_renders_and_bad_aa_values_are_refused_by_name() {
     }
     assert_eq!(std::fs::read(&out).unwrap(), b"keep");
 }
+
+/// A 4x4 one-texel-per-pixel scene with `bump` (JSON text) and vertices
+/// of 6 numbers (8 with `s, t` = `u, v` when `embm`), beside a 4x4 base
+/// texture, all in the test's temporary folder.
+fn bump_scene(name: &str, bump: &str, embm: bool) -> PathBuf {
+    image::RgbaImage::from_pixel(4, 4, image::Rgba([90, 160, 220, 255])).save(tmp(&format!("{name}_base.png"))).unwrap();
+    let v = |x: i32, y: i32, u: i32, w: i32| {
+        if embm { format!("[{x}, {y}, 0, 1, {u}, {w}, {u}, {w}]") } else { format!("[{x}, {y}, 0, 1, {u}, {w}]") }
+    };
+    let (a, b, c, d) = (v(-1, 1, 0, 0), v(1, 1, 1, 0), v(1, -1, 1, 1), v(-1, -1, 0, 1));
+    let json = format!(
+        r#"{{"name": "{name}", "width": 4, "height": 4, "texture": "{name}_base.png", "wrap": "clamp",
+            "bump": {bump},
+            "triangles": [[{a}, {b}, {c}], [{a}, {c}, {d}]]}}"#
+    );
+    let scene = tmp(&format!("{name}.json"));
+    std::fs::write(&scene, json).unwrap();
+    scene
+}
+
+#[test]
+fn bump_texture_errors_name_the_field_and_leave_out_alone() {
+    let out = tmp("bump_bad.png");
+    let o = out.to_str().unwrap();
+    // Maps that exist: a gray height map, an RGB du/dv map, an env map.
+    image::GrayImage::from_pixel(4, 4, image::Luma([128])).save(tmp("bump_h.png")).unwrap();
+    image::RgbImage::from_pixel(4, 4, image::Rgb([128, 128, 255])).save(tmp("bump_d.png")).unwrap();
+    image::RgbaImage::from_pixel(8, 8, image::Rgba([255, 255, 255, 255])).save(tmp("bump_env.png")).unwrap();
+    std::fs::write(tmp("bump_corrupt.png"), b"\x89PNG\r\n\x1a\nnot really").unwrap();
+    let cases = [
+        ("bump_no_height", r#"{"method": "emboss", "height": "bump_nothere_h.png", "light": [0, 0, 1]}"#, false, "bump.height", "bump_nothere_h.png"),
+        ("bump_corrupt_height", r#"{"method": "emboss", "height": "bump_corrupt.png", "light": [0, 0, 1]}"#, false, "bump.height", "cannot be decoded"),
+        ("bump_no_dudv", r#"{"method": "embm", "dudv": "bump_nothere_d.png", "env": "bump_env.png", "matrix": [[0.1, 0], [0, 0.1]]}"#, true, "bump.dudv", "bump_nothere_d.png"),
+        ("bump_gray_dudv", r#"{"method": "embm", "dudv": "bump_h.png", "env": "bump_env.png", "matrix": [[0.1, 0], [0, 0.1]]}"#, true, "bump.dudv", "RGB or RGBA"),
+        ("bump_no_env", r#"{"method": "embm", "dudv": "bump_d.png", "env": "bump_nothere_e.png", "matrix": [[0.1, 0], [0, 0.1]], "luminance": [1, 0]}"#, true, "bump.env", "bump_nothere_e.png"),
+    ];
+    for (name, bump, embm, field, needle) in cases {
+        let scene = bump_scene(name, bump, embm);
+        for mode in ["point", "trilinear"] {
+            let args = [scene.to_str().unwrap(), "--mode", mode, "--out", o, "--frames", "1", "--srgb"];
+            assert_fails_cleanly(&args, &out, &format!("(field `{field}`)"));
+            assert_fails_cleanly(&args, &out, needle);
+        }
+    }
+}
+
+#[test]
+fn bad_bump_objects_and_vertex_counts_are_refused_by_name() {
+    let out = tmp("bump_bad_scene.png");
+    let o = out.to_str().unwrap();
+    let embm = r#"{"method": "embm", "dudv": "d.png", "env": "e.png", "matrix": [[0.1, 0], [0, 0.1]]}"#;
+    let emboss = r#"{"method": "emboss", "height": "h.png", "light": [0, 0, 1]}"#;
+    let cases = [
+        ("bump_unknown_key", r#"{"method": "emboss", "height": "h.png", "light": [0, 0, 1], "shine": 2}"#, false, "unknown key `bump.shine`"),
+        ("bump_other_key", r#"{"method": "emboss", "height": "h.png", "light": [0, 0, 1], "reflect": 0.5}"#, false, "`bump.reflect` is a key of the embm method"),
+        ("bump_unknown_method", r#"{"method": "phong", "height": "h.png"}"#, false, "unknown bump method \"phong\""),
+        ("bump_low_light", r#"{"method": "emboss", "height": "h.png", "light": [0, 1, -0.5]}"#, false, "bump.light"),
+        ("bump_ambient", r#"{"method": "emboss", "height": "h.png", "light": [0, 0, 1], "ambient": 2}"#, false, "bump.ambient 2 is outside [0, 1]"),
+        ("bump_six_in_embm", embm, false, "triangle 0 vertex 0 has 6 numbers, but an embm scene needs 8"),
+        ("bump_eight_in_emboss", emboss, true, "triangle 0 vertex 0 has 8 numbers, expected 6"),
+    ];
+    for (name, bump, eight, needle) in cases {
+        let scene = bump_scene(name, bump, eight);
+        assert_fails_cleanly(&[scene.to_str().unwrap(), "--mode", "point", "--out", o], &out, needle);
+    }
+}
