@@ -311,3 +311,28 @@ fn embm_without_env_coords_and_missing_mips_are_errors() {
     assert!(e.to_string().contains("mip chain"), "{e}");
     assert!(r.render(&scene, Material::bumped(&base, BumpMaps::Emboss(&flat, p)), &RenderOptions::with_mode(FilterMode::Bilinear)).is_ok());
 }
+
+/// llvmpipe's point renders of the two public bump scenes read exact
+/// texels, so they are the formulas at the pixel centres: ours must agree
+/// (the emboss background differs by the clear colour's rounding: 0.7 of
+/// 255 is 178.5, which SCENES.md rounds up and llvmpipe's f32 down).
+#[test]
+fn public_bump_scenes_match_llvmpipe_point_renders() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/peers");
+    let r = Renderer::new(2).unwrap();
+    for (scene, exact) in [("bump_emboss_small", 0.76), ("embm_small", 0.99)] {
+        let file = texrast::scene_file::load_scene(&dir.join(format!("{scene}.json"))).unwrap();
+        let base = file.load_texture(texrast::ColorEncoding::Linear).unwrap();
+        let bump = file.load_bump(texrast::ColorEncoding::Linear).unwrap().unwrap();
+        let img = r.render(&file.scene, Material::bumped(&base, bump.maps()), &RenderOptions::with_mode(FilterMode::Point)).unwrap();
+        let peer = image::open(dir.join(format!("llvmpipe/{scene}__point.png"))).unwrap().to_rgba8();
+        let (mut same, mut worst) = (0usize, 0u8);
+        for (a, b) in img.as_bytes().chunks_exact(4).zip(peer.as_raw().chunks_exact(4)) {
+            let d = (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap();
+            worst = worst.max(d);
+            same += usize::from(d == 0);
+        }
+        let frac = same as f64 / (img.width() * img.height()) as f64;
+        assert!(worst <= 1 && frac >= exact, "{scene}: {frac} exact, worst {worst}");
+    }
+}

@@ -10,26 +10,71 @@
 use super::{BumpMaps, Embm, Emboss, Material};
 use crate::error::Result;
 use crate::framebuffer::pack_unorm8;
-use crate::sampler::{KernelVisitor, Run, SampleKernel, Sampler, UvDerivatives};
-use crate::simd::Simd;
+use crate::sampler::{KernelVisitor, RUN_LEN, Run, SampleKernel, Sampler, UvDerivatives};
+use crate::simd::{Lanes, Simd, WithSimd};
 use glam::{Vec2, Vec3, Vec4};
 
-/// A kernel bound to one map, as a trait object.
+/// A kernel bound to one map, as a trait object. Each call covers a whole
+/// run and enters the instruction set's root (`lanes`), so the per-pixel
+/// filter inside is compiled with the set's features.
 pub(crate) trait MapKernel: Sync {
-    /// The filtered value (linear f32).
-    fn value(&self, uv: Vec2, d: &UvDerivatives) -> Vec4;
-    /// The emboss height slopes ([`SampleKernel::slope`]).
-    fn slopes(&self, uv: Vec2, d: &UvDerivatives) -> Vec2;
+    /// The filtered values (linear f32) of the run's pixels.
+    fn values(&self, lanes: Lanes, run: &Run, out: &mut [Vec4; RUN_LEN]);
+    /// The emboss height slopes of the run's pixels ([`SampleKernel::slope`]).
+    fn slopes(&self, lanes: Lanes, run: &Run, out: &mut [Vec2; RUN_LEN]);
 }
 
 impl<K: SampleKernel> MapKernel for K {
-    #[inline]
-    fn value(&self, uv: Vec2, d: &UvDerivatives) -> Vec4 {
-        self.sample(uv, d)
+    fn values(&self, lanes: Lanes, run: &Run, out: &mut [Vec4; RUN_LEN]) {
+        lanes.dispatch(PerPixel { k: self, run, out, f: Values });
     }
-    #[inline]
-    fn slopes(&self, uv: Vec2, d: &UvDerivatives) -> Vec2 {
-        self.slope(uv, d)
+    fn slopes(&self, lanes: Lanes, run: &Run, out: &mut [Vec2; RUN_LEN]) {
+        lanes.dispatch(PerPixel { k: self, run, out, f: SlopeOf });
+    }
+}
+
+/// What [`PerPixel`] computes per pixel.
+trait PixelFn: Copy {
+    type Out: Copy;
+    fn of<K: SampleKernel>(self, k: &K, uv: Vec2, d: &UvDerivatives) -> Self::Out;
+}
+
+#[derive(Clone, Copy)]
+struct Values;
+impl PixelFn for Values {
+    type Out = Vec4;
+    #[inline(always)]
+    fn of<K: SampleKernel>(self, k: &K, uv: Vec2, d: &UvDerivatives) -> Vec4 {
+        k.sample(uv, d)
+    }
+}
+
+#[derive(Clone, Copy)]
+struct SlopeOf;
+impl PixelFn for SlopeOf {
+    type Out = Vec2;
+    #[inline(always)]
+    fn of<K: SampleKernel>(self, k: &K, uv: Vec2, d: &UvDerivatives) -> Vec2 {
+        k.slope(uv, d)
+    }
+}
+
+/// `f` of each pixel of a run, in the root of an instruction set.
+struct PerPixel<'a, K, F: PixelFn> {
+    k: &'a K,
+    run: &'a Run,
+    out: &'a mut [F::Out; RUN_LEN],
+    f: F,
+}
+
+impl<K: SampleKernel, F: PixelFn> WithSimd for PerPixel<'_, K, F> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, _: S) {
+        let Self { k, run, out, f } = self;
+        for (i, o) in out.iter_mut().enumerate().take(run.len()) {
+            *o = f.of(k, run.uv(i), &run.derivatives(i));
+        }
     }
 }
 
@@ -37,12 +82,13 @@ impl<K: SampleKernel> MapKernel for K {
 pub(crate) trait BumpStage: Sync {
     /// `out[k]`, the base colour of pixel `k` of `run` (RGBA8, linear), becomes
     /// its bump-mapped colour; `env` holds the pixels' environment
-    /// coordinates (EMBM; lane for lane with `run`).
-    fn apply(&self, run: &Run, env: &Run, out: &mut [u32]);
+    /// coordinates (EMBM; lane for lane with `run`). `lanes` is the draw's
+    /// instruction set.
+    fn apply(&self, lanes: Lanes, run: &Run, env: &Run, out: &mut [u32]);
 }
 
 /// The RGBA of a packed linear colour.
-#[inline]
+#[inline(always)]
 fn unpack(c: u32) -> Vec4 {
     let [r, g, b, a] = c.to_le_bytes();
     Vec4::new(r as f32, g as f32, b as f32, a as f32) * (1.0 / 255.0)
@@ -64,24 +110,41 @@ impl<'k> EmbossStage<'k> {
     }
 
     /// The intensity for slopes `g` (level-0 texels).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn intensity(&self, g: Vec2) -> f32 {
-        let n = Vec3::new(self.scale * g.x, self.scale * g.y, 1.0);
+        let (x, y) = (self.scale * g.x, self.scale * g.y);
         // |n| >= 1, so the division is safe; a huge scale makes n the
         // slope direction, and inf / inf is NaN, which max drops to 0.
-        let d = n.dot(self.light) / n.length();
+        let d = (x * self.light.x + y * self.light.y + self.light.z) / (x * x + y * y + 1.0).sqrt();
         self.ambient + (1.0 - self.ambient) * d.max(0.0)
     }
 }
 
-impl BumpStage for EmbossStage<'_> {
-    fn apply(&self, run: &Run, _env: &Run, out: &mut [u32]) {
-        for (k, o) in out.iter_mut().enumerate().take(run.len()) {
-            let g = self.height.slopes(run.uv(k), &run.derivatives(k));
+/// The emboss colours of a run from its slopes, in a set's root.
+struct EmbossShade<'a> {
+    stage: &'a EmbossStage<'a>,
+    g: &'a [Vec2; RUN_LEN],
+    out: &'a mut [u32],
+}
+
+impl WithSimd for EmbossShade<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, _: S) {
+        for (o, g) in self.out.iter_mut().zip(self.g) {
             let base = unpack(*o);
-            let i = self.intensity(g);
+            let i = self.stage.intensity(*g);
             *o = pack_unorm8(Vec4::new(base.x * i, base.y * i, base.z * i, base.w));
         }
+    }
+}
+
+impl BumpStage for EmbossStage<'_> {
+    fn apply(&self, lanes: Lanes, run: &Run, _env: &Run, out: &mut [u32]) {
+        let mut g = [Vec2::ZERO; RUN_LEN];
+        self.height.slopes(lanes, run, &mut g);
+        let n = run.len().min(out.len());
+        lanes.dispatch(EmbossShade { stage: self, g: &g, out: &mut out[..n] });
     }
 }
 
@@ -120,27 +183,44 @@ impl<'k> EmbmStage<'k> {
             signed: (signed.0 as f32, signed.1 as f32),
         }
     }
+
+    /// The signed du, dv of a filtered stored value (clamped to [-1, 1];
+    /// max/min, so NaN becomes -1, not NaN).
+    #[inline(always)]
+    fn signed(&self, q: Vec4) -> (f32, f32) {
+        let (a, c) = self.signed;
+        #[allow(clippy::manual_clamp)]
+        let d = |f: f32| (f * a + c).max(-1.0).min(1.0);
+        (d(q.x), d(q.y))
+    }
 }
 
 impl BumpStage for EmbmStage<'_> {
-    fn apply(&self, run: &Run, env: &Run, out: &mut [u32]) {
-        let (a, c) = self.signed;
+    fn apply(&self, lanes: Lanes, run: &Run, env: &Run, out: &mut [u32]) {
+        let n = run.len().min(out.len());
+        let mut q = [Vec4::ZERO; RUN_LEN];
+        self.dudv.values(lanes, run, &mut q);
+        // The environment lookups: (s', t') with the derivatives of (s, t).
+        let mut moved = env.clone();
         let [m00, m01, m10, m11] = self.matrix;
-        for (k, o) in out.iter_mut().enumerate().take(run.len()) {
-            let (uv, d) = (run.uv(k), run.derivatives(k));
-            let q = self.dudv.value(uv, &d);
-            #[allow(clippy::manual_clamp)] // max/min: NaN becomes -1, not NaN
-            let (du, dv) = ((q.x * a + c).max(-1.0).min(1.0), (q.y * a + c).max(-1.0).min(1.0));
-            let st = env.uv(k);
-            let moved = Vec2::new(st.x + m00 * du + m01 * dv, st.y + m10 * du + m11 * dv);
-            let mut e = self.env.value(moved, &env.derivatives(k));
-            if let Some(l) = self.luminance {
-                let f = (l.value(uv, &d).x * self.lum[0] + self.lum[1]).clamp(0.0, 1.0);
-                e *= f;
+        for (k, q) in q.iter().enumerate().take(n) {
+            let (du, dv) = self.signed(*q);
+            moved.u[k] += m00 * du + m01 * dv;
+            moved.v[k] += m10 * du + m11 * dv;
+        }
+        let mut e = [Vec4::ZERO; RUN_LEN];
+        self.env.values(lanes, &moved, &mut e);
+        if let Some(l) = self.luminance {
+            let mut lum = [Vec4::ZERO; RUN_LEN];
+            l.values(lanes, run, &mut lum);
+            for (e, l) in e.iter_mut().zip(&lum).take(n) {
+                *e *= (l.x * self.lum[0] + self.lum[1]).clamp(0.0, 1.0);
             }
+        }
+        let r = self.reflect;
+        for (o, e) in out[..n].iter_mut().zip(&e) {
             let base = unpack(*o);
-            let r = self.reflect;
-            let mix = base * (1.0 - r) + e * r;
+            let mix = base * (1.0 - r) + *e * r;
             *o = pack_unorm8(Vec4::new(mix.x, mix.y, mix.z, base.w));
         }
     }
@@ -175,7 +255,7 @@ impl<K: SampleKernel> SampleKernel for Bumped<'_, K> {
     fn shade_run_env<S: Simd>(&self, simd: S, run: &Run, env: &Run, out: &mut [u32]) {
         self.base.shade_run(simd, run, out);
         if let Some(stage) = self.stage {
-            stage.apply(run, env, out);
+            stage.apply(simd.lanes(), run, env, out);
         }
     }
 
@@ -183,7 +263,7 @@ impl<K: SampleKernel> SampleKernel for Bumped<'_, K> {
     fn shade_run_scalar(&self, run: &Run, out: &mut [u32]) {
         self.base.shade_run_scalar(run, out);
         if let Some(stage) = self.stage {
-            stage.apply(run, run, out);
+            stage.apply(Lanes::Portable(crate::simd::Portable), run, run, out);
         }
     }
 }

@@ -312,6 +312,12 @@ impl<'t, 'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Slopes<'t, 'a, WU, WV, 
         Vec2::new(level.width() as f32 / l0.width() as f32, level.height() as f32 / l0.height() as f32)
     }
 
+    /// The height of the texel at index `i` of `level`.
+    #[inline(always)]
+    fn stored(&self, level: &Level, i: u32) -> f32 {
+        self.texels.decode.decode(level.texel_at(i)).x
+    }
+
     /// The height of texel `(i, j)` of `level`, wrapped.
     #[inline(always)]
     fn h(&self, level: &Level, i: i32, j: i32) -> f32 {
@@ -325,6 +331,13 @@ impl<'t, 'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Slopes<'t, 'a, WU, WV, 
         let d = Vec2::new(self.h(level, i - 1, j) - self.h(level, i + 1, j), self.h(level, i, j - 1) - self.h(level, i, j + 1));
         d * self.to_level0(level)
     }
+}
+
+/// `lerp(t0, t1, w) - lerp(t2, t3, w)`: the difference of the lookups one
+/// texel before and one after along a line of four texels.
+#[inline(always)]
+fn lerped_difference(t: [f32; 4], w: f32) -> f32 {
+    (t[0] + (t[1] - t[0]) * w) - (t[2] + (t[3] - t[2]) * w)
 }
 
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LevelField for Slopes<'_, '_, WU, WV, D> {
@@ -344,14 +357,28 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LevelField for Slopes<'_, '_, W
     fn bilinear(&self, l: usize, uv: Vec2) -> Vec2 {
         let level = self.texels.level(l);
         let ([i0, j0], [wx, wy]) = Texels::<WU, WV, D>::bilinear_cell(level, uv);
-        let h = |i: i32, j: i32| self.h(level, i, j);
-        let lx = |a: f32, b: f32| a + (b - a) * wx;
-        let ly = |a: f32, b: f32| a + (b - a) * wy;
-        // Rows j0, j0 + 1 at columns i0 - 1 ..= i0 + 2 for x; columns i0,
-        // i0 + 1 at rows j0 - 1 ..= j0 + 2 for y.
-        let gx_row = |j: i32| lx(h(i0 - 1, j), h(i0, j)) - lx(h(i0 + 1, j), h(i0 + 2, j));
-        let gy_col = |i: i32| ly(h(i, j0 - 1), h(i, j0)) - ly(h(i, j0 + 1), h(i, j0 + 2));
-        let g = Vec2::new(ly(gx_row(j0), gx_row(j0 + 1)), lx(gy_col(i0), gy_col(i0 + 1)));
+        // The 4x4 block around the cell less its corners: rows j0, j0 + 1
+        // at columns i0 - 1 ..= i0 + 2 (x), columns i0, i0 + 1 at rows
+        // j0 - 1 ..= j0 + 2 (y); eight wraps, twelve texels (the two shared
+        // ones read twice).
+        let [ax, ay] = level.axes();
+        let w = level.width();
+        // (Written out: array::map's closures were left as calls.)
+        let (wu, wv) = (&self.texels.wrap_u, &self.texels.wrap_v);
+        let col = [wu.wrap(i0 - 1, ax), wu.wrap(i0, ax), wu.wrap(i0 + 1, ax), wu.wrap(i0 + 2, ax)];
+        let row = [wv.wrap(j0 - 1, ay) * w, wv.wrap(j0, ay) * w, wv.wrap(j0 + 1, ay) * w, wv.wrap(j0 + 2, ay) * w];
+        macro_rules! t {
+            ($r:literal, $c:literal) => {
+                self.stored(level, row[$r] + col[$c])
+            };
+        }
+        let x0 = [t!(1, 0), t!(1, 1), t!(1, 2), t!(1, 3)];
+        let x1 = [t!(2, 0), t!(2, 1), t!(2, 2), t!(2, 3)];
+        let y0 = [t!(0, 1), t!(1, 1), t!(2, 1), t!(3, 1)];
+        let y1 = [t!(0, 2), t!(1, 2), t!(2, 2), t!(3, 2)];
+        let (gx0, gx1) = (lerped_difference(x0, wx), lerped_difference(x1, wx));
+        let (gy0, gy1) = (lerped_difference(y0, wy), lerped_difference(y1, wy));
+        let g = Vec2::new(gx0 + (gx1 - gx0) * wy, gy0 + (gy1 - gy0) * wx);
         g * self.to_level0(level)
     }
     #[inline(always)]

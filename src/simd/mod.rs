@@ -196,6 +196,8 @@ pub(crate) trait Simd: Copy + Send + Sync + fmt::Debug + 'static {
     /// The 16-bit lane arithmetic of the scalar fixed-point filters in
     /// this set's roots (`pmulhrsw` itself from SSSE3 on).
     type Pair: PairMath;
+    /// The token as a value (to hand on through a trait object).
+    fn lanes(self) -> Lanes;
     /// Runs `op` in a function compiled with this set's features.
     fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output;
     /// SSE4.1, where this set includes it.
@@ -219,6 +221,10 @@ pub(crate) struct Portable;
 impl Simd for Portable {
     const SET: InstructionSet = InstructionSet::Portable;
     type Pair = Portable;
+    #[inline(always)]
+    fn lanes(self) -> Lanes {
+        Lanes::Portable(self)
+    }
     #[inline(always)]
     fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output {
         op.with_simd(self)

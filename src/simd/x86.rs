@@ -90,6 +90,10 @@ macro_rules! token {
             const SET: InstructionSet = InstructionSet::$set;
             type Pair = Sse41;
             #[inline(always)]
+            fn lanes(self) -> super::Lanes {
+                super::Lanes::$set(self)
+            }
+            #[inline(always)]
             fn vectorize<Op: WithSimd>(self, op: Op) -> Op::Output {
                 // SAFETY: the token exists only where the CPU has the root's features.
                 unsafe { $root(self, op) }
