@@ -44,6 +44,13 @@ case_tests! {
     nan_inf_and_denormal_sampler_inputs_give_defined_finite_output => "nan_inf_denormal_sampler_inputs",
     denormal_vertices_render_like_normal_ones => "denormal_vertices",
     anti_aliasing_is_watertight_tiling_free_and_exact_at_the_extremes => "anti_aliasing_extremes",
+    bump_1x1_and_1xn_height_maps_have_no_gradient_across_and_the_analytic_one_along => "bump_tiny_height_maps_1x1_1xn",
+    bump_heights_0_and_1_render_the_plain_scene_times_the_flat_intensity => "bump_heights_0_and_1",
+    bump_scale_0_is_flat_and_1e6_stays_within_ambient_and_base => "bump_scale_0_and_1e6",
+    bump_grazing_light_stays_within_ambient_and_base => "bump_grazing_light",
+    embm_dudv_at_the_ends_shifts_the_lookup_by_the_matrix_columns => "embm_dudv_at_minus_1_and_plus_1",
+    embm_matrix_1e7_periods_away_meets_its_f32_bound => "embm_matrix_1e7_periods",
+    bump_16_bit_maps_keep_their_precision => "bump_16_bit_maps",
     huge_8192_target_is_written_everywhere_with_exact_uv => "huge_target_8192x8192",
     texture_16384_square_renders_exact_texels_and_means => "texture_16384x16384",
 }

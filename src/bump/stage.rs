@@ -60,7 +60,12 @@ pub(crate) struct EmbossStage<'k> {
 impl<'k> EmbossStage<'k> {
     pub(crate) fn new(height: &'k dyn MapKernel, p: &Emboss) -> Self {
         let l = p.light;
-        Self { height, scale: p.scale as f32, light: Vec3::new(l[0] as f32, l[1] as f32, l[2] as f32), ambient: p.ambient as f32 }
+        // Past 1e18 the normal is the slope direction to f32 precision for
+        // any gradient a 16-bit map has (>= 2^-16 per texel); clamping keeps
+        // scale * g and its square finite (no inf length) and scale * 0 = 0
+        // (f32 inf * 0 would be NaN: the ambient term on flat texels).
+        let scale = p.scale.min(1e18) as f32;
+        Self { height, scale, light: Vec3::new(l[0] as f32, l[1] as f32, l[2] as f32), ambient: p.ambient as f32 }
     }
 
     /// The intensity for slopes `g` (level-0 texels).
@@ -68,7 +73,7 @@ impl<'k> EmbossStage<'k> {
     pub(crate) fn intensity(&self, g: Vec2) -> f32 {
         let n = Vec3::new(self.scale * g.x, self.scale * g.y, 1.0);
         // |n| >= 1, so the division is safe; a huge scale makes n the
-        // slope direction, and inf / inf is NaN, which max drops to 0.
+        // slope direction (scale <= 1e18 keeps |n|^2 below f32::MAX).
         let d = n.dot(self.light) / n.length();
         self.ambient + (1.0 - self.ambient) * d.max(0.0)
     }

@@ -181,6 +181,48 @@ pub fn cases() -> Vec<Case> {
             heavy: false,
             run: anti_aliasing_extremes,
         },
+        Case {
+            name: "bump_tiny_height_maps_1x1_1xn",
+            stable_by: "gradient taps wrap by integer index like any texel; a one-texel axis reads the same texel at +-1 (gradient exactly 0)",
+            heavy: false,
+            run: bump_tiny_height_maps,
+        },
+        Case {
+            name: "bump_heights_0_and_1",
+            stable_by: "heights kept as UNORM16 (8-bit q x 257 exact); equal taps subtract to exactly 0, so n = (0, 0, 1)",
+            heavy: false,
+            run: bump_constant_heights,
+        },
+        Case {
+            name: "bump_scale_0_and_1e6",
+            stable_by: "n = (s gx, s gy, 1) / |n| with |n| >= 1; the f32 stage clamps scale to 1e18 (already the slope direction) so |n|^2 stays finite and a 0 gradient stays flat (f32 inf * 0 = NaN fell to the ambient term)",
+            heavy: false,
+            run: bump_scale_extremes,
+        },
+        Case {
+            name: "bump_grazing_light",
+            stable_by: "light normalised in f64 on construction (z > 0 checked); intensity clamped by max(0, n . l)",
+            heavy: false,
+            run: bump_grazing_light,
+        },
+        Case {
+            name: "embm_dudv_at_minus_1_and_plus_1",
+            stable_by: "signed d = f a + c clamped to [-1, 1] with max/min (q = 0 read as 1); env lookup through the uv paths",
+            heavy: false,
+            run: embm_dudv_at_the_ends,
+        },
+        Case {
+            name: "embm_matrix_1e7_periods",
+            stable_by: "(s, t) rebased per triangle in f64 before f32; the matrix offset is added in f32 after rebasing (the limit: its ulp)",
+            heavy: false,
+            run: embm_matrix_far,
+        },
+        Case {
+            name: "bump_16_bit_maps",
+            stable_by: "heights and du/dv stored as UNORM16 (Pair16) and filtered in f32, never rounded to 8 bits",
+            heavy: false,
+            run: bump_sixteen_bit_maps,
+        },
     ]
 }
 
@@ -1292,5 +1334,427 @@ fn denormal_vertices() -> Outcome {
     let (n, _) = image_diff(&render1(&s, &tex, FilterMode::Trilinear), &reference);
     o.check("denormal z and uv offsets: pixels differing", n as f64, 0.0);
     o.detail = "whole-triangle clip scales 1e-40 (f32 denormal) to 5e-320 (f64 denormal)".into();
+    o
+}
+
+// ---------------------------------------------------------------- bump mapping
+
+/// Every filter mode (the bump scenes are small, so all are cheap).
+fn bump_modes() -> Vec<FilterMode> {
+    FilterMode::all()
+}
+
+/// A height map of UNORM16 values `f(x, y)`, with its chain.
+fn height_map(w: u32, h: u32, f: impl Fn(u32, u32) -> u16) -> HeightMap {
+    let data: Vec<u16> = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| f(x, y)).collect();
+    let mut m = HeightMap::from_unorm16(w, h, &data).unwrap();
+    m.build_mips();
+    m
+}
+
+/// A du/dv map of `bits`-bit integers `f(x, y)`, with its chains.
+fn dudv_map(w: u32, h: u32, bits: u32, f: impl Fn(u32, u32) -> [u16; 3]) -> DudvMap {
+    let texels: Vec<[u16; 3]> = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| f(x, y)).collect();
+    let mut m = DudvMap::from_channels(w, h, bits, &texels, true).unwrap();
+    m.build_mips();
+    m
+}
+
+/// A base colour texture with every channel in [40, 255] (so `ambient *
+/// base` is a few steps above 0 and a NaN packed to 0 shows), with its chain.
+fn bump_base() -> Texture {
+    let mut rng = Rng(77);
+    let bytes: Vec<u8> = (0..32 * 32).flat_map(|_| {
+        let mut c = [255u8; 4];
+        for x in &mut c[..3] {
+            *x = 40 + (rng.next_u64() % 216) as u8;
+        }
+        c
+    }).collect();
+    let mut t = Texture::from_rgba8(32, 32, &bytes, ColorEncoding::Linear).unwrap();
+    t.build_mips();
+    t
+}
+
+/// The receding plane the emboss cases draw (LODs from magnification to
+/// several levels down, so every mode reads its levels).
+fn bump_plane() -> Scene {
+    scenes::grazing_plane(64, 48, 30.0, 3.0, Wrap::both(WrapMode::Repeat)).unwrap()
+}
+
+/// Largest RGB difference (1/255) between `bumped` and `plain` times `f`
+/// (rounded), and alpha differences.
+fn scaled_diff(bumped: &Image, plain: &Image, f: f64) -> f64 {
+    let mut worst = 0.0f64;
+    for (b, p) in bumped.as_bytes().chunks_exact(4).zip(plain.as_bytes().chunks_exact(4)) {
+        for k in 0..3 {
+            let want = (f64::from(p[k]) * f).round().clamp(0.0, 255.0);
+            worst = worst.max((f64::from(b[k]) - want).abs());
+        }
+        worst = worst.max(f64::from(b[3].abs_diff(p[3])));
+    }
+    worst
+}
+
+/// How far (1/255) any RGB channel of `bumped` falls outside
+/// [`lo` x plain, plain]: 0 when every pixel's colour is within the
+/// emboss range (a NaN packed to 0 falls below it).
+fn outside_range(bumped: &Image, plain: &Image, lo: f64) -> f64 {
+    let mut worst = 0.0f64;
+    for (b, p) in bumped.as_bytes().chunks_exact(4).zip(plain.as_bytes().chunks_exact(4)) {
+        for k in 0..3 {
+            let (b, p) = (f64::from(b[k]), f64::from(p[k]));
+            worst = worst.max(lo * p - b).max(b - p);
+        }
+    }
+    worst
+}
+
+/// Pixels whose RGB differs from `plain` times `f` by more than one step.
+fn pixels_changed(bumped: &Image, plain: &Image, f: f64) -> usize {
+    bumped
+        .as_bytes()
+        .chunks_exact(4)
+        .zip(plain.as_bytes().chunks_exact(4))
+        .filter(|(b, p)| (0..3).any(|k| (f64::from(b[k]) - f64::from(p[k]) * f).abs() > 1.0))
+        .count()
+}
+
+fn emboss_render(r: &Renderer, s: &Scene, base: &Texture, h: &HeightMap, p: Emboss, mode: FilterMode) -> Image {
+    r.render(s, Material::bumped(base, BumpMaps::Emboss(h, p)), &RenderOptions::with_mode(mode)).unwrap()
+}
+
+/// The flat intensity `ambient + (1 - ambient) light.z`.
+fn flat_intensity(p: &Emboss) -> f64 {
+    p.ambient + (1.0 - p.ambient) * p.light[2]
+}
+
+fn bump_tiny_height_maps() -> Outcome {
+    let mut o = Outcome::default();
+    let r = Renderer::new(2).unwrap();
+    let base = bump_base();
+    let p = Emboss::new(6.0, [0.3, -0.2, 0.9], 0.15).unwrap();
+    // 1x1: every gradient is h - h = 0 under every wrap.
+    let one = height_map(1, 1, |_, _| 30000);
+    let mut worst = 0.0f64;
+    for wrap in [WrapMode::Repeat, WrapMode::Clamp, WrapMode::Mirror] {
+        let s = scenes::grazing_plane(64, 48, 30.0, 3.0, Wrap::both(wrap)).unwrap();
+        for mode in bump_modes() {
+            let plain = r.render(&s, &base, &RenderOptions::with_mode(mode)).unwrap();
+            worst = worst.max(scaled_diff(&emboss_render(&r, &s, &base, &one, p, mode), &plain, flat_intensity(&p)));
+        }
+    }
+    o.check("1x1 height map, every mode and wrap: against plain x flat intensity (1/255)", worst, 1.0);
+    // 1xN and Nx1 ramps (4000 / 65535 per texel) on a quad of constant
+    // colour with uv over [0, 1]: the one-texel axis has no gradient
+    // (every row, or column, constant) and the interior matches the
+    // analytic normal of the ramp in every mode (the LOD is below 0, so
+    // every mode reads level 0).
+    let colour = [200u8, 160, 120, 255];
+    let mut flat = Texture::from_fn(32, 32, ColorEncoding::Linear, |_, _| colour).unwrap();
+    flat.build_mips();
+    let n = 8u32;
+    let quad = scenes::textured_quad(32, 32, 1.0, flat.size(), Wrap::both(WrapMode::Clamp), [0.0, 0.0]).unwrap();
+    let g = -8000.0 / 65535.0;
+    let (mut spread, mut interior) = (0.0f64, 0.0f64);
+    for (tall, map, want) in [
+        (true, height_map(1, n, |_, y| (4000 * y) as u16), p.intensity([0.0, g])),
+        (false, height_map(n, 1, |x, _| (4000 * x) as u16), p.intensity([g, 0.0])),
+    ] {
+        for mode in bump_modes() {
+            let img = emboss_render(&r, &quad, &flat, &map, p, mode);
+            for a in 0..32 {
+                let line: Vec<u8> = (0..32).map(|b| if tall { img.pixel(b, a)[0] } else { img.pixel(a, b)[0] }).collect();
+                let (lo, hi) = (line.iter().min().unwrap(), line.iter().max().unwrap());
+                spread = spread.max(f64::from(hi - lo));
+                // Taps one texel either side stay inside the ramp (and
+                // EWA's support too) on lines 9..=22.
+                if (9..=22).contains(&a) {
+                    let expect = (f64::from(colour[0]) * want).round();
+                    interior = interior.max((f64::from(line[0]) - expect).abs());
+                }
+            }
+        }
+    }
+    o.check("1xN / Nx1 ramps, every mode: spread along the one-texel axis (1/255)", spread, 0.0);
+    o.check("1xN / Nx1 ramps, every mode: interior against the analytic normal (1/255)", interior, 1.0);
+    o.detail = format!("{} modes; 1x1 under repeat, clamp, mirror; 1x{n} and {n}x1 ramps with clamp", bump_modes().len());
+    o
+}
+
+fn bump_constant_heights() -> Outcome {
+    let mut o = Outcome::default();
+    let r = Renderer::new(2).unwrap();
+    let (base, plane) = (bump_base(), bump_plane());
+    let p = Emboss::new(5.0, [0.5, 0.4, 0.6], 0.2).unwrap();
+    let maps = [
+        ("0 (16-bit)", height_map(16, 16, |_, _| 0)),
+        ("1 (16-bit)", height_map(16, 16, |_, _| 65535)),
+        ("0 (8-bit)", { let mut m = HeightMap::from_unorm8(16, 16, &[0; 256]).unwrap(); m.build_mips(); m }),
+        ("1 (8-bit)", { let mut m = HeightMap::from_unorm8(16, 16, &[255; 256]).unwrap(); m.build_mips(); m }),
+    ];
+    for (name, map) in &maps {
+        let mut worst = 0.0f64;
+        for mode in bump_modes() {
+            let plain = r.render(&plane, &base, &RenderOptions::with_mode(mode)).unwrap();
+            worst = worst.max(scaled_diff(&emboss_render(&r, &plane, &base, map, p, mode), &plain, flat_intensity(&p)));
+        }
+        o.check(format!("heights {name} everywhere, every mode: against plain x flat intensity (1/255)"), worst, 1.0);
+    }
+    o.detail = format!("flat intensity {:.4}; {} modes", flat_intensity(&p), bump_modes().len());
+    o
+}
+
+/// Seeded 8-bit height noise (every texel a new height: the steepest
+/// gradients a map has), with its chain.
+fn noise_heights(w: u32, h: u32, seed: u64) -> HeightMap {
+    let mut rng = Rng(seed);
+    let data: Vec<u8> = (0..w * h).map(|_| rng.next_u64() as u8).collect();
+    let mut m = HeightMap::from_unorm8(w, h, &data).unwrap();
+    m.build_mips();
+    m
+}
+
+fn bump_scale_extremes() -> Outcome {
+    let mut o = Outcome::default();
+    let r = Renderer::new(2).unwrap();
+    let (base, plane) = (bump_base(), bump_plane());
+    let map = noise_heights(32, 32, 5);
+    let light = [0.4, -0.3, 0.87];
+    let flat = Emboss::new(0.0, light, 0.2).unwrap();
+    let mut worst_flat = 0.0f64;
+    let mut detail = vec![];
+    for mode in bump_modes() {
+        let plain = r.render(&plane, &base, &RenderOptions::with_mode(mode)).unwrap();
+        worst_flat = worst_flat.max(scaled_diff(&emboss_render(&r, &plane, &base, &map, flat, mode), &plain, flat_intensity(&flat)));
+    }
+    o.check("scale 0 on height noise, every mode: against plain x flat intensity (1/255)", worst_flat, 1.0);
+    let constant = height_map(8, 8, |_, _| 30000);
+    let saturated: Vec<Image> = {
+        let p = Emboss::new(1e6, light, 0.2).unwrap();
+        bump_modes().into_iter().map(|mode| emboss_render(&r, &plane, &base, &map, p, mode)).collect()
+    };
+    for scale in [1e6, 1e30, f64::MAX] {
+        let p = Emboss::new(scale, light, 0.2).unwrap();
+        let (mut worst, mut worst_flat, mut vs_1e6) = (0.0f64, 0.0f64, 0.0f64);
+        let mut changed = 0usize;
+        for (k, mode) in bump_modes().into_iter().enumerate() {
+            let plain = r.render(&plane, &base, &RenderOptions::with_mode(mode)).unwrap();
+            let img = emboss_render(&r, &plane, &base, &map, p, mode);
+            worst = worst.max(outside_range(&img, &plain, p.ambient));
+            changed += image_diff(&img, &plain).0;
+            worst_flat = worst_flat.max(scaled_diff(&emboss_render(&r, &plane, &base, &constant, p, mode), &plain, flat_intensity(&p)));
+            if mode == FilterMode::Point {
+                vs_1e6 = vs_1e6.max(max_diff(&img, &saturated[k]));
+            }
+        }
+        o.check(format!("scale {scale:e}, every mode: colour outside [ambient x base, base] (1/255)"), worst, 1.0);
+        o.check(format!("scale {scale:e} on a constant map: against plain x flat intensity (1/255)"), worst_flat, 1.0);
+        if scale > 1e6 {
+            // Point reads level-0 texels of an 8-bit map: a gradient is 0
+            // or |g| >= 1/255, so at 1e6 the normal is already the slope
+            // direction and larger scales change nothing. (Filtered
+            // gradients can be arbitrarily small, so other modes still move.)
+            o.check(format!("scale {scale:e} against scale 1e6 on height noise, point (1/255)"), vs_1e6, 1.0);
+        }
+        detail.push(format!("scale {scale:e}: {changed} of {} pixels differ from the plain render", bump_modes().len() * 64 * 48));
+    }
+    o.detail = detail.join("; ");
+    o
+}
+
+fn bump_grazing_light() -> Outcome {
+    let mut o = Outcome::default();
+    let r = Renderer::new(2).unwrap();
+    let (base, plane) = (bump_base(), bump_plane());
+    let map = noise_heights(32, 32, 6);
+    let constant = height_map(8, 8, |_, _| 20000);
+    let (mut worst, mut worst_flat) = (0.0f64, 0.0f64);
+    for light in [[1.0, 0.0, 1e-6], [0.0, -1.0, 1e-6], [-0.7, 0.7, 1e-6]] {
+        let p = Emboss::new(4.0, light, 0.25).unwrap();
+        for mode in bump_modes() {
+            let plain = r.render(&plane, &base, &RenderOptions::with_mode(mode)).unwrap();
+            worst = worst.max(outside_range(&emboss_render(&r, &plane, &base, &map, p, mode), &plain, p.ambient));
+            worst_flat = worst_flat.max(scaled_diff(&emboss_render(&r, &plane, &base, &constant, p, mode), &plain, flat_intensity(&p)));
+        }
+    }
+    o.check("light.z = 1e-6 on height noise, every mode: colour outside [ambient x base, base] (1/255)", worst, 1.0);
+    o.check("light.z = 1e-6 on a constant map: against plain x (ambient + (1 - ambient) light.z) (1/255)", worst_flat, 1.0);
+    o.detail = "lights (1, 0, 1e-6), (0, -1, 1e-6), (-0.7, 0.7, 1e-6), normalised on construction".into();
+    o
+}
+
+/// The plane with environment coordinates `st = uv / 2 + 1/8`.
+fn embm_plane() -> (Scene, Scene) {
+    let plane = bump_plane();
+    let st = |uv: [f64; 2]| [uv[0] * 0.5 + 0.125, uv[1] * 0.5 + 0.125];
+    let env: Vec<_> = plane.triangles().iter().map(|t| t.map(|v| st(v.uv))).collect();
+    (plane.clone().with_env_coords(env).unwrap(), plane)
+}
+
+/// `plane` with uv replaced by its environment coordinates plus `shift`.
+fn st_plus(plane: &Scene, shift: [f64; 2]) -> Scene {
+    let tris = plane
+        .triangles()
+        .iter()
+        .map(|t| t.map(|v| Vertex { uv: [v.uv[0] * 0.5 + 0.125 + shift[0], v.uv[1] * 0.5 + 0.125 + shift[1]], ..v }))
+        .collect();
+    Scene::new("st", plane.width(), plane.height(), plane.wrap(), plane.clear(), tris).unwrap()
+}
+
+fn embm_dudv_at_the_ends() -> Outcome {
+    let mut o = Outcome::default();
+    let r = Renderer::new(2).unwrap();
+    let (scene, plane) = embm_plane();
+    let base = bump_base();
+    // Opaque noise (EMBM keeps the base's alpha).
+    let env = {
+        let mut rng = Rng(12);
+        let bytes: Vec<u8> = (0..64 * 32).flat_map(|_| [rng.next_u64() as u8, rng.next_u64() as u8, rng.next_u64() as u8, 255]).collect();
+        let mut t = Texture::from_rgba8(64, 32, &bytes, ColorEncoding::Linear).unwrap();
+        t.build_mips();
+        t
+    };
+    let m = [[0.25, 0.125], [-0.0625, 0.375]];
+    let p = Embm::new(m, 1.0, None).unwrap();
+    let (mut worst, mut differing, mut one_step) = (0.0f64, 0usize, 0usize);
+    let mut renders = 0;
+    for (bits, lo, lo0, hi) in [(8u32, 1u16, 0u16, 255u16), (16, 1, 0, 65535)] {
+        // -1 stored as 1 and as 0 (read as 1), +1 as the largest value.
+        for (du, dv, qu, qv) in [(-1.0, -1.0, lo, lo0), (1.0, -1.0, hi, lo), (-1.0, 1.0, lo0, hi), (1.0, 1.0, hi, hi)] {
+            let map = dudv_map(8, 8, bits, |_, _| [qu, qv, 0]);
+            let want_scene = st_plus(&plane, [m[0][0] * du + m[0][1] * dv, m[1][0] * du + m[1][1] * dv]);
+            for mode in bump_modes() {
+                let opts = RenderOptions::with_mode(mode);
+                let got = r.render(&scene, Material::bumped(&base, BumpMaps::Embm(&map, &env, p)), &opts).unwrap();
+                let want = r.render(&want_scene, &env, &opts).unwrap();
+                let (n, d) = image_diff(&got, &want);
+                worst = worst.max(f64::from(d));
+                one_step = one_step.max(n);
+                differing = differing.max(pixels_changed(&got, &want, 1.0));
+                renders += 1;
+            }
+        }
+    }
+    o.check("du, dv = +-1 (8 and 16 bit), every mode: against env at (s, t) + matrix columns (1/255)", worst, 1.0);
+    o.check(format!("pixels off by more than one step in the worst render (of {})", 64 * 48), differing as f64, 0.0);
+    o.detail = format!(
+        "{renders} renders; matrix {m:?}, reflect 1; up to {one_step} pixels of a render one step off (the stage's f32 blend rounds where the plain path does not)"
+    );
+    o
+}
+
+/// The f32 spacing at `x` (its ulp).
+fn ulp32(x: f64) -> f64 {
+    let x = x.abs() as f32;
+    f64::from(f32::from_bits(x.to_bits() + 1) - x)
+}
+
+fn embm_matrix_far() -> Outcome {
+    let mut o = Outcome::default();
+    let r = Renderer::new(2).unwrap();
+    let mut env = index_texture();
+    env.build_mips();
+    let black = {
+        let mut t = Texture::from_fn(4, 4, ColorEncoding::Linear, |_, _| [0, 0, 0, 255]).unwrap();
+        t.build_mips();
+        t
+    };
+    // (s, t) = uv, one texel of the 256x256 index map per pixel, so a
+    // point-sampled pixel names the texel its (s', t') fell in.
+    let (w, h) = (64u32, 48u32);
+    let quad = scenes::textured_quad(w, h, 1.0, env.size(), Wrap::both(WrapMode::Repeat), [0.3, 0.6]).unwrap();
+    let st: Vec<_> = quad.triangles().iter().map(|t| t.map(|v| v.uv)).collect();
+    let scene = quad.clone().with_env_coords(st).unwrap();
+    let ones = dudv_map(4, 4, 16, |_, _| [65535, 65535, 0]);
+    let m0 = [[0.25, 0.125], [0.0, 0.375]];
+    let render = |m: [[f64; 2]; 2], mode: FilterMode| {
+        let p = Embm::new(m, 1.0, None).unwrap();
+        r.render(&scene, Material::bumped(&black, BumpMaps::Embm(&ones, &env, p)), &RenderOptions::with_mode(mode)).unwrap()
+    };
+    let reduced = render(m0, FilterMode::Point);
+    let n = f64::from(INDEX_SIDE);
+    let mut detail = vec![];
+    for k in [1e1, 1e3, 1e4, 1e5, 1e6, 1e7] {
+        // du = dv = 1: s' = s + m00 + m01 + k, k whole periods.
+        let far = render([[m0[0][0] + k, m0[0][1]], [m0[1][0], m0[1][1] + k]], FilterMode::Point);
+        let mut err = 0.0f64;
+        for (a, b) in far.as_bytes().chunks_exact(4).zip(reduced.as_bytes().chunks_exact(4)) {
+            for c in 0..2 {
+                let d = (f64::from(a[c]) - f64::from(b[c])).rem_euclid(n);
+                err = err.max(d.min(n - d));
+            }
+        }
+        // s' = s + m d rounds to f32 at |s'| ~ k: half an ulp of k
+        // periods, in texels, plus the texel the point sample may cross into.
+        let bound = 0.5 * ulp32(k + 2.0) * n + 1.0;
+        o.check(format!("matrix + {k:e} periods, point: texel error vs the reduced matrix (texels)"), err, bound);
+        let mut modes_diff = 0u8;
+        if k <= 1e3 {
+            for mode in bump_modes() {
+                modes_diff = modes_diff.max(image_diff(&render([[m0[0][0] + k, m0[0][1]], [m0[1][0], m0[1][1] + k]], mode), &render(m0, mode)).1);
+            }
+        }
+        detail.push(format!("{k:e}: {err} texels{}", if k <= 1e3 { format!(" (every mode: max diff {modes_diff})") } else { String::new() }));
+    }
+    o.detail = format!(
+        "LIMIT: s' is f32 after rebasing (s in [0, 1) + the matrix offset), so its error is half an f32 ulp of |m d| periods: \
+         1 texel of a 256 map near 1e4 periods, the whole period at 1e7; {}",
+        detail.join(", ")
+    );
+    o
+}
+
+fn bump_sixteen_bit_maps() -> Outcome {
+    let mut o = Outcome::default();
+    let r = Renderer::new(2).unwrap();
+    let colour = [200u8, 200, 200, 255];
+    let mut flat = Texture::from_fn(32, 32, ColorEncoding::Linear, |_, _| colour).unwrap();
+    flat.build_mips();
+    let quad = scenes::textured_quad(32, 32, 1.0, flat.size(), Wrap::both(WrapMode::Clamp), [0.0, 0.0]).unwrap();
+    // A 16-bit ramp of 40 / 65535 per texel (a sixth of an 8-bit step): the
+    // 8-bit rounding of it is a staircase whose gradients are 0 or 1 / 255.
+    let h16 = |x: u32| 20000 + 40 * x as u16;
+    let wide = height_map(32, 32, |x, _| h16(x));
+    let rounded = {
+        let data: Vec<u8> = (0..32 * 32).map(|i| (f64::from(h16(i % 32)) / 257.0).round() as u8).collect();
+        let mut m = HeightMap::from_unorm8(32, 32, &data).unwrap();
+        m.build_mips();
+        m
+    };
+    let p = Emboss::new(300.0, [0.6, 0.0, 0.8], 0.1).unwrap();
+    let expect = (f64::from(colour[0]) * p.intensity([-80.0 / 65535.0, 0.0])).round();
+    let (mut worst16, mut worst8) = (0.0f64, 0.0f64);
+    for mode in bump_modes() {
+        let a = emboss_render(&r, &quad, &flat, &wide, p, mode);
+        let b = emboss_render(&r, &quad, &flat, &rounded, p, mode);
+        for y in 0..32 {
+            for x in 9..=22 {
+                worst16 = worst16.max((f64::from(a.pixel(x, y)[0]) - expect).abs());
+                worst8 = worst8.max((f64::from(b.pixel(x, y)[0]) - expect).abs());
+            }
+        }
+    }
+    o.check("16-bit height ramp (40/65535 per texel), every mode: against its analytic normal (1/255)", worst16, 1.0);
+    // A 16-bit du of 26 / 32767 (8-bit rounds it to 0) times a matrix
+    // entry that makes it a quarter period: the lookup moves 64 texels.
+    let mut env = index_texture();
+    env.build_mips();
+    let black = Texture::from_fn(4, 4, ColorEncoding::Linear, |_, _| [0, 0, 0, 255]).unwrap();
+    let eq = scenes::textured_quad(64, 48, 1.0, env.size(), Wrap::both(WrapMode::Repeat), [0.0, 0.0]).unwrap();
+    let st: Vec<_> = eq.triangles().iter().map(|t| t.map(|v| v.uv)).collect();
+    let scene = eq.clone().with_env_coords(st).unwrap();
+    let small = dudv_map(4, 4, 16, |_, _| [32768 + 26, 32768, 0]);
+    let p = Embm::new([[0.25 * 32767.0 / 26.0, 0.0], [0.0, 0.0]], 1.0, None).unwrap();
+    let img = r.render(&scene, Material::bumped(&black, BumpMaps::Embm(&small, &env, p)), &RenderOptions::with_mode(FilterMode::Point)).unwrap();
+    let mut wrong = 0usize;
+    for y in 0..48 {
+        for x in 0..64 {
+            let px = img.pixel(x, y);
+            wrong += usize::from(px[0] != ((x + 64) % 256) as u8 || px[1] != y as u8);
+        }
+    }
+    o.check("16-bit du = 26/32767 x matrix = a quarter period: pixels not shifted exactly 64 texels", wrong as f64, 0.0);
+    o.detail = format!("the 8-bit rounding of the height ramp is off by up to {worst8} / 255 (its gradients are 0 or 1/255)");
     o
 }
