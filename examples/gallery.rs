@@ -13,8 +13,8 @@ use std::process::ExitCode;
 use texrast::gallery::{magnified_quad, perspective_quad, side_by_side, tiled_floor, tilted_square};
 use texrast::scenes::{checker, edge_scene, grazing_plane, grid_texture};
 use texrast::{
-    AaMode, ColorEncoding, FilterMode, Image, Interpolation, LodGranularity, LodModel, RenderOptions, Renderer,
-    Scene, Texture, Wrap, WrapMode,
+    AaMode, BumpTextures, ColorEncoding, DudvMap, Embm, Emboss, FilterMode, HeightMap, Image, Interpolation,
+    LodGranularity, LodModel, Material, RenderOptions, Renderer, Scene, Texture, Wrap, WrapMode,
 };
 
 /// Width of each panel.
@@ -34,6 +34,8 @@ struct Artifact {
     /// Each panel rendered at 1/zoom of the panel size and enlarged by
     /// pixel replication, so single pixels (staircases, samples) show.
     zoom: u32,
+    /// Bump maps per panel (empty, or `None` for a panel: plain texturing).
+    bumps: Vec<Option<BumpTextures>>,
 }
 
 /// `opts(mode)` with anti-aliasing `aa`.
@@ -78,7 +80,7 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
     let repeat = Wrap::both(WrapMode::Repeat);
     let fine_checker = with_mips(checker(256, 256, 32)?);
     let grid = with_mips(grid_texture(256, 256)?);
-    Ok(vec![
+    let mut v = vec![
         Artifact {
             file: "pixelization.png",
             what: "a 64x64 grid texture magnified 10x, turned 20 degrees: point shows square texel blocks and \
@@ -87,6 +89,7 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
             texture: with_mips(grid_texture(64, 64)?),
             panels: vec![("point", opts(FilterMode::Point)), ("bilinear", opts(FilterMode::Bilinear))],
             zoom: 1,
+            bumps: vec![],
         },
         Artifact {
             file: "perspective.png",
@@ -99,6 +102,7 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
                 ("perspective", opts(FilterMode::Trilinear)),
             ],
             zoom: 1,
+            bumps: vec![],
         },
         Artifact {
             file: "moire.png",
@@ -112,6 +116,7 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
                 ("aniso16", opts("aniso16".parse()?)),
             ],
             zoom: 1,
+            bumps: vec![],
         },
         Artifact {
             file: "mip_banding.png",
@@ -124,6 +129,7 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
                 ("trilinear", opts(FilterMode::Trilinear)),
             ],
             zoom: 1,
+            bumps: vec![],
         },
         Artifact {
             file: "lod_cracking.png",
@@ -140,6 +146,7 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
                 ("pixel", opts(FilterMode::Trilinear)),
             ],
             zoom: 1,
+            bumps: vec![],
         },
         Artifact {
             file: "lod_models.png",
@@ -161,6 +168,7 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
                 })
                 .collect(),
             zoom: 1,
+            bumps: vec![],
         },
         Artifact {
             file: "edge_aa.png",
@@ -175,6 +183,7 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
                 ("edge", aa(FilterMode::Trilinear, "edge")),
             ],
             zoom: 4,
+            bumps: vec![],
         },
         Artifact {
             file: "grids_aa.png",
@@ -187,6 +196,7 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
                 ("rgss4", aa(FilterMode::Bilinear, "rgss4")),
             ],
             zoom: 4,
+            bumps: vec![],
         },
         Artifact {
             file: "mask16.png",
@@ -200,6 +210,7 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
                 ("mask16", aa(FilterMode::Trilinear, "mask16")),
             ],
             zoom: 2,
+            bumps: vec![],
         },
         Artifact {
             file: "accumulation.png",
@@ -214,8 +225,11 @@ fn artifacts() -> texrast::Result<Vec<Artifact>> {
                 ("accum:64", aa(FilterMode::Trilinear, "accum:64")),
             ],
             zoom: 2,
+            bumps: vec![],
         },
-    ])
+    ];
+    v.extend(bump_artifacts()?);
+    Ok(v)
 }
 
 fn run(dir: &Path) -> Result<(), String> {
@@ -224,8 +238,12 @@ fn run(dir: &Path) -> Result<(), String> {
     for a in artifacts().map_err(|e| e.to_string())? {
         let mut images = Vec::with_capacity(a.panels.len());
         let mut names = Vec::with_capacity(a.panels.len());
-        for (name, o) in &a.panels {
-            let render = || renderer.render(&a.scene, &a.texture, o).map_err(|e| format!("{} {name}: {e}", a.file));
+        for (k, (name, o)) in a.panels.iter().enumerate() {
+            let material = match a.bumps.get(k).and_then(Option::as_ref) {
+                Some(b) => Material::bumped(&a.texture, b.maps()),
+                None => Material::from(&a.texture),
+            };
+            let render = || renderer.render(&a.scene, material, o).map_err(|e| format!("{} {name}: {e}", a.file));
             render()?;
             // The second frame, timed (the first warms caches and pools).
             let start = std::time::Instant::now();
@@ -240,4 +258,171 @@ fn run(dir: &Path) -> Result<(), String> {
         println!("{} [{}]: {}", path.display(), names.join(" | "), a.what);
     }
     Ok(())
+}
+
+// ---------------------------------------------------------------- bump mapping
+
+/// Side of the procedural brick textures (texels).
+const BRICK_SIDE: u32 = 256;
+
+/// A small integer hash (per-brick variation, noise), in [0, 1).
+fn hash(x: u32, y: u32, seed: u32) -> f64 {
+    let mut h = x.wrapping_mul(0x8da6_b343) ^ y.wrapping_mul(0xd816_3841) ^ seed.wrapping_mul(0xcb1a_b31f);
+    h ^= h >> 13;
+    h = h.wrapping_mul(0x5bd1_e995);
+    h ^= h >> 15;
+    f64::from(h & 0xffff) / 65536.0
+}
+
+/// Running-bond bricks of 64 x 32 texels (4 x 8 per 256-texel period) at
+/// texel `(x, y)`: `(brick column, brick row, distance to the nearest
+/// mortar line in texels)`; distance 0 is mortar.
+fn brick_at(x: u32, y: u32) -> (u32, u32, f64) {
+    let (bw, bh, mortar) = (64u32, 32u32, 3.0);
+    let row = y / bh;
+    let xs = (x + if row % 2 == 1 { bw / 2 } else { 0 }) % BRICK_SIDE;
+    let (fx, fy) = (f64::from(xs % bw) + 0.5, f64::from(y % bh) + 0.5);
+    let edge = fx.min(f64::from(bw) - fx).min(fy).min(f64::from(bh) - fy);
+    (xs / bw, row, (edge - mortar).max(0.0))
+}
+
+/// Brick height in [0, 1]: mortar 0.1, faces 0.8 with a 4-texel bevel and
+/// a little pitting.
+fn brick_height(x: u32, y: u32) -> f64 {
+    let (_, _, d) = brick_at(x, y);
+    if d == 0.0 {
+        return 0.1 + 0.05 * hash(x, y, 3);
+    }
+    let bevel = (d / 4.0).min(1.0);
+    0.1 + 0.7 * bevel - 0.08 * hash(x / 2, y / 2, 7)
+}
+
+/// The brick colour texture: red-brown bricks varying per brick, grey mortar.
+fn brick_colour() -> texrast::Result<Texture> {
+    Texture::from_fn(BRICK_SIDE, BRICK_SIDE, ColorEncoding::Linear, |x, y| {
+        let (bx, by, d) = brick_at(x, y);
+        if d == 0.0 {
+            return [150, 145, 135, 255];
+        }
+        let v = 0.8 + 0.2 * hash(bx, by, 1) + 0.06 * (hash(x, y, 2) - 0.5);
+        let c = |k: f64| (k * v).clamp(0.0, 255.0) as u8;
+        [c(190.0), c(95.0), c(70.0), 255]
+    })
+}
+
+fn brick_heights() -> texrast::Result<HeightMap> {
+    let data: Vec<u16> = (0..BRICK_SIDE)
+        .flat_map(|y| (0..BRICK_SIDE).map(move |x| (brick_height(x, y) * 65535.0).round() as u16))
+        .collect();
+    let mut m = HeightMap::from_unorm16(BRICK_SIDE, BRICK_SIDE, &data)?;
+    m.build_mips();
+    Ok(m)
+}
+
+/// du/dv from the brick heights' central differences (wrapping), 8 bit:
+/// the relief's slope bends the reflection.
+fn brick_dudv() -> texrast::Result<DudvMap> {
+    let n = BRICK_SIDE;
+    let h = |x: i64, y: i64| brick_height(x.rem_euclid(n as i64) as u32, y.rem_euclid(n as i64) as u32);
+    let q = |d: f64| (128.0 + (d * 4.0).clamp(-1.0, 1.0) * 127.0).round() as u16;
+    let texels: Vec<[u16; 3]> = (0..n as i64)
+        .flat_map(|y| (0..n as i64).map(move |x| (x, y)))
+        .map(|(x, y)| [q(h(x - 1, y) - h(x + 1, y)), q(h(x, y - 1) - h(x, y + 1)), 255])
+        .collect();
+    let mut m = DudvMap::from_channels(n, n, 8, &texels, false)?;
+    m.build_mips();
+    Ok(m)
+}
+
+/// An environment map: a sky from deep blue (t = 0) to pale orange (t =
+/// 1) behind a grid of bright window frames, so a bent lookup shows.
+fn sky() -> texrast::Result<Texture> {
+    let (w, h) = (256u32, 256u32);
+    Texture::from_fn(w, h, ColorEncoding::Linear, |x, y| {
+        let t = f64::from(y) / f64::from(h);
+        let sky = [40.0 + 200.0 * t, 80.0 + 120.0 * t, 200.0 - 90.0 * t];
+        let frame = x % 32 < 3 || y % 32 < 3;
+        let c = if frame { [250.0, 250.0, 235.0] } else { sky };
+        [c[0] as u8, c[1] as u8, c[2] as u8, 255]
+    })
+}
+
+/// `light` at azimuth `deg` (0: towards +u, 90: towards +v) and elevation
+/// `elev` degrees in the tangent frame.
+fn light_at(deg: f64, elev: f64) -> [f64; 3] {
+    let (a, e) = (deg.to_radians(), elev.to_radians());
+    [a.cos() * e.cos(), a.sin() * e.cos(), e.sin()]
+}
+
+fn bump_artifacts() -> texrast::Result<Vec<Artifact>> {
+    let bricks = with_mips(brick_colour()?);
+    let heights = brick_heights()?;
+    let dudv = brick_dudv()?;
+    let env = with_mips(sky()?);
+    let emboss = |deg: f64| Emboss::new(3.0, light_at(deg, 40.0), 0.15);
+    // A wall seen at 50 degrees, environment coordinates = uv / 2 (the
+    // reflection moves slower than the bricks).
+    let wall = grazing_plane(WIDTH, HEIGHT, 50.0, 1.5, Wrap::both(WrapMode::Repeat))?;
+    let st = wall.triangles().iter().map(|t| t.map(|v| [v.uv[0] * 0.5, v.uv[1] * 0.5])).collect();
+    let wall = wall.with_env_coords(st)?;
+    let embm = Embm::new([[0.08, 0.0], [0.0, 0.08]], 0.45, None)?;
+    // The far floor: light grey, so the shading alone shows.
+    let grey = with_mips(Texture::from_fn(4, 4, ColorEncoding::Linear, |_, _| [220, 220, 220, 255])?);
+    let far = |mode: &str| -> texrast::Result<(&'static str, RenderOptions)> {
+        let name = match mode {
+            "bilinear" => "bilinear",
+            "trilinear" => "trilinear",
+            _ => "aniso16",
+        };
+        Ok((name, opts(mode.parse()?)))
+    };
+    let far_emboss = BumpTextures::Emboss(heights.clone(), Emboss::new(4.0, light_at(45.0, 35.0), 0.15)?);
+    let lights = [("light +u", 0.0), ("light +v", 90.0), ("light -u", 180.0), ("light -v", 270.0)];
+    Ok(vec![
+        Artifact {
+            file: "bump_methods.png",
+            what: "one brick wall, trilinear: flat (the base texture alone), emboss (height gradients \
+                   bend the normal, light from the upper left of the texture), EMBM (the height slopes as \
+                   du/dv bend the reflection of a sky with window frames, reflect 0.45)",
+            scene: wall,
+            texture: bricks.clone(),
+            panels: vec![
+                ("flat", opts(FilterMode::Trilinear)),
+                ("emboss", opts(FilterMode::Trilinear)),
+                ("embm", opts(FilterMode::Trilinear)),
+            ],
+            zoom: 1,
+            bumps: vec![
+                None,
+                Some(BumpTextures::Emboss(heights.clone(), emboss(225.0)?)),
+                Some(BumpTextures::Embm(dudv, env, embm)),
+            ],
+        },
+        Artifact {
+            file: "bump_far.png",
+            what: "an embossed brick floor to the horizon on a grey base: bilinear takes level-0 \
+                   gradients everywhere, so the distance sparkles with bright and dark pixels; trilinear \
+                   reads the gradients of the mip levels and fades to the flat shade; aniso16 keeps \
+                   relief further out without the sparkle",
+            scene: tiled_floor(WIDTH, HEIGHT, 1, 4, 25.0, 0.25)?,
+            texture: grey,
+            panels: vec![far("bilinear")?, far("trilinear")?, far("aniso16")?],
+            zoom: 1,
+            bumps: vec![Some(far_emboss.clone()), Some(far_emboss.clone()), Some(far_emboss)],
+        },
+        Artifact {
+            file: "bump_light.png",
+            what: "the light moving around the relief (azimuth 0, 90, 180, 270 degrees in the tangent \
+                   frame, 40 degrees up), bricks magnified 2x, trilinear: the lit and shadowed bevels swap \
+                   sides as the light turns",
+            scene: magnified_quad(WIDTH / 2, HEIGHT / 2, 0.5, BRICK_SIDE, 0.0)?,
+            texture: bricks,
+            panels: lights.iter().map(|&(n, _)| (n, opts(FilterMode::Trilinear))).collect(),
+            zoom: 2,
+            bumps: lights
+                .iter()
+                .map(|&(_, deg)| emboss(deg).map(|p| Some(BumpTextures::Emboss(heights.clone(), p))))
+                .collect::<texrast::Result<_>>()?,
+        },
+    ])
 }
