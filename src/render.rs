@@ -166,7 +166,12 @@ impl Renderer {
     /// [`Self::render_into`], returning what the frame did: its plan (what
     /// it built and what it left out) and its peak sample storage.
     pub fn render_frame<'m>(&self, scene: &Scene, material: impl Into<Material<'m>>, opts: &RenderOptions, image: &mut Image) -> Result<FrameReport> {
-        let material = material.into();
+        // The generic shim stays this small: the draw below is compiled once,
+        // in this crate, not again in every caller's crate per argument type.
+        self.render_material(scene, material.into(), opts, image)
+    }
+
+    fn render_material(&self, scene: &Scene, material: Material<'_>, opts: &RenderOptions, image: &mut Image) -> Result<FrameReport> {
         material.validate()?;
         if material.bump.is_some() && opts.output == OutputEncoding::Srgb {
             return Err(Error::InvalidTarget("sRGB output is not supported with bump mapping".into()));
