@@ -755,8 +755,35 @@ impl<'de, P: Place> Visitor<'de> for NumberSeed<P> {
 /// is pretty (one field per line) with one triangle per line to keep large
 /// scenes readable and small; numbers are written so they read back to the
 /// same f64 (the clear colour to the same f32). A plain scene only: no
-/// `bump` is written and environment coordinates are left out.
+/// `bump` is written and environment coordinates are left out
+/// ([`write_bump_scene`] writes both).
 pub fn write_scene(scene: &Scene, texture_rel_path: &str) -> String {
+    scene_json(scene, texture_rel_path, None, false)
+}
+
+/// Writes `scene` as [`write_scene`] does, with `bump` as its `bump`
+/// object: the texture paths as they are in `bump` (give them relative to
+/// where the file will be saved; [`parse_scene`] resolves them against its
+/// `base_dir`), every parameter written (`light` as stored, i.e.
+/// normalised; `luminance` only when set). An `embm` bump writes 8-number
+/// vertices `[x, y, z, w, u, v, s, t]` from [`Scene::env_coords`] and is
+/// an error when the scene has none; otherwise environment coordinates
+/// are left out (no other scene may have 8-number vertices).
+pub fn write_bump_scene(scene: &Scene, texture_rel_path: &str, bump: Option<&BumpSpec>) -> Result<String> {
+    let embm = matches!(bump, Some(BumpSpec::Embm { .. }));
+    if embm && scene.env_coords().is_none() {
+        return Err(Error::InvalidScene(format!(
+            "scene '{}': an embm bump needs environment coordinates (s, t) on every vertex \
+             (Scene::with_env_coords), and the scene has none",
+            scene.name()
+        )));
+    }
+    Ok(scene_json(scene, texture_rel_path, bump, embm))
+}
+
+/// The writer behind [`write_scene`] and [`write_bump_scene`]; `with_env`
+/// writes 8-number vertices (the scene has environment coordinates).
+fn scene_json(scene: &Scene, texture_rel_path: &str, bump: Option<&BumpSpec>, with_env: bool) -> String {
     let string = |s: &str| serde_json::to_string(s).unwrap_or_else(|_| String::from("\"\""));
     let num = |x: f64| serde_json::to_string(&x).unwrap_or_else(|_| String::from("0"));
     let wrap = scene.wrap();
@@ -783,6 +810,36 @@ pub fn write_scene(scene: &Scene, texture_rel_path: &str) -> String {
     let _ = writeln!(out, "  \"texture\": {},", string(texture_rel_path));
     let _ = writeln!(out, "  \"wrap\": {wrap},");
     let _ = writeln!(out, "  \"clear\": [{}],", clear.join(", "));
+    if let Some(b) = bump {
+        let path = |p: &Path| string(&p.to_string_lossy());
+        let nums = |xs: &[f64]| xs.iter().map(|&x| num(x)).collect::<Vec<_>>().join(", ");
+        let body = match b {
+            BumpSpec::Emboss { height, params } => format!(
+                "\"method\": \"emboss\", \"height\": {}, \"light\": [{}], \"scale\": {}, \"ambient\": {}",
+                path(height),
+                nums(&params.light),
+                num(params.scale),
+                num(params.ambient)
+            ),
+            BumpSpec::Embm { dudv, env, params } => {
+                let m = params.matrix;
+                let mut t = format!(
+                    "\"method\": \"embm\", \"dudv\": {}, \"env\": {}, \"matrix\": [[{}], [{}]], \"reflect\": {}",
+                    path(dudv),
+                    path(env),
+                    nums(&m[0]),
+                    nums(&m[1]),
+                    num(params.reflect)
+                );
+                if let Some(l) = params.luminance {
+                    let _ = write!(t, ", \"luminance\": [{}]", nums(&l));
+                }
+                t
+            }
+        };
+        let _ = writeln!(out, "  \"bump\": {{{body}}},");
+    }
+    let env = scene.env_coords().filter(|_| with_env);
     let tris = scene.triangles();
     if tris.is_empty() {
         let _ = writeln!(out, "  \"triangles\": []");
@@ -791,8 +848,10 @@ pub fn write_scene(scene: &Scene, texture_rel_path: &str) -> String {
         for (t, tri) in tris.iter().enumerate() {
             let verts: Vec<String> = tri
                 .iter()
-                .map(|v| {
-                    let n: Vec<String> = v.clip.iter().chain(&v.uv).map(|&x| num(x)).collect();
+                .enumerate()
+                .map(|(k, v)| {
+                    let st = env.map_or(&[][..], |e| &e[t][k][..]);
+                    let n: Vec<String> = v.clip.iter().chain(&v.uv).chain(st).map(|&x| num(x)).collect();
                     format!("[{}]", n.join(", "))
                 })
                 .collect();
@@ -1406,6 +1465,49 @@ mod tests {
         let msg = f.load_bump(ColorEncoding::Linear).unwrap_err().to_string();
         assert!(msg.contains("(field `bump.env`)") && msg.contains("bad.png: cannot be decoded"), "{msg}");
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn written_bump_scenes_read_back_with_the_same_scene_and_parameters() {
+        use crate::scenes::{bump_embm_params, bump_embm_scene, bump_emboss_params, bump_emboss_scene};
+        let emboss = bump_emboss_scene(40, 30).unwrap();
+        let spec = BumpSpec::Emboss { height: "textures/h.png".into(), params: bump_emboss_params().unwrap() };
+        let json = write_bump_scene(&emboss, "textures/b.png", Some(&spec)).unwrap();
+        let back = parse_scene(&json, Path::new("d")).unwrap();
+        assert_eq!(back.scene, emboss);
+        assert_eq!(back.texture_path, Path::new("d").join("textures/b.png"));
+        let (Some(BumpSpec::Emboss { height, params: got }), BumpSpec::Emboss { params: want, .. }) = (&back.bump, &spec)
+        else {
+            panic!("{:?}", back.bump)
+        };
+        assert_eq!(height, &Path::new("d").join("textures/h.png"));
+        assert_eq!((got.scale, got.ambient), (want.scale, want.ambient));
+        // The light is normalised again on load: equal to the last bit or two.
+        for (a, b) in got.light.iter().zip(want.light) {
+            assert!((a - b).abs() <= 4.0 * f64::EPSILON, "{:?} vs {:?}", got.light, want.light);
+        }
+
+        let embm = bump_embm_scene(40, 30).unwrap();
+        let mut params = bump_embm_params().unwrap();
+        for luminance in [params.luminance, None] {
+            params.luminance = luminance;
+            let spec = BumpSpec::Embm { dudv: "t/d.png".into(), env: "t/sky.png".into(), params };
+            let json = write_bump_scene(&embm, "t/w.png", Some(&spec)).unwrap();
+            assert!(json.contains("\"luminance\"") == luminance.is_some(), "{json}");
+            let back = parse_scene(&json, Path::new("")).unwrap();
+            assert_eq!(back.scene, embm);
+            assert_eq!(back.scene.env_coords(), embm.env_coords());
+            assert_eq!(back.bump, Some(spec));
+        }
+        // Without a bump, or with emboss, no (s, t) are written: the file stays valid.
+        assert!(parse_scene(&write_bump_scene(&embm, "t/w.png", None).unwrap(), Path::new("")).is_ok());
+        assert!(parse_scene(&write_scene(&embm, "t/w.png"), Path::new("")).is_ok());
+        let on_emboss = write_bump_scene(&embm, "t.png", Some(&BumpSpec::Emboss { height: "h.png".into(), params: bump_emboss_params().unwrap() }));
+        assert!(parse_scene(&on_emboss.unwrap(), Path::new("")).is_ok());
+        // embm needs (s, t).
+        let spec = BumpSpec::Embm { dudv: "d.png".into(), env: "e.png".into(), params };
+        let e = write_bump_scene(&emboss, "t.png", Some(&spec)).unwrap_err().to_string();
+        assert!(e.contains("needs environment coordinates"), "{e}");
     }
 
     #[test]

@@ -93,16 +93,25 @@ pub fn rgba8_bytes(texture: &Texture) -> Vec<u8> {
     })
 }
 
-/// `scene` under another name.
+/// `scene` under another name (environment coordinates kept).
 pub fn renamed(scene: &Scene, name: &str) -> Result<Scene> {
-    Scene::new(
+    let s = Scene::new(
         name,
         scene.width(),
         scene.height(),
         scene.wrap(),
         scene.clear(),
         scene.triangles().to_vec(),
-    )
+    )?;
+    keep_env(s, scene.env_coords(), |st| st)
+}
+
+/// `scene` with environment coordinates `env` mapped by `f`, if any.
+fn keep_env(scene: Scene, env: Option<&[[[f64; 2]; 3]]>, f: impl Fn([f64; 2]) -> [f64; 2]) -> Result<Scene> {
+    match env {
+        Some(e) => scene.with_env_coords(e.iter().map(|t| t.map(&f)).collect()),
+        None => Ok(scene),
+    }
 }
 
 /// `scene` with every texture coordinate shifted by `offset` (e.g. whole
@@ -117,13 +126,21 @@ pub fn shift_uv(scene: &Scene, offset: [f64; 2]) -> Result<Scene> {
 pub fn round_significant(scene: &Scene, digits: usize) -> Result<Scene> {
     let digits = digits.clamp(1, 17);
     let round = |x: f64| format!("{:.*e}", digits - 1, x).parse::<f64>().unwrap_or(x);
-    map_vertices(scene, |v| Vertex { clip: v.clip.map(round), uv: v.uv.map(round) })
+    map_all(scene, |v| Vertex { clip: v.clip.map(round), uv: v.uv.map(round) }, |st| st.map(round))
 }
 
-/// `scene` with `f` applied to every vertex (re-validated by `Scene::new`).
+/// `scene` with `f` applied to every vertex (re-validated by `Scene::new`;
+/// environment coordinates kept as they are).
 fn map_vertices(scene: &Scene, f: impl Fn(Vertex) -> Vertex) -> Result<Scene> {
+    map_all(scene, f, |st| st)
+}
+
+/// `scene` with `f` applied to every vertex and `g` to every environment
+/// coordinate pair.
+fn map_all(scene: &Scene, f: impl Fn(Vertex) -> Vertex, g: impl Fn([f64; 2]) -> [f64; 2]) -> Result<Scene> {
     let tris = scene.triangles().iter().map(|t| t.map(&f)).collect();
-    Scene::new(scene.name(), scene.width(), scene.height(), scene.wrap(), scene.clear(), tris)
+    let s = Scene::new(scene.name(), scene.width(), scene.height(), scene.wrap(), scene.clear(), tris)?;
+    keep_env(s, scene.env_coords(), g)
 }
 
 /// A screen-aligned quad covering a `width` x `height` target at
@@ -406,6 +423,163 @@ pub fn edge_scene(width: u32, height: u32) -> Result<Scene> {
     Scene::new("edges", width, height, Wrap::both(WrapMode::Clamp), [0.5, 0.5, 0.5, 1.0], tris)
 }
 
+// ---- bump-mapped scenes (docs/scene-format.md, "Bump mapping") ----
+
+/// A small integer hash in [0, 1) (deterministic texture noise).
+fn hash01(x: u32, y: u32, seed: u32) -> f64 {
+    let mut h = x.wrapping_mul(0x9E37_79B1) ^ y.wrapping_mul(0x85EB_CA77) ^ seed.wrapping_mul(0xC2B2_AE3D);
+    h ^= h >> 15;
+    h = h.wrapping_mul(0x2C1B_3C6D);
+    h ^= h >> 12;
+    h = h.wrapping_mul(0x297A_2D39);
+    h ^= h >> 15;
+    f64::from(h) / 4_294_967_296.0
+}
+
+/// Brick layout of a `size`-texel tile (bricks 32 x 16 texels scaled to
+/// the tile, every other row offset by half a brick): the distance in
+/// texels from `(x, y)` to the nearest mortar line and the brick's index.
+fn brick_at(x: u32, y: u32, size: u32) -> (f64, (u32, u32)) {
+    let (bw, bh) = ((size / 4).max(2), (size / 8).max(2));
+    let row = y / bh;
+    let xo = (x + if row % 2 == 1 { bw / 2 } else { 0 }) % size;
+    let (cx, cy) = (xo % bw, y % bh);
+    let dx = f64::from(cx.min(bw - 1 - cx));
+    let dy = f64::from(cy.min(bh - 1 - cy));
+    (dx.min(dy), (xo / bw, row))
+}
+
+/// The 8-bit heights of a square brick tile of `size` texels (tiles
+/// seamlessly): mortar at 0.1, bricks rising over a 3-texel bevel to
+/// about 0.8 with a little per-texel roughness.
+pub fn brick_heights(size: u32) -> Vec<u8> {
+    (0..size)
+        .flat_map(|y| (0..size).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let (d, (i, j)) = brick_at(x, y, size);
+            let h = if d < 1.0 {
+                0.1
+            } else {
+                let bevel = ((d - 0.5) / 3.0).min(1.0);
+                0.1 + 0.65 * bevel + 0.06 * hash01(i, j, 7) + 0.04 * hash01(x, y, 3)
+            };
+            (h.clamp(0.0, 1.0) * 255.0).round() as u8
+        })
+        .collect()
+}
+
+/// The base colour of the brick tile of [`brick_heights`]: brick reds
+/// varying per brick, grey mortar (RGBA8, opaque).
+pub fn brick_texture(size: u32) -> Result<Texture> {
+    Texture::from_fn(size, size, ColorEncoding::Linear, |x, y| {
+        let (d, (i, j)) = brick_at(x, y, size);
+        if d < 1.0 {
+            [150, 146, 140, 255]
+        } else {
+            let k = 0.8 + 0.35 * hash01(i, j, 11) + 0.1 * hash01(x, y, 5);
+            let c = |v: f64| (v * k).round().clamp(0.0, 255.0) as u8;
+            [c(170.0), c(78.0), c(52.0), 255]
+        }
+    })
+}
+
+/// An 8-bit height map of [`brick_heights`], mips not built.
+pub fn brick_height_map(size: u32) -> Result<crate::bump::HeightMap> {
+    crate::bump::HeightMap::from_unorm8(size, size, &brick_heights(size))
+}
+
+/// A signed value in [-1, 1] as an 8-bit du/dv texel: `q = round(d * 127
+/// + 128)` (docs/scene-format.md reads `q` back as `(q - 128) / 127`).
+pub fn dudv_q8(d: f64) -> u8 {
+    (d.clamp(-1.0, 1.0) * 127.0 + 128.0).round() as u8
+}
+
+/// The 8-bit du/dv texels (du, dv, L) of a square tile of water ripples
+/// of `size` texels: sums of sines with whole periods across the tile (so
+/// it tiles), du and dv in about [-0.9, 0.9], L in [0.3, 1].
+pub fn wave_dudv(size: u32) -> Vec<[u8; 3]> {
+    let n = f64::from(size);
+    (0..size)
+        .flat_map(|y| (0..size).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let (fx, fy) = (f64::from(x) / n, f64::from(y) / n);
+            let du = 0.55 * (TAU * (2.0 * fx + fy)).sin() + 0.35 * (TAU * (5.0 * fx - 3.0 * fy)).cos();
+            let dv = 0.5 * (TAU * (fx - 3.0 * fy)).cos() + 0.4 * (TAU * (4.0 * fx + 2.0 * fy)).sin();
+            let l = 0.65 + 0.35 * (TAU * (3.0 * fx + 2.0 * fy)).sin();
+            [dudv_q8(du), dudv_q8(dv), (l * 255.0).round() as u8]
+        })
+        .collect()
+}
+
+/// A du/dv map of [`wave_dudv`] (luminance kept), mips not built.
+pub fn wave_dudv_map(size: u32) -> Result<crate::bump::DudvMap> {
+    let t: Vec<[u16; 3]> = wave_dudv(size).iter().map(|q| q.map(u16::from)).collect();
+    crate::bump::DudvMap::from_channels(size, size, 8, &t, true)
+}
+
+/// Deep water: a dark blue-green with faint per-texel variation (RGBA8).
+pub fn water_texture(size: u32) -> Result<Texture> {
+    Texture::from_fn(size, size, ColorEncoding::Linear, |x, y| {
+        let k = 0.85 + 0.3 * hash01(x, y, 13);
+        let c = |v: f64| (v * k).round() as u8;
+        [c(20.0), c(60.0), c(80.0), 255]
+    })
+}
+
+/// A sky environment map (`width` x `height`, RGBA8): blue from the
+/// zenith (row 0) to a pale horizon, white clouds whose edges are sharp
+/// enough to show the ripples, a sun disk.
+pub fn sky_texture(width: u32, height: u32) -> Result<Texture> {
+    let (w, h) = (f64::from(width), f64::from(height));
+    Texture::from_fn(width, height, ColorEncoding::Linear, |x, y| {
+        let (fx, fy) = (f64::from(x) / w, f64::from(y) / h);
+        let sky = [40.0 + 150.0 * fy, 90.0 + 130.0 * fy, 200.0 + 50.0 * fy];
+        let c = 0.5 * (TAU * (3.0 * fx + 0.3 * (TAU * 2.0 * fy).sin())).sin()
+            + 0.35 * (TAU * (7.0 * fx + 2.0 * fy)).sin()
+            + 0.25 * (TAU * 4.0 * fy).cos();
+        let cloud = ((c - 0.2) * 3.0).clamp(0.0, 1.0);
+        let (dx, dy) = ((fx - 0.7) * w, (fy - 0.35) * h);
+        let sun = if dx * dx + dy * dy < 25.0 { 1.0 } else { 0.0 };
+        let mix = |k: usize| {
+            let v = sky[k] * (1.0 - cloud) + 245.0 * cloud;
+            (v * (1.0 - sun) + 255.0 * sun).round().clamp(0.0, 255.0) as u8
+        };
+        [mix(0), mix(1), mix(2), 255]
+    })
+}
+
+/// The emboss scene's parameters: scale 4, light from the upper left
+/// (0.4, -0.3, 0.87), ambient 0.15.
+pub fn bump_emboss_params() -> Result<crate::bump::Emboss> {
+    crate::bump::Emboss::new(4.0, [0.4, -0.3, 0.87], 0.15)
+}
+
+/// The EMBM scene's parameters: matrix 0.08 I, reflect 0.6, luminance
+/// [1, 0] (the reflection times L).
+pub fn bump_embm_params() -> Result<crate::bump::Embm> {
+    crate::bump::Embm::new([[0.08, 0.0], [0.0, 0.08]], 0.6, Some([1.0, 0.0]))
+}
+
+/// The emboss scene: the peers' floor ([`floor_plane`], yaw 25, 0.5 uv per
+/// unit) at `width` x `height`, for the 128-texel brick tile
+/// ([`brick_texture`], [`brick_heights`]) with [`bump_emboss_params`]:
+/// magnified bricks in front, minified to the horizon, where level-0
+/// gradients alias. Name `bump_emboss`.
+pub fn bump_emboss_scene(width: u32, height: u32) -> Result<Scene> {
+    renamed(&floor_plane(width, height, 25.0, 0.5)?, "bump_emboss")
+}
+
+/// The EMBM scene: a plane at 20 degrees ([`grazing_plane`], texture 3
+/// times across, repeat) at `width` x `height`, water ([`water_texture`],
+/// 64 texels, [`wave_dudv`]) reflecting a 128 x 64 sky ([`sky_texture`])
+/// with [`bump_embm_params`]; environment coordinates `(s, t) = (0.5 u +
+/// 0.1, 0.25 v + 0.2)`. Name `bump_embm`.
+pub fn bump_embm_scene(width: u32, height: u32) -> Result<Scene> {
+    let s = renamed(&grazing_plane(width, height, 20.0, 3.0, Wrap::both(WrapMode::Repeat))?, "bump_embm")?;
+    let st = s.triangles().iter().map(|t| t.map(|v| [0.5 * v.uv[0] + 0.1, 0.25 * v.uv[1] + 0.2])).collect();
+    s.with_env_coords(st)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -623,5 +797,39 @@ mod tests {
         let shifted = shift_uv(&s, [1e7, -3.0]).unwrap();
         assert_eq!(shifted.triangles()[0][2].uv, [1e7 + 1.0, -2.0]);
         assert_eq!(renamed(&shifted, "x").unwrap().name(), "x");
+    }
+
+    #[test]
+    fn renaming_shifting_and_rounding_keep_environment_coordinates() {
+        let s = bump_embm_scene(32, 24).unwrap();
+        let env = s.env_coords().unwrap().to_vec();
+        assert_eq!(renamed(&s, "x").unwrap().env_coords(), Some(&env[..]));
+        assert_eq!(shift_uv(&s, [1.0, 2.0]).unwrap().env_coords(), Some(&env[..]));
+        let r = round_significant(&s, 3).unwrap();
+        let (a, b) = (r.env_coords().unwrap()[0][1], env[0][1]);
+        assert!((a[0] - b[0]).abs() <= 1e-2 * b[0].abs() && (a[1] - b[1]).abs() <= 1e-2 * b[1].abs(), "{a:?} {b:?}");
+        assert_eq!(bump_emboss_scene(32, 24).unwrap().env_coords(), None);
+    }
+
+    #[test]
+    fn bump_fixtures_tile_and_follow_the_pinned_dudv_encoding() {
+        assert_eq!((dudv_q8(-1.0), dudv_q8(0.0), dudv_q8(1.0), dudv_q8(0.5)), (1, 128, 255, 192));
+        let h = brick_heights(128);
+        assert_eq!(h.len(), 128 * 128);
+        assert!(h.iter().any(|&x| x < 30) && h.iter().any(|&x| x > 190));
+        let d = wave_dudv(64);
+        // Whole periods: column 63 is next to column 0 (a small step).
+        for y in 0..64 {
+            let (a, b) = (d[y * 64][0] as i32, d[y * 64 + 63][0] as i32);
+            assert!((a - b).abs() < 40, "row {y}: {a} {b}");
+        }
+        assert!(d.iter().all(|q| q[0] >= 1 && q[1] >= 1));
+        brick_height_map(128).unwrap();
+        wave_dudv_map(64).unwrap();
+        brick_texture(128).unwrap();
+        water_texture(64).unwrap();
+        sky_texture(128, 64).unwrap();
+        bump_emboss_params().unwrap();
+        bump_embm_params().unwrap();
     }
 }
