@@ -6,9 +6,14 @@
 //!
 //! Scenes: plane_grazing, plane_offset_1e7, floor_grid, texel_grid, tunnel,
 //! near_plane_crossing, mirror_npot, wrap_mirror_clamp, ramp16_magnified,
-//! fan. Textures go to `textures/` beside them; the grids are RGB8, the
-//! checker is 8-bit gray and the ramp is 16-bit RGBA, so the loader's
-//! format paths are all exercised.
+//! fan, and the bump-mapped bump_emboss and bump_embm (the report's bump
+//! scenes, src/scenes.rs). Textures go to `textures/` beside them; the
+//! grids are RGB8, the checker is 8-bit gray and the ramp is 16-bit RGBA,
+//! so the loader's format paths are all exercised. The bump maps: heights
+//! as 8-bit gray (16-bit heights would load here, but the peers' harness
+//! reads PNGs through Pillow's `convert("RGBA")`, which clips 16-bit gray
+//! to 255 instead of scaling it), du/dv as RGB8 with the pinned encoding
+//! `q = round(d * 127 + 128)` and L in blue, base and environment RGB8.
 
 #[cfg(feature = "scene")]
 fn main() {
@@ -29,10 +34,12 @@ mod run {
     use clap::Parser;
     use std::path::{Path, PathBuf};
     use texrast::scene::Scene;
-    use texrast::scene_file::write_scene;
+    use texrast::scene_file::{BumpSpec, write_bump_scene, write_scene};
     use texrast::scenes::{
-        checker, fan, floor_plane, grazing_plane, grid_texture, near_plane_crossing, ramp16_data,
-        renamed, rgba8_bytes, round_significant, shift_uv, textured_quad, tunnel,
+        brick_heights, brick_texture, bump_embm_params, bump_embm_scene, bump_emboss_params,
+        bump_emboss_scene, checker, fan, floor_plane, grazing_plane, grid_texture,
+        near_plane_crossing, ramp16_data, renamed, rgba8_bytes, round_significant, shift_uv,
+        sky_texture, textured_quad, tunnel, water_texture, wave_dudv,
     };
     use texrast::{TextureSize, Wrap, WrapMode};
 
@@ -187,6 +194,60 @@ mod run {
             let path = args.out.join(format!("{}.json", scene.name()));
             std::fs::write(&path, write_scene(scene, &format!("textures/{texture}")))?;
             println!("{} ({} triangles)", path.display(), scene.triangles().len());
+        }
+        write_bump_scenes(&args.out, &tex_dir)
+    }
+
+    /// The report's two bump scenes (320x240) and their maps.
+    fn write_bump_scenes(out: &Path, tex_dir: &Path) -> Res<()> {
+        let t = |name: &str| tex_dir.join(name);
+        save_rgb(&t("bricks128.png"), 128, 128, &rgba8_bytes(&brick_texture(128)?))?;
+        image::save_buffer(
+            t("bricks128_h.png"),
+            &brick_heights(128),
+            128,
+            128,
+            image::ExtendedColorType::L8,
+        )?;
+        save_rgb(&t("water64.png"), 64, 64, &rgba8_bytes(&water_texture(64)?))?;
+        let dudv: Vec<u8> = wave_dudv(64).into_iter().flatten().collect();
+        image::save_buffer(
+            t("water64_dudv.png"),
+            &dudv,
+            64,
+            64,
+            image::ExtendedColorType::Rgb8,
+        )?;
+        save_rgb(&t("sky128x64.png"), 128, 64, &rgba8_bytes(&sky_texture(128, 64)?))?;
+        let scenes = [
+            (
+                bump_emboss_scene(320, 240)?,
+                "bricks128.png",
+                BumpSpec::Emboss {
+                    height: "textures/bricks128_h.png".into(),
+                    params: bump_emboss_params()?,
+                },
+            ),
+            (
+                bump_embm_scene(320, 240)?,
+                "water64.png",
+                BumpSpec::Embm {
+                    dudv: "textures/water64_dudv.png".into(),
+                    env: "textures/sky128x64.png".into(),
+                    params: bump_embm_params()?,
+                },
+            ),
+        ];
+        for (scene, texture, bump) in &scenes {
+            let path = out.join(format!("{}.json", scene.name()));
+            let json = write_bump_scene(scene, &format!("textures/{texture}"), Some(bump))?;
+            std::fs::write(&path, json)?;
+            println!(
+                "{} ({} triangles, {})",
+                path.display(),
+                scene.triangles().len(),
+                bump.method()
+            );
         }
         Ok(())
     }
