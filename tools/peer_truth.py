@@ -9,14 +9,16 @@ llvmpipe's for point, bilinear, the mip modes and trilinear, softpipe's
 anisoN for anisoN and softpipe's aniso16 (an EWA) for ewa. This renders
 each scene with both drivers through ../shared/peers/render.py (llvmpipe:
 the non-anisotropic modes, whose anisotropic path ignores the limit and
-takes minutes; softpipe: aniso2..16), PNGs into target/peers/<driver>/, then
+takes minutes; softpipe: aniso2..16; a scene with `bump`, judged against
+llvmpipe in every mode, gets every mode from llvmpipe), PNGs into
+target/peers/<driver>/, then
 runs our report over the same scenes with `--peer` for each driver, so
 report.md gains an "Against the peers" section computed from the images.
 
 The shared folder and the peer virtualenv are found as in
 tools/compare_peers.py.
 """
-import argparse, os, subprocess, sys
+import argparse, json, os, subprocess, sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from compare_peers import find_repo, find_shared  # noqa: E402
@@ -26,7 +28,8 @@ def fail(msg):
     sys.exit(f"peer_truth: {msg}")
 
 DEFAULT_SCENES = ["assets/scenes/plane_grazing.json", "assets/scenes/tunnel.json",
-                  "assets/peers/floor_grid.json", "assets/scenes/mirror_npot.json"]
+                  "assets/peers/floor_grid.json", "assets/scenes/mirror_npot.json",
+                  "assets/scenes/bump_emboss.json", "assets/scenes/bump_embm.json"]
 DRIVER_MODES = {
     "llvmpipe": "point,bilinear,mip_point,mip_bilinear,mip_linear,trilinear",
     "softpipe": "aniso2,aniso4,aniso8,aniso16",
@@ -57,9 +60,17 @@ def main():
         out = os.path.join("target", "peers", driver)
         os.makedirs(os.path.join(repo, out), exist_ok=True)
         for s in scenes:
+            with open(os.path.join(repo, s)) as f:
+                bump = "bump" in json.load(f)
+            # Bump scenes are judged against llvmpipe in every mode (SCENES.md).
+            scene_modes = modes
+            if bump:
+                scene_modes = ",".join(DRIVER_MODES.values()) if driver == "llvmpipe" else ""
+            if not scene_modes:
+                continue
             print(f"peer_truth: {driver} {os.path.basename(s)}", file=sys.stderr)
             r = subprocess.run([py, os.path.join(shared, "peers", "render.py"), s, "--driver", driver,
-                                "--threads", "1", "--modes", modes, "--out-dir", out, "--min-frames", "1",
+                                "--threads", "1", "--modes", scene_modes, "--out-dir", out, "--min-frames", "1",
                                 "--warmup", "1", "--budget-s", "0.2", "--clear-frames", "0"],
                                stdout=subprocess.DEVNULL, cwd=repo)
             if r.returncode != 0:

@@ -20,7 +20,11 @@
 //! `diff_<scene>_<config>.png` (|render - truth| x 4), `render_<scene>_<config>.png`
 //! and `truth_<scene>.png`. The default scene set is generated in code
 //! (src/scenes.rs) and small enough that the whole report, truth included,
-//! runs in a few minutes on two cores. FLIP is computed when the crate is
+//! runs in a few minutes on two cores. It includes two bump-mapped scenes,
+//! `bump_emboss` and `bump_embm` (`examples/make_scenes.rs` writes them as
+//! scene files for the peers), scored against the bump truth
+//! (`render_truth_material`) in every filter mode; scene files with a
+//! `bump` load their maps. FLIP is computed when the crate is
 //! built with `--features flip`; without it the column shows "-".
 
 use clap::Parser;
@@ -29,9 +33,18 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
-use texrast::reference::{Truth, TruthOptions, compare, difference_image, render_truth};
-use texrast::scenes::{checker, edge_scene, floor_plane, grazing_plane, grid_texture, textured_quad, tunnel};
-use texrast::{AaMode, ColorEncoding, FilterMode, LodModel, RenderOptions, Renderer, Scene, Texture, Wrap, WrapMode};
+use texrast::reference::{
+    Truth, TruthMaterial, TruthOptions, compare, difference_image, render_truth, render_truth_material,
+};
+use texrast::scenes::{
+    brick_height_map, brick_texture, bump_embm_params, bump_embm_scene, bump_emboss_params, bump_emboss_scene, checker,
+    edge_scene, floor_plane, grazing_plane, grid_texture, sky_texture, textured_quad, tunnel, water_texture,
+    wave_dudv_map,
+};
+use texrast::{
+    AaMode, BumpMethod, BumpTextures, ColorEncoding, FilterMode, LodModel, Material, RenderOptions, Renderer, Scene,
+    Texture, Wrap, WrapMode,
+};
 
 type Res<T> = std::result::Result<T, Box<dyn std::error::Error>>;
 
@@ -92,6 +105,31 @@ struct ReportScene {
     /// An edge scene: rendered with every anti-aliasing method (trilinear)
     /// instead of every filter.
     edges: bool,
+    /// The bump maps (mips built) of a bump-mapped scene.
+    bump: Option<BumpTextures>,
+}
+
+impl ReportScene {
+    /// What the renderer draws.
+    fn material(&self) -> Material<'_> {
+        match &self.bump {
+            Some(b) => Material::bumped(&self.texture, b.maps()),
+            None => Material::from(&self.texture),
+        }
+    }
+
+    fn method(&self) -> BumpMethod {
+        self.bump.as_ref().map_or(BumpMethod::None, |b| b.maps().method())
+    }
+
+    /// The ground truth: the plain one, or the bump truth of the material.
+    fn truth(&self, opts: &TruthOptions) -> texrast::Result<Truth> {
+        if self.bump.is_some() {
+            render_truth_material(&self.scene, &TruthMaterial::new(&self.material())?, opts)
+        } else {
+            render_truth(&self.scene, &self.texture.reference_image(), opts)
+        }
+    }
 }
 
 /// One way of rendering.
@@ -144,6 +182,8 @@ struct Row {
 struct TruthInfo {
     scene: String,
     about: String,
+    /// The bump method (`none`, `emboss`, `embm`).
+    bump: String,
     width: u32,
     height: u32,
     seconds: f64,
@@ -217,6 +257,7 @@ fn default_scenes(quick: bool) -> texrast::Result<Vec<ReportScene>> {
             scene: grazing_plane(320 / d, 240 / d, 15.0, 2.0, repeat)?,
             texture: checker(256, 256, 32)?,
             edges: false,
+            bump: None,
         },
         ReportScene {
             name: "floor".into(),
@@ -224,6 +265,7 @@ fn default_scenes(quick: bool) -> texrast::Result<Vec<ReportScene>> {
             scene: floor_plane(320 / d, 240 / d, 25.0, 0.5)?,
             texture: grid_texture(300, 200)?,
             edges: false,
+            bump: None,
         },
         ReportScene {
             name: "minified_checker".into(),
@@ -231,6 +273,7 @@ fn default_scenes(quick: bool) -> texrast::Result<Vec<ReportScene>> {
             scene: textured_quad(160 / d, 120 / d, 5.3, texrast::TextureSize::new(512, 512)?, repeat, [0.0, 0.0])?,
             texture: checker(512, 512, 128)?,
             edges: false,
+            bump: None,
         },
         ReportScene {
             name: "texel_quad".into(),
@@ -246,6 +289,7 @@ fn default_scenes(quick: bool) -> texrast::Result<Vec<ReportScene>> {
             )?,
             texture: grid_texture(256, 192)?,
             edges: false,
+            bump: None,
         },
         ReportScene {
             name: "tunnel".into(),
@@ -253,6 +297,7 @@ fn default_scenes(quick: bool) -> texrast::Result<Vec<ReportScene>> {
             scene: tunnel(320 / d, 240 / d, 96, 30, 40.0)?,
             texture: grid_texture(256, 256)?,
             edges: false,
+            bump: None,
         },
         ReportScene {
             name: "edges".into(),
@@ -262,6 +307,7 @@ fn default_scenes(quick: bool) -> texrast::Result<Vec<ReportScene>> {
             scene: edge_scene(320 / d, 240 / d)?,
             texture: checker(64, 64, 8)?,
             edges: true,
+            bump: None,
         },
         ReportScene {
             name: "edges_coverage".into(),
@@ -269,10 +315,34 @@ fn default_scenes(quick: bool) -> texrast::Result<Vec<ReportScene>> {
             scene: edge_scene(320 / d, 240 / d)?,
             texture: Texture::from_fn(4, 4, ColorEncoding::Linear, |_, _| [230, 60, 40, 255])?,
             edges: true,
+            bump: None,
+        },
+        ReportScene {
+            name: "bump_emboss".into(),
+            about: "emboss on the floor scene's floor (yaw 25, 0.5 uv per unit): a 128x128 brick tile, 8-bit heights, \
+                    scale 4, light (0.4, -0.3, 0.87), ambient 0.15"
+                .into(),
+            scene: bump_emboss_scene(320 / d, 240 / d)?,
+            texture: brick_texture(128)?,
+            edges: false,
+            bump: Some(BumpTextures::Emboss(brick_height_map(128)?, bump_emboss_params()?)),
+        },
+        ReportScene {
+            name: "bump_embm".into(),
+            about: "EMBM: water (64x64 base and 8-bit du/dv ripples with L) on a plane at 20 degrees reflecting a \
+                    128x64 sky, (s, t) = (0.5 u + 0.1, 0.25 v + 0.2), matrix 0.08 I, reflect 0.6, luminance [1, 0]"
+                .into(),
+            scene: bump_embm_scene(320 / d, 240 / d)?,
+            texture: water_texture(64)?,
+            edges: false,
+            bump: Some(BumpTextures::Embm(wave_dudv_map(64)?, sky_texture(128, 64)?, bump_embm_params()?)),
         },
     ];
     for s in &mut v {
         s.texture.build_mips();
+        if let Some(b) = &mut s.bump {
+            b.build_mips();
+        }
     }
     Ok(v)
 }
@@ -283,8 +353,12 @@ fn file_scenes(paths: &[String]) -> texrast::Result<Vec<ReportScene>> {
     for p in paths {
         let path = Path::new(p);
         let file = texrast::scene_file::load_scene(path)?;
-        let mut texture = texrast::texture::load_png(&file.texture_path, ColorEncoding::Linear)?;
+        let mut texture = file.load_texture(ColorEncoding::Linear)?;
         texture.build_mips();
+        let mut bump = file.load_bump(ColorEncoding::Linear)?;
+        if let Some(b) = &mut bump {
+            b.build_mips();
+        }
         let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into());
         let mut name = sanitize(&stem);
         let mut k = 2;
@@ -292,7 +366,11 @@ fn file_scenes(paths: &[String]) -> texrast::Result<Vec<ReportScene>> {
             name = format!("{}_{k}", sanitize(&stem));
             k += 1;
         }
-        v.push(ReportScene { name, about: format!("scene file {p}"), scene: file.scene, texture, edges: false });
+        let about = match file.bump_method() {
+            BumpMethod::None => format!("scene file {p}"),
+            m => format!("scene file {p} ({m})"),
+        };
+        v.push(ReportScene { name, about, scene: file.scene, texture, edges: false, bump });
     }
     Ok(v)
 }
@@ -353,7 +431,7 @@ fn run(args: &Args) -> Res<()> {
     let mut peer_scores = Vec::new();
     for rs in &scenes {
         bar.set_message(format!("{}: truth", rs.name));
-        let truth = render_truth(&rs.scene, &rs.texture.reference_image(), &truth_opts)?;
+        let truth = rs.truth(&truth_opts)?;
         if !args.no_images {
             truth.save_png(args.out.join(format!("truth_{}.png", rs.name)))?;
         }
@@ -406,6 +484,7 @@ fn truth_info(rs: &ReportScene, truth: &Truth) -> TruthInfo {
     TruthInfo {
         scene: rs.name.clone(),
         about: rs.about.clone(),
+        bump: rs.method().to_string(),
         width: truth.width(),
         height: truth.height(),
         seconds: s.elapsed.as_secs_f64(),
@@ -432,14 +511,14 @@ fn time_configs(
         .collect();
     let mut images = Vec::with_capacity(opts.len());
     for o in &opts {
-        images.push(renderer.render(&rs.scene, &rs.texture, o)?);
+        images.push(renderer.render(&rs.scene, rs.material(), o)?);
         bar.inc(1);
     }
     let mut times = vec![Vec::with_capacity(frames as usize); opts.len()];
     for _ in 0..frames {
         for (k, o) in opts.iter().enumerate() {
             let start = Instant::now();
-            images[k] = renderer.render(&rs.scene, &rs.texture, o)?;
+            images[k] = renderer.render(&rs.scene, rs.material(), o)?;
             times[k].push(start.elapsed().as_secs_f64() * 1e3);
             bar.inc(1);
         }
@@ -647,19 +726,23 @@ fn markdown(
          warm-up frame on {threads} render thread(s), the configurations of a scene taking turns frame by frame \
          so that a change in machine load slows them alike ({machine}); Mpixels/s counts target pixels. Errors are against the \
          ground truth (SCENES.md, \"Ground truth and metrics\": the one-pixel box average of the bilinearly \
-         reconstructed level 0) in 8-bit units over RGB. The truth used tolerance {} and max grid {}; its residual \
+         reconstructed level 0; for a bump-mapped scene the box average of the pinned emboss or EMBM colour with \
+         every map reconstructed bilinearly from level 0, \"Bump mapping\") in 8-bit units over RGB. The truth used tolerance {} and max grid {}; its residual \
          (RMSE between each pixel's last two refinement levels) bounds its own error. Rows marked `*` are on the \
          Pareto front of (time, RMSE). FLIP is the mean NVIDIA FLIP error (\"-\" when built without `--features flip`). \
          Difference images are |render - truth| x {DIFF_GAIN}. Whole run: {:.0} s.\n",
         topts.tolerance, topts.max_grid, total_s
     )
     .ok();
-    s.push_str("## Scenes and their truth\n\n| scene | size | description | truth s | samples/px | capped px | residual |\n|---|---|---|---:|---:|---:|---:|\n");
+    s.push_str(
+        "## Scenes and their truth\n\n| scene | size | bump | description | truth s | samples/px | capped px | residual |\n\
+         |---|---|---|---|---:|---:|---:|---:|\n",
+    );
     for t in truths {
         writeln!(
             s,
-            "| {} | {}x{} | {} | {:.1} | {:.0} | {} | {:.3} |",
-            t.scene, t.width, t.height, t.about, t.seconds, t.samples_per_pixel, t.capped_pixels, t.residual
+            "| {} | {}x{} | {} | {} | {:.1} | {:.0} | {} | {:.3} |",
+            t.scene, t.width, t.height, t.bump, t.about, t.seconds, t.samples_per_pixel, t.capped_pixels, t.residual
         )
         .ok();
     }
@@ -686,7 +769,9 @@ fn peer_section(peer_dirs: &[peers::PeerDir], rows: &[Row], truths: &[TruthInfo]
         s,
         "The peers' images ({}) scored against the same truth. SCENES.md asks for an RMSE at most {}x the \
          judged peer's in every mode with default options: llvmpipe's for point, bilinear, the mip modes and \
-         trilinear, softpipe's anisoN for anisoN, softpipe's aniso16 (an EWA) for ewa.\n",
+         trilinear, softpipe's anisoN for anisoN, softpipe's aniso16 (an EWA) for ewa; on bump-mapped scenes \
+         llvmpipe's running the same formulas as GLSL shaders (../shared/peers/render.py) in the same mode, the \
+         anisotropic ones included (its aniso16 for ewa).\n",
         names.join(", "),
         peers::MAX_RATIO
     )
@@ -699,12 +784,13 @@ fn peer_section(peer_dirs: &[peers::PeerDir], rows: &[Row], truths: &[TruthInfo]
             .map(|r| (r.mode.as_str(), r.rmse))
             .collect();
         let sc: Vec<peers::PeerScore> = scores.iter().filter(|p| p.scene == t.scene).cloned().collect();
-        writeln!(s, "### {}\n\n{}", t.scene, peers::table(peer_dirs, &ours, &sc)).ok();
-        all.push((t.scene.clone(), ours, sc));
+        let bump = t.bump != BumpMethod::None.to_string();
+        writeln!(s, "### {}\n\n{}", t.scene, peers::table(peer_dirs, &ours, &sc, bump)).ok();
+        all.push((t.scene.clone(), ours, sc, bump));
     }
     let verdicts: Vec<(String, Vec<peers::Verdict<'_>>)> = all
         .iter()
-        .map(|(scene, ours, sc)| (scene.clone(), peers::verdicts(ours, sc)))
+        .map(|(scene, ours, sc, bump)| (scene.clone(), peers::verdicts(ours, sc, *bump)))
         .collect();
     writeln!(s, "{}\n", peers::summary(&verdicts)).ok();
     s
@@ -735,6 +821,27 @@ fn overall_findings(rows: &[Row], truths: &[TruthInfo]) -> String {
             }
         }
         let get = |l: &str| find(&scene_rows, l).map(|r| r.rmse);
+        if t.bump == BumpMethod::Emboss.to_string()
+            && let (Some(b), Some(tr), Some(a)) = (get("bilinear"), get("trilinear"), get("aniso16"))
+        {
+            let verdict = if a <= 0.7 * b { "within" } else { "NOT within" };
+            let lowest = [("bilinear", b), ("trilinear", tr), ("aniso16", a)]
+                .into_iter()
+                .min_by(|x, y| x.1.total_cmp(&y.1))
+                .map_or("-", |x| x.0);
+            writeln!(
+                s,
+                "- {}: emboss RMSE bilinear (level-0 gradients, the lecture's) {b:.2}, trilinear {tr:.2}, aniso16 \
+                 {a:.2}: aniso16 / bilinear = {:.2}x, {verdict} the 0.7x issue #18 asks for; lowest of the three: \
+                 {lowest}. Bilinear's level-0 gradients alias where the bricks are minified; the mip modes take \
+                 gradients of averaged heights, which flattens the relief (the shading of an averaged normal is not \
+                 the average of the shading), and trilinear {} bilinear here.",
+                t.scene,
+                ratio(a, b),
+                if tr < b { "beats" } else { "loses to" }
+            )
+            .ok();
+        }
         if let (Some(p), Some(tr)) = (get("point"), get("trilinear")) {
             let verdict = if p > tr { "point is worse than trilinear" } else { "point is NOT worse than trilinear" };
             writeln!(s, "- {}: {verdict} (RMSE {p:.2} vs {tr:.2}).", t.scene).ok();
@@ -859,7 +966,7 @@ fn json(rows: &[Row], truths: &[TruthInfo], peer_scores: &[peers::PeerScore], to
         .iter()
         .map(|t| {
             serde_json::json!({
-                "scene": t.scene, "about": t.about, "width": t.width, "height": t.height,
+                "scene": t.scene, "about": t.about, "bump": t.bump, "width": t.width, "height": t.height,
                 "seconds": t.seconds, "residual": t.residual, "samples_per_pixel": t.samples_per_pixel,
                 "capped_pixels": t.capped_pixels,
             })

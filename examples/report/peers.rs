@@ -4,7 +4,10 @@
 //! default options, for an RMSE against the truth at most 1.1x the peer's:
 //! llvmpipe's for point, bilinear, the mip modes and trilinear; softpipe's
 //! anisoN for anisoN (llvmpipe ignores the anisotropy limit); softpipe's
-//! aniso16 (an EWA) for ewa. The peers' PNGs come from
+//! aniso16 (an EWA) for ewa; on bump-mapped scenes ("Bump mapping"),
+//! llvmpipe running the same formulas as GLSL shaders in the same mode,
+//! the anisotropic modes included (its aniso16 for our ewa). The peers'
+//! PNGs come from
 //! ../shared/peers/render.py (`<scene name>__<mode>.png`, row 0 at the top);
 //! `tools/peer_truth.py` renders them and runs the report with them.
 
@@ -66,8 +69,16 @@ pub struct PeerScore {
     pub max_err: f64,
 }
 
-/// The peer and peer mode that a mode of ours is judged against.
-pub fn judged_against(mode: &str) -> Option<(&'static str, &str)> {
+/// The peer and peer mode that a mode of ours is judged against, on a
+/// bump-mapped scene (`bump`) or a plain one.
+pub fn judged_against(mode: &str, bump: bool) -> Option<(&'static str, &str)> {
+    if bump {
+        return match mode {
+            "ewa" => Some(("llvmpipe", "aniso16")),
+            m if PEER_MODES.contains(&m) => Some(("llvmpipe", m)),
+            _ => None,
+        };
+    }
     match mode {
         "point" | "bilinear" | "mip_point" | "mip_bilinear" | "mip_linear" | "trilinear" => Some(("llvmpipe", mode)),
         "aniso2" | "aniso4" | "aniso8" | "aniso16" => Some(("softpipe", mode)),
@@ -135,11 +146,12 @@ impl Verdict<'_> {
     }
 }
 
-/// Verdicts for one scene: `ours` is (mode, RMSE) of our default-option rows.
-pub fn verdicts<'a>(ours: &[(&'a str, f64)], scores: &'a [PeerScore]) -> Vec<Verdict<'a>> {
+/// Verdicts for one scene: `ours` is (mode, RMSE) of our default-option
+/// rows; `bump` for a bump-mapped scene.
+pub fn verdicts<'a>(ours: &[(&'a str, f64)], scores: &'a [PeerScore], bump: bool) -> Vec<Verdict<'a>> {
     ours.iter()
         .map(|&(mode, rmse)| {
-            let judged = judged_against(mode).and_then(|(peer, pmode)| {
+            let judged = judged_against(mode, bump).and_then(|(peer, pmode)| {
                 scores.iter().find(|s| s.peer == peer && s.mode == pmode).map(|s| (peer, s.mode.as_str(), s.rmse))
             });
             Verdict { mode, ours: rmse, judged }
@@ -149,7 +161,7 @@ pub fn verdicts<'a>(ours: &[(&'a str, f64)], scores: &'a [PeerScore]) -> Vec<Ver
 
 /// The markdown table of one scene: our RMSE, every peer's for the same
 /// mode name, the judged peer and the ratio.
-pub fn table(peers: &[PeerDir], ours: &[(&str, f64)], scores: &[PeerScore]) -> String {
+pub fn table(peers: &[PeerDir], ours: &[(&str, f64)], scores: &[PeerScore], bump: bool) -> String {
     let mut s = String::from("| mode | ours |");
     for p in peers {
         write!(s, " {} |", p.name).ok();
@@ -157,7 +169,7 @@ pub fn table(peers: &[PeerDir], ours: &[(&str, f64)], scores: &[PeerScore]) -> S
     s.push_str(" judged against | ours / judged | within 1.1x |\n|---|---:|");
     s.push_str(&"---:|".repeat(peers.len()));
     s.push_str("---|---:|---|\n");
-    for v in verdicts(ours, scores) {
+    for v in verdicts(ours, scores, bump) {
         write!(s, "| {} | {:.2} |", v.mode, v.ours).ok();
         for p in peers {
             let cell = scores
@@ -225,17 +237,30 @@ mod tests {
 
     #[test]
     fn modes_are_judged_against_the_peers_scenes_md_names() {
-        assert_eq!(judged_against("trilinear"), Some(("llvmpipe", "trilinear")));
-        assert_eq!(judged_against("mip_linear"), Some(("llvmpipe", "mip_linear")));
-        assert_eq!(judged_against("aniso8"), Some(("softpipe", "aniso8")));
-        assert_eq!(judged_against("ewa"), Some(("softpipe", "aniso16")));
-        assert_eq!(judged_against("trilinear_exact"), None);
+        assert_eq!(judged_against("trilinear", false), Some(("llvmpipe", "trilinear")));
+        assert_eq!(judged_against("mip_linear", false), Some(("llvmpipe", "mip_linear")));
+        assert_eq!(judged_against("aniso8", false), Some(("softpipe", "aniso8")));
+        assert_eq!(judged_against("ewa", false), Some(("softpipe", "aniso16")));
+        assert_eq!(judged_against("trilinear_exact", false), None);
+    }
+
+    #[test]
+    fn bump_scenes_are_judged_against_llvmpipe_in_every_mode() {
+        for m in PEER_MODES {
+            assert_eq!(judged_against(m, true), Some(("llvmpipe", m)), "{m}");
+        }
+        assert_eq!(judged_against("ewa", true), Some(("llvmpipe", "aniso16")));
+        assert_eq!(judged_against("trilinear_exact", true), None);
+        let scores = [sc("llvmpipe", "aniso16", 2.0), sc("softpipe", "aniso16", 4.0)];
+        let v = verdicts(&[("aniso16", 2.1)], &scores, true);
+        assert_eq!(v[0].judged, Some(("llvmpipe", "aniso16", 2.0)));
+        assert_eq!(v[0].passes(), Some(true));
     }
 
     #[test]
     fn verdicts_use_the_judged_peer_not_the_other_one() {
         let scores = [sc("llvmpipe", "aniso16", 1.0), sc("softpipe", "aniso16", 4.0), sc("llvmpipe", "trilinear", 2.0)];
-        let v = verdicts(&[("aniso16", 4.2), ("ewa", 5.0), ("trilinear", 2.0), ("mip_point", 3.0)], &scores);
+        let v = verdicts(&[("aniso16", 4.2), ("ewa", 5.0), ("trilinear", 2.0), ("mip_point", 3.0)], &scores, false);
         assert_eq!(v[0].ratio(), Some(1.05));
         assert_eq!(v[0].passes(), Some(true));
         assert_eq!(v[1].ratio(), Some(1.25));
@@ -249,10 +274,10 @@ mod tests {
         let peers = ["llvmpipe=a".parse().unwrap(), "softpipe=b".parse().unwrap()];
         let scores = vec![sc("llvmpipe", "point", 10.0), sc("softpipe", "aniso16", 2.0)];
         let ours = [("point", 9.0), ("ewa", 3.0)];
-        let t = table(&peers, &ours, &scores);
+        let t = table(&peers, &ours, &scores, false);
         assert!(t.contains("| point | 9.00 | 10.00 | - | llvmpipe point (10.00) | 0.90 | yes |"), "{t}");
         assert!(t.contains("| ewa | 3.00 | - | - | softpipe aniso16 (2.00) | 1.50 | **no** |"), "{t}");
-        let all = vec![("s".to_string(), verdicts(&ours, &scores))];
+        let all = vec![("s".to_string(), verdicts(&ours, &scores, false))];
         let s = summary(&all);
         assert!(s.starts_with("1 of 2 judged"), "{s}");
         assert!(s.contains("Above 1.1x: s ewa (1.50x)"), "{s}");
