@@ -253,3 +253,39 @@ fn srgb_output_round_trips_every_srgb_byte_above_48_within_one_step() {
     }
     assert_eq!(image.pixel(255, 0), [255, 255, 255, 255]);
 }
+
+/// assets/scenes/bump_*.json (examples/make_scenes.rs) load to exactly the
+/// report's built-in bump scenes, so the peers' renders of the files are
+/// scored against the truth of the scenes the report renders.
+#[test]
+fn bump_scene_files_match_the_report_fixtures() {
+    use texrast::BumpTextures;
+    use texrast::scenes::{
+        brick_height_map, brick_texture, bump_embm_params, bump_embm_scene, bump_emboss_params, bump_emboss_scene,
+        sky_texture, water_texture, wave_dudv_map,
+    };
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
+    let f = load_scene(&dir.join("bump_emboss.json")).unwrap();
+    assert_eq!(f.scene, bump_emboss_scene(320, 240).unwrap());
+    let base = f.load_texture(ColorEncoding::Linear).unwrap();
+    assert_eq!(base.reference_image(), brick_texture(128).unwrap().reference_image());
+    let Some(BumpTextures::Emboss(h, p)) = f.load_bump(ColorEncoding::Linear).unwrap() else { panic!() };
+    assert_eq!(h.texture().reference_image(), brick_height_map(128).unwrap().texture().reference_image());
+    let want = bump_emboss_params().unwrap();
+    assert_eq!((p.scale, p.ambient), (want.scale, want.ambient));
+    assert!(p.light.iter().zip(want.light).all(|(a, b)| (a - b).abs() < 1e-15));
+
+    let f = load_scene(&dir.join("bump_embm.json")).unwrap();
+    assert_eq!(f.scene, bump_embm_scene(320, 240).unwrap());
+    let base = f.load_texture(ColorEncoding::Linear).unwrap();
+    assert_eq!(base.reference_image(), water_texture(64).unwrap().reference_image());
+    let Some(BumpTextures::Embm(d, env, p)) = f.load_bump(ColorEncoding::Linear).unwrap() else { panic!() };
+    let want = wave_dudv_map(64).unwrap();
+    assert_eq!(d.texture().reference_image(), want.texture().reference_image());
+    assert_eq!(
+        d.luminance().map(|l| l.reference_image()),
+        want.luminance().map(|l| l.reference_image())
+    );
+    assert_eq!(env.reference_image(), sky_texture(128, 64).unwrap().reference_image());
+    assert_eq!(p, bump_embm_params().unwrap());
+}
