@@ -23,9 +23,10 @@ glam = "0.34"
 TOML
 cp "$repo/examples/isa.rs" "$dir/src/main.rs"
 cp "$repo/Cargo.lock" "$dir/Cargo.lock"
-# Outside the repository, so its .cargo/config.toml does not apply; a
-# build folder of its own keeps the flags apart.
-export CARGO_TARGET_DIR="$repo/target/dependent"
+# Outside the repository, so its .cargo/config.toml does not apply; the
+# build folder is tools/readme_crate.sh's (the same flags), so texrast
+# compiles once for both, and never with the repository's flags.
+export CARGO_TARGET_DIR="$repo/target/outside-crate"
 theirs="$(cd "$dir" && env -u RUSTFLAGS cargo run --quiet)"
 unset CARGO_TARGET_DIR
 # The test profile: CI's `cargo test` has built the example already.

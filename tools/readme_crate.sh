@@ -23,8 +23,9 @@ TOML
 awk '/^```rust$/ {inside = 1; next} inside && /^```$/ {exit} inside {print}' "$repo/README.md" > "$dir/src/main.rs"
 test -s "$dir/src/main.rs" || { echo "readme_crate: no rust block in README.md" >&2; exit 1; }
 cp "$repo/Cargo.lock" "$dir/Cargo.lock"
-# Reuse the repository's build folder so dependencies are not rebuilt.
-export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$repo/target/readme-crate}"
+# The build folder tools/dependent_isa.sh shares (same flags: both crates
+# are outside the repository), so texrast compiles once for the two.
+export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$repo/target/outside-crate}"
 cd "$dir"
 cargo run --quiet -- "$repo/assets/peers/floor_grid.json"
 test -s "$dir/floor.png" || { echo "readme_crate: floor.png was not written" >&2; exit 1; }

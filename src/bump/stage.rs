@@ -10,6 +10,7 @@
 use super::{BumpMaps, Embm, Emboss, Material};
 use crate::error::Result;
 use crate::framebuffer::pack_unorm8;
+use crate::sampler::texels::{GROUP, Group, per_lane};
 use crate::sampler::{KernelVisitor, RUN_LEN, Run, SampleKernel, Sampler, UvDerivatives};
 use crate::simd::{Lanes, Simd, WithSimd};
 use glam::{Vec2, Vec3, Vec4};
@@ -26,55 +27,40 @@ pub(crate) trait MapKernel: Sync {
 
 impl<K: SampleKernel> MapKernel for K {
     fn values(&self, lanes: Lanes, run: &Run, out: &mut [Vec4; RUN_LEN]) {
-        lanes.dispatch(PerPixel { k: self, run, out, f: Values });
+        lanes.dispatch(ValuesRun { k: self, run, out });
     }
     fn slopes(&self, lanes: Lanes, run: &Run, out: &mut [Vec2; RUN_LEN]) {
-        lanes.dispatch(PerPixel { k: self, run, out, f: SlopeOf });
+        lanes.dispatch(SlopesRun { k: self, run, out });
     }
 }
 
-/// What [`PerPixel`] computes per pixel.
-trait PixelFn: Copy {
-    type Out: Copy;
-    fn of<K: SampleKernel>(self, k: &K, uv: Vec2, d: &UvDerivatives) -> Self::Out;
-}
-
-#[derive(Clone, Copy)]
-struct Values;
-impl PixelFn for Values {
-    type Out = Vec4;
-    #[inline(always)]
-    fn of<K: SampleKernel>(self, k: &K, uv: Vec2, d: &UvDerivatives) -> Vec4 {
-        k.sample(uv, d)
-    }
-}
-
-#[derive(Clone, Copy)]
-struct SlopeOf;
-impl PixelFn for SlopeOf {
-    type Out = Vec2;
-    #[inline(always)]
-    fn of<K: SampleKernel>(self, k: &K, uv: Vec2, d: &UvDerivatives) -> Vec2 {
-        k.slope(uv, d)
-    }
-}
-
-/// `f` of each pixel of a run, in the root of an instruction set.
-struct PerPixel<'a, K, F: PixelFn> {
+/// A run's values ([`SampleKernel::values_run`]) in a set's root.
+struct ValuesRun<'a, K> {
     k: &'a K,
     run: &'a Run,
-    out: &'a mut [F::Out; RUN_LEN],
-    f: F,
+    out: &'a mut [Vec4; RUN_LEN],
 }
 
-impl<K: SampleKernel, F: PixelFn> WithSimd for PerPixel<'_, K, F> {
+impl<K: SampleKernel> WithSimd for ValuesRun<'_, K> {
     type Output = ();
     #[inline(always)]
-    fn with_simd<S: Simd>(self, _: S) {
-        let Self { k, run, out, f } = self;
-        for (i, o) in out.iter_mut().enumerate().take(run.len()) {
-            *o = f.of(k, run.uv(i), &run.derivatives(i));
-        }
+    fn with_simd<S: Simd>(self, simd: S) {
+        self.k.values_run(simd, self.run, self.out);
+    }
+}
+
+/// A run's slopes ([`SampleKernel::slopes_run`]) in a set's root.
+struct SlopesRun<'a, K> {
+    k: &'a K,
+    run: &'a Run,
+    out: &'a mut [Vec2; RUN_LEN],
+}
+
+impl<K: SampleKernel> WithSimd for SlopesRun<'_, K> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        self.k.slopes_run(simd, self.run, self.out);
     }
 }
 
@@ -136,10 +122,14 @@ impl WithSimd for EmbossShade<'_> {
     type Output = ();
     #[inline(always)]
     fn with_simd<S: Simd>(self, _: S) {
-        for (o, g) in self.out.iter_mut().zip(self.g) {
-            let base = unpack(*o);
-            let i = self.stage.intensity(*g);
-            *o = pack_unorm8(Vec4::new(base.x * i, base.y * i, base.z * i, base.w));
+        // Intensities a group at a time (lanes past the run's end are
+        // computed and dropped), so the square roots and divisions vectorize.
+        for (out, g) in self.out.chunks_mut(GROUP).zip(self.g.chunks_exact(GROUP)) {
+            let i: Group<f32> = per_lane!(GROUP, k => self.stage.intensity(g[k]));
+            for (o, i) in out.iter_mut().zip(i) {
+                let base = unpack(*o);
+                *o = pack_unorm8(Vec4::new(base.x * i, base.y * i, base.z * i, base.w));
+            }
         }
     }
 }
@@ -252,6 +242,16 @@ impl<K: SampleKernel> SampleKernel for Bumped<'_, K> {
     }
 
     #[inline(always)]
+    fn slopes_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [Vec2; RUN_LEN]) {
+        self.base.slopes_run(simd, run, out);
+    }
+
+    #[inline(always)]
+    fn values_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [Vec4; RUN_LEN]) {
+        self.base.values_run(simd, run, out);
+    }
+
+    #[inline(always)]
     fn shade_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [u32]) {
         self.shade_run_env(simd, run, run, out);
     }
@@ -313,6 +313,89 @@ pub(crate) fn with_stage<R>(
                     }
                 }),
             )?
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bump::HeightMap;
+    use crate::sampler::{FilterMode, LodModel, SamplerDesc, UvDerivatives, Wrap, WrapMode};
+    use crate::simd::InstructionSet;
+
+    /// Slopes of one run through the group path and pixel by pixel.
+    struct Compare<'r>(&'r Run, Lanes);
+
+    impl KernelVisitor for Compare<'_> {
+        type Output = Vec<(usize, Vec2, Vec2)>;
+        fn visit<K: SampleKernel>(self, k: &K) -> Self::Output {
+            let (mut slopes, mut values) = ([Vec2::ZERO; RUN_LEN], [Vec4::ZERO; RUN_LEN]);
+            k.slopes(self.1, self.0, &mut slopes);
+            k.values(self.1, self.0, &mut values);
+            let ds = self.0.derivatives_all();
+            let bits = |v: Vec4| v.to_array().map(f32::to_bits);
+            (0..self.0.len())
+                .map(|i| {
+                    let (uv, d) = (self.0.uv(i), &ds[i]);
+                    let (s, v) = (k.slope(uv, d), k.sample(uv, d));
+                    let same = bits(slopes[i].extend(0.0).extend(0.0)) == bits(s.extend(0.0).extend(0.0))
+                        && bits(values[i]) == bits(v);
+                    (i, slopes[i], s, same)
+                })
+                .filter(|r| !r.3)
+                .map(|(i, a, b, _)| (i, a, b))
+                .collect()
+        }
+    }
+
+    /// A run crossing level boundaries, texture borders and extreme values.
+    fn test_run(len: usize) -> Run {
+        let mut run = Run::default();
+        run.set_len(len);
+        for k in 0..len {
+            let t = k as f32;
+            let uv = match k % 13 {
+                0 => Vec2::new(f32::NAN, 0.5),
+                1 => Vec2::new(-3.7e6, 1e9),
+                2 => Vec2::new(1.0 - 1e-7, -0.0),
+                _ => Vec2::new(t * 0.071 - 1.3, 0.37 - t * 0.053),
+            };
+            run.set_uv(k, uv);
+            // LODs from below 0 to past the chain, smoothly, so groups hold
+            // one level, two, and more.
+            let s = 2f32.powf(t * 0.21 - 3.0) / 64.0;
+            run.set_derivatives(k, UvDerivatives::new(s, 0.3 * s, -0.2 * s, 1.7 * s));
+        }
+        run
+    }
+
+    #[test]
+    fn grouped_slopes_and_values_are_the_per_pixel_ones_bit_for_bit() {
+        use crate::texture::{ColorEncoding, Texture};
+        for (w, h, kind) in [(64, 32, 0), (37, 23, 0), (1, 5, 0), (32, 16, 1), (19, 8, 2)] {
+            let data: Vec<u16> = (0..w * h).map(|i| ((i * 7919 + i * i * 31) % 65536) as u16).collect();
+            let bytes: Vec<u8> = data.iter().flat_map(|&x| x.to_le_bytes().repeat(2)).collect();
+            let mut map = match kind {
+                0 => HeightMap::from_unorm16(w, h, &data).unwrap().texture().clone(),
+                1 => Texture::from_rgba8(w, h, &bytes, ColorEncoding::Linear).unwrap(),
+                _ => Texture::from_rgba8(w, h, &bytes, ColorEncoding::Srgb).unwrap(),
+            };
+            map.build_mips();
+            for mode in FilterMode::all() {
+                for (wu, wv) in [(WrapMode::Repeat, WrapMode::Repeat), (WrapMode::Mirror, WrapMode::Clamp), (WrapMode::Clamp, WrapMode::Mirror)] {
+                    for set in InstructionSet::CONCRETE.into_iter().filter(|s| s.is_available()) {
+                        let lanes = set.resolve().unwrap();
+                        let desc = SamplerDesc { mode, wrap: Wrap { u: wu, v: wv }, lod_model: LodModel::Blur, ..SamplerDesc::default() };
+                        let sampler = Sampler::new(desc).unwrap();
+                        for len in [RUN_LEN, 61, 7, 1] {
+                            let run = test_run(len);
+                            let bad = sampler.dispatch(&map, Compare(&run, lanes)).unwrap();
+                            assert!(bad.is_empty(), "{w}x{h} {mode} {wu:?}/{wv:?} {set} len {len}: {:?}", &bad[..bad.len().min(3)]);
+                        }
+                    }
+                }
+            }
         }
     }
 }

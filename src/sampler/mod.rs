@@ -15,7 +15,7 @@ mod mode;
 mod point;
 mod reference;
 mod run;
-mod texels;
+pub(crate) mod texels;
 mod trilinear;
 #[cfg(target_arch = "x86_64")]
 mod wide;
@@ -137,6 +137,29 @@ pub(crate) trait SampleKernel: Sync {
     /// read apart, with the same filter, levels, probes or weights as
     /// [`Self::sample`] (docs/scene-format.md, "Bump mapping").
     fn slope(&self, uv: Vec2, d: &UvDerivatives) -> Vec2;
+
+    /// [`Self::sample`] of each pixel of `run` into `out`, the same bits,
+    /// in groups of lanes where the kernel has them.
+    #[inline(always)]
+    fn values_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [Vec4; RUN_LEN]) {
+        let _ = simd;
+        let ds = run.derivatives_all();
+        for (k, (o, d)) in out.iter_mut().zip(&ds).enumerate().take(run.len()) {
+            *o = self.sample(run.uv(k), d);
+        }
+    }
+
+    /// [`Self::slope`] of each pixel of `run` into `out`, the same bits,
+    /// in groups of lanes where the kernel has them (`simd` is the set
+    /// whose root the caller runs in).
+    #[inline(always)]
+    fn slopes_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [Vec2; RUN_LEN]) {
+        let _ = simd;
+        let ds = run.derivatives_all();
+        for (k, (o, d)) in out.iter_mut().zip(&ds).enumerate().take(run.len()) {
+            *o = self.slope(run.uv(k), d);
+        }
+    }
 
     /// Shades a run of pixels to RGBA8: `out[k]` is `sample` of pixel `k`
     /// quantised by SCENES.md's rule (`out.len() == run.len()`), with the

@@ -2,8 +2,8 @@
 
 use super::SampleKernel;
 use super::lod::UvDerivatives;
-use super::run::{Run, by_groups_from, each_pixel};
-use super::texels::{Arith, FixedArith, LevelField, Slopes, Texels};
+use super::run::{RUN_LEN, Run, by_groups_from, each_group, each_pixel};
+use super::texels::{Arith, Colors, FixedArith, FloatArith, Level0, LevelField, Slopes, Texels};
 use super::wrap::WrapAxis;
 #[cfg(target_arch = "x86_64")]
 use crate::simd::Sse41;
@@ -24,6 +24,16 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for PointKernel<'_
     #[inline(always)]
     fn slope(&self, uv: Vec2, _: &UvDerivatives) -> Vec2 {
         Slopes::new(&self.0).nearest(0, uv)
+    }
+
+    #[inline(always)]
+    fn slopes_run<S: Simd>(&self, _: S, run: &Run, out: &mut [Vec2; RUN_LEN]) {
+        each_group(run, out, Level0::<_, false>(Slopes::new(&self.0)));
+    }
+
+    #[inline(always)]
+    fn values_run<S: Simd>(&self, _: S, run: &Run, out: &mut [Vec4; RUN_LEN]) {
+        each_group(run, out, Level0::<_, false>(Colors::<_, _, _, FloatArith>::new(&self.0)));
     }
 
     #[inline(always)]
@@ -50,6 +60,16 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for BilinearKernel
     #[inline(always)]
     fn slope(&self, uv: Vec2, _: &UvDerivatives) -> Vec2 {
         Slopes::new(&self.0).bilinear(0, uv)
+    }
+
+    #[inline(always)]
+    fn slopes_run<S: Simd>(&self, _: S, run: &Run, out: &mut [Vec2; RUN_LEN]) {
+        each_group(run, out, Level0::<_, true>(Slopes::new(&self.0)));
+    }
+
+    #[inline(always)]
+    fn values_run<S: Simd>(&self, _: S, run: &Run, out: &mut [Vec4; RUN_LEN]) {
+        each_group(run, out, Level0::<_, true>(Colors::<_, _, _, FloatArith>::new(&self.0)));
     }
 
     #[inline(always)]

@@ -2,6 +2,7 @@
 //! of arrays so four-pixel groups load each quantity with one instruction.
 
 use super::lod::UvDerivatives;
+use super::texels::{GROUP, Group, per_lane};
 use glam::Vec2;
 
 /// The most pixels in one run (a tile row).
@@ -147,6 +148,36 @@ pub(crate) fn by_groups_from(
     }
     for (k, o) in out.iter_mut().enumerate().take(n).skip(end) {
         *o = one(k);
+    }
+}
+
+/// What [`each_group`] computes for a group of [`GROUP`] pixels (a trait,
+/// not a closure: its `#[inline(always)]` body is compiled into the
+/// instruction set's root, where a closure this large would stay a
+/// call compiled without the root's features).
+pub(crate) trait GroupOp {
+    /// One pixel's result.
+    type Out: Copy;
+    /// The results of pixels with coordinates `u`, `v` and derivatives `d`.
+    fn group(&self, u: &Group<f32>, v: &Group<f32>, d: &Group<UvDerivatives>) -> Group<Self::Out>;
+}
+
+/// `op` of each group of [`GROUP`] pixels of `run` into `out`. The last
+/// group is padded with its last pixel, so padding lanes read the levels
+/// the real ones do; their results are dropped.
+#[inline(always)]
+pub(crate) fn each_group<Op: GroupOp>(run: &Run, out: &mut [Op::Out; RUN_LEN], op: Op) {
+    let n = run.len();
+    let mut k0 = 0;
+    while k0 < n {
+        let at = |k: usize| (k0 + k).min(n - 1);
+        let u = per_lane!(GROUP, k => run.u[at(k)]);
+        let v = per_lane!(GROUP, k => run.v[at(k)]);
+        let d = per_lane!(GROUP, k => run.derivatives(at(k)));
+        let r = op.group(&u, &v, &d);
+        let m = GROUP.min(n - k0);
+        out[k0..k0 + m].copy_from_slice(&r[..m]);
+        k0 += GROUP;
     }
 }
 

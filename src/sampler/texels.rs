@@ -158,11 +158,18 @@ impl<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Texels<'a, WU, WV, D> {
     /// `wrap(floor(u * W)), wrap(floor(v * H))`.
     #[inline(always)]
     pub fn nearest_texel(&self, l: usize, uv: Vec2) -> u32 {
+        self.nearest_texels(l, &[uv.x], &[uv.y])[0]
+    }
+
+    /// [`Self::nearest_texel`] of `N` pixels, lane for lane.
+    #[inline(always)]
+    fn nearest_texels<const N: usize>(&self, l: usize, u: &[f32; N], v: &[f32; N]) -> [u32; N] {
         let level = self.level(l);
-        let i = floor_index(uv.x * level.width() as f32);
-        let j = floor_index(uv.y * level.height() as f32);
+        let (lw, lh) = (level.width() as f32, level.height() as f32);
         let [ax, ay] = level.axes();
-        level.texel_at(self.wrap_v.wrap(j, ay) * level.width() + self.wrap_u.wrap(i, ax))
+        let x: [u32; N] = per_lane!(N, k => self.wrap_u.wrap(floor_index(u[k] * lw), ax));
+        let y: [u32; N] = per_lane!(N, k => self.wrap_v.wrap(floor_index(v[k] * lh), ay) * level.width());
+        per_lane!(N, k => level.texel_at(y[k] + x[k]))
     }
 
     /// GL NEAREST on level `l`, decoded.
@@ -177,6 +184,12 @@ impl<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Texels<'a, WU, WV, D> {
         A::texel(&self.decode, self.nearest_texel(l, uv))
     }
 
+    /// [`Self::nearest_in`] of `N` pixels, lane for lane.
+    #[inline(always)]
+    pub(crate) fn nearest_lanes_in<A: Arith, const N: usize>(&self, l: usize, u: &[f32; N], v: &[f32; N]) -> [A::Value; N] {
+        self.nearest_texels(l, u, v).map(|t| A::texel(&self.decode, t))
+    }
+
     /// GL LINEAR on level `l`: `i0 = floor(u * W - 0.5)`, weight
     /// `fract(u * W - 0.5)`, three lerps (two along u, one along v).
     #[inline(always)]
@@ -187,19 +200,35 @@ impl<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Texels<'a, WU, WV, D> {
     /// GL LINEAR on level `l` in arithmetic `A`.
     #[inline(always)]
     pub fn bilinear_in<A: Arith>(&self, l: usize, uv: Vec2) -> A::Value {
+        self.bilinear_lanes_in::<A, 1>(l, &[uv.x], &[uv.y])[0]
+    }
+
+    /// [`Self::bilinear_in`] of `N` pixels: each step a loop over the
+    /// lanes (vectorized in a set's root), the one-pixel filter `N = 1`.
+    #[inline(always)]
+    pub(crate) fn bilinear_lanes_in<A: Arith, const N: usize>(&self, l: usize, u: &[f32; N], v: &[f32; N]) -> [A::Value; N] {
         let level = self.level(l);
         // Weights from the coordinate clamped as floor_index clamps it, so an
         // infinite (or beyond +-2^30) coordinate has weight 0 at index
         // +-2^30, as the reference documents (unclamped, inf - 2^30 gave
         // weight 1). max/min (not clamp) so NaN yields weight 0, not a NaN colour.
-        let ([i0, j0], [wx, wy]) = Self::bilinear_cell(level, uv);
+        let cells: [([i32; 2], [f32; 2]); N] = per_lane!(N, k => Self::bilinear_cell(level, Vec2::new(u[k], v[k])));
         // Four wraps (not eight) and two row offsets for the 2x2 footprint.
         let [ax, ay] = level.axes();
-        let (x0, x1) = (self.wrap_u.wrap(i0, ax), self.wrap_u.wrap(i0 + 1, ax));
         let w = level.width();
-        let (r0, r1) = (self.wrap_v.wrap(j0, ay) * w, self.wrap_v.wrap(j0 + 1, ay) * w);
-        let t = [level.texel_at(r0 + x0), level.texel_at(r0 + x1), level.texel_at(r1 + x0), level.texel_at(r1 + x1)];
-        A::bilinear(&self.decode, t, wx, wy)
+        let (x0, x1): ([u32; N], [u32; N]) =
+            (per_lane!(N, k => self.wrap_u.wrap(cells[k].0[0], ax)), per_lane!(N, k => self.wrap_u.wrap(cells[k].0[0] + 1, ax)));
+        let (r0, r1): ([u32; N], [u32; N]) = (
+            per_lane!(N, k => self.wrap_v.wrap(cells[k].0[1], ay) * w),
+            per_lane!(N, k => self.wrap_v.wrap(cells[k].0[1] + 1, ay) * w),
+        );
+        let t: [[u32; 4]; N] = per_lane!(N, k => [
+            level.texel_at(r0[k] + x0[k]),
+            level.texel_at(r0[k] + x1[k]),
+            level.texel_at(r1[k] + x0[k]),
+            level.texel_at(r1[k] + x1[k]),
+        ]);
+        per_lane!(N, k => A::bilinear(&self.decode, t[k], cells[k].1[0], cells[k].1[1]))
     }
 
     /// The index of the texel below-left of `uv` on `level` and the
@@ -217,6 +246,33 @@ impl<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Texels<'a, WU, WV, D> {
     }
 }
 
+/// Pixels per group of the f32 field filters ([`LevelField::bilinear_group`]):
+/// eight f32 lanes, one AVX2 register or two SSE ones, which the compiler
+/// vectorizes from array code in each instruction set's root.
+pub(crate) const GROUP: usize = 8;
+
+/// One value per pixel of a group.
+pub(crate) type Group<T> = [T; GROUP];
+
+/// `[expr for k in 0..N]` as a plain loop over the lanes. Not
+/// `std::array::from_fn`: it calls the closure through a shared helper
+/// that is not inlined, so the lane code would be compiled without the
+/// features of the instruction set's root it runs in (libm `floorf`, no
+/// vectors).
+macro_rules! per_lane {
+    ($n:expr, $k:ident => $e:expr) => {{
+        let mut lanes = [{
+            let $k = 0;
+            $e
+        }; $n];
+        for $k in 1..$n {
+            lanes[$k] = $e;
+        }
+        lanes
+    }};
+}
+pub(crate) use per_lane;
+
 /// A quantity filtered over a texture's levels with the texel filters of
 /// one level (nearest, bilinear): the texture's colours ([`Colors`]) or
 /// the emboss height slopes ([`Slopes`]). The level rules of the mip
@@ -232,6 +288,17 @@ pub(crate) trait LevelField {
     fn bilinear(&self, l: usize, uv: Vec2) -> Self::Value;
     /// `a + (b - a) w`.
     fn lerp(a: Self::Value, b: Self::Value, w: f32) -> Self::Value;
+    /// [`Self::nearest`] of a group of pixels (fields with lane code
+    /// override it; the results are the same bits).
+    #[inline(always)]
+    fn nearest_group(&self, l: usize, u: &Group<f32>, v: &Group<f32>) -> Group<Self::Value> {
+        per_lane!(GROUP, k => self.nearest(l, Vec2::new(u[k], v[k])))
+    }
+    /// [`Self::bilinear`] of a group of pixels.
+    #[inline(always)]
+    fn bilinear_group(&self, l: usize, u: &Group<f32>, v: &Group<f32>) -> Group<Self::Value> {
+        per_lane!(GROUP, k => self.bilinear(l, Vec2::new(u[k], v[k])))
+    }
 
     /// Bilinear in the two levels around `lambda` (clamped to `[0, last
     /// level]`), lerped by its fraction.
@@ -281,6 +348,14 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, A: Arith> LevelField for Colors
     #[inline(always)]
     fn bilinear(&self, l: usize, uv: Vec2) -> A::Value {
         self.texels.bilinear_in::<A>(l, uv)
+    }
+    #[inline(always)]
+    fn nearest_group(&self, l: usize, u: &Group<f32>, v: &Group<f32>) -> Group<A::Value> {
+        self.texels.nearest_lanes_in::<A, GROUP>(l, u, v)
+    }
+    #[inline(always)]
+    fn bilinear_group(&self, l: usize, u: &Group<f32>, v: &Group<f32>) -> Group<A::Value> {
+        self.texels.bilinear_lanes_in::<A, GROUP>(l, u, v)
     }
     #[inline(always)]
     fn lerp(a: A::Value, b: A::Value, w: f32) -> A::Value {
@@ -340,6 +415,65 @@ fn lerped_difference(t: [f32; 4], w: f32) -> f32 {
     (t[0] + (t[1] - t[0]) * w) - (t[2] + (t[3] - t[2]) * w)
 }
 
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> Slopes<'_, '_, WU, WV, D> {
+    /// [`LevelField::nearest`] of `N` pixels on level `l`. The one-pixel
+    /// filter is `N = 1`: each step is a loop over the lanes, so the
+    /// compiler vectorizes it in an instruction set's root and every lane
+    /// does exactly the one-pixel operations.
+    #[inline(always)]
+    pub(crate) fn nearest_lanes<const N: usize>(&self, l: usize, u: &[f32; N], v: &[f32; N]) -> [Vec2; N] {
+        let level = self.texels.level(l);
+        let (lw, lh) = (level.width() as f32, level.height() as f32);
+        let i: [i32; N] = per_lane!(N, k => floor_index(u[k] * lw));
+        let j: [i32; N] = per_lane!(N, k => floor_index(v[k] * lh));
+        let [ax, ay] = level.axes();
+        let w = level.width();
+        let (wu, wv) = (&self.texels.wrap_u, &self.texels.wrap_v);
+        // Texels (i -+ 1, j) and (i, j -+ 1).
+        let (left, right): ([u32; N], [u32; N]) = (per_lane!(N, k => wu.wrap(i[k] - 1, ax)), per_lane!(N, k => wu.wrap(i[k] + 1, ax)));
+        let (up, down): ([u32; N], [u32; N]) = (per_lane!(N, k => wv.wrap(j[k] - 1, ay) * w), per_lane!(N, k => wv.wrap(j[k] + 1, ay) * w));
+        let (col, row): ([u32; N], [u32; N]) = (per_lane!(N, k => wu.wrap(i[k], ax)), per_lane!(N, k => wv.wrap(j[k], ay) * w));
+        let gx: [f32; N] = per_lane!(N, k => self.stored(level, row[k] + left[k]) - self.stored(level, row[k] + right[k]));
+        let gy: [f32; N] = per_lane!(N, k => self.stored(level, up[k] + col[k]) - self.stored(level, down[k] + col[k]));
+        let s = self.to_level0(level);
+        per_lane!(N, k => Vec2::new(gx[k], gy[k]) * s)
+    }
+
+    /// [`LevelField::bilinear`] of `N` pixels on level `l`, as
+    /// [`Self::nearest_lanes`] is written.
+    #[inline(always)]
+    pub(crate) fn bilinear_lanes<const N: usize>(&self, l: usize, u: &[f32; N], v: &[f32; N]) -> [Vec2; N] {
+        let level = self.texels.level(l);
+        let cells: [([i32; 2], [f32; 2]); N] = per_lane!(N, k => Texels::<WU, WV, D>::bilinear_cell(level, Vec2::new(u[k], v[k])));
+        // The 4x4 block around the cell less its corners: rows j0, j0 + 1
+        // at columns i0 - 1 ..= i0 + 2 (x), columns i0, i0 + 1 at rows
+        // j0 - 1 ..= j0 + 2 (y); eight wraps, twelve texels (the two shared
+        // ones read twice).
+        let [ax, ay] = level.axes();
+        let w = level.width();
+        let (wu, wv) = (&self.texels.wrap_u, &self.texels.wrap_v);
+        let mut col = [[0u32; N]; 4];
+        let mut row = [[0u32; N]; 4];
+        for c in 0..4 {
+            col[c] = per_lane!(N, k => wu.wrap(cells[k].0[0] + c as i32 - 1, ax));
+            row[c] = per_lane!(N, k => wv.wrap(cells[k].0[1] + c as i32 - 1, ay) * w);
+        }
+        // h[r][c]: the height at row r, column c of the block.
+        let mut h = [[[0f32; N]; 4]; 4];
+        for (r, c) in [(1, 0), (1, 1), (1, 2), (1, 3), (2, 0), (2, 1), (2, 2), (2, 3), (0, 1), (3, 1), (0, 2), (3, 2)] {
+            h[r][c] = per_lane!(N, k => self.stored(level, row[r][k] + col[c][k]));
+        }
+        let s = self.to_level0(level);
+        per_lane!(N, k => {
+            let t = |r: usize, c: usize| h[r][c][k];
+            let [wx, wy] = cells[k].1;
+            let (gx0, gx1) = (lerped_difference([t(1, 0), t(1, 1), t(1, 2), t(1, 3)], wx), lerped_difference([t(2, 0), t(2, 1), t(2, 2), t(2, 3)], wx));
+            let (gy0, gy1) = (lerped_difference([t(0, 1), t(1, 1), t(2, 1), t(3, 1)], wy), lerped_difference([t(0, 2), t(1, 2), t(2, 2), t(3, 2)], wy));
+            Vec2::new(gx0 + (gx1 - gx0) * wy, gy0 + (gy1 - gy0) * wx) * s
+        })
+    }
+}
+
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LevelField for Slopes<'_, '_, WU, WV, D> {
     type Value = Vec2;
     #[inline(always)]
@@ -348,41 +482,35 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LevelField for Slopes<'_, '_, W
     }
     #[inline(always)]
     fn nearest(&self, l: usize, uv: Vec2) -> Vec2 {
-        let level = self.texels.level(l);
-        let i = floor_index(uv.x * level.width() as f32);
-        let j = floor_index(uv.y * level.height() as f32);
-        self.at_texel(level, i, j)
+        self.nearest_lanes(l, &[uv.x], &[uv.y])[0]
     }
     #[inline(always)]
     fn bilinear(&self, l: usize, uv: Vec2) -> Vec2 {
-        let level = self.texels.level(l);
-        let ([i0, j0], [wx, wy]) = Texels::<WU, WV, D>::bilinear_cell(level, uv);
-        // The 4x4 block around the cell less its corners: rows j0, j0 + 1
-        // at columns i0 - 1 ..= i0 + 2 (x), columns i0, i0 + 1 at rows
-        // j0 - 1 ..= j0 + 2 (y); eight wraps, twelve texels (the two shared
-        // ones read twice).
-        let [ax, ay] = level.axes();
-        let w = level.width();
-        // (Written out: array::map's closures were left as calls.)
-        let (wu, wv) = (&self.texels.wrap_u, &self.texels.wrap_v);
-        let col = [wu.wrap(i0 - 1, ax), wu.wrap(i0, ax), wu.wrap(i0 + 1, ax), wu.wrap(i0 + 2, ax)];
-        let row = [wv.wrap(j0 - 1, ay) * w, wv.wrap(j0, ay) * w, wv.wrap(j0 + 1, ay) * w, wv.wrap(j0 + 2, ay) * w];
-        macro_rules! t {
-            ($r:literal, $c:literal) => {
-                self.stored(level, row[$r] + col[$c])
-            };
-        }
-        let x0 = [t!(1, 0), t!(1, 1), t!(1, 2), t!(1, 3)];
-        let x1 = [t!(2, 0), t!(2, 1), t!(2, 2), t!(2, 3)];
-        let y0 = [t!(0, 1), t!(1, 1), t!(2, 1), t!(3, 1)];
-        let y1 = [t!(0, 2), t!(1, 2), t!(2, 2), t!(3, 2)];
-        let (gx0, gx1) = (lerped_difference(x0, wx), lerped_difference(x1, wx));
-        let (gy0, gy1) = (lerped_difference(y0, wy), lerped_difference(y1, wy));
-        let g = Vec2::new(gx0 + (gx1 - gx0) * wy, gy0 + (gy1 - gy0) * wx);
-        g * self.to_level0(level)
+        self.bilinear_lanes(l, &[uv.x], &[uv.y])[0]
+    }
+    #[inline(always)]
+    fn nearest_group(&self, l: usize, u: &Group<f32>, v: &Group<f32>) -> Group<Vec2> {
+        self.nearest_lanes(l, u, v)
+    }
+    #[inline(always)]
+    fn bilinear_group(&self, l: usize, u: &Group<f32>, v: &Group<f32>) -> Group<Vec2> {
+        self.bilinear_lanes(l, u, v)
     }
     #[inline(always)]
     fn lerp(a: Vec2, b: Vec2, w: f32) -> Vec2 {
         a + (b - a) * w
+    }
+}
+
+/// A field's texel filter on level 0 for each group of pixels (point and
+/// bilinear kernels): [`LevelField::bilinear_group`] if `LINEAR`, else
+/// [`LevelField::nearest_group`].
+pub(crate) struct Level0<F, const LINEAR: bool>(pub(crate) F);
+
+impl<F: LevelField, const LINEAR: bool> super::run::GroupOp for Level0<F, LINEAR> {
+    type Out = F::Value;
+    #[inline(always)]
+    fn group(&self, u: &Group<f32>, v: &Group<f32>, _: &Group<super::UvDerivatives>) -> Group<F::Value> {
+        if LINEAR { self.0.bilinear_group(0, u, v) } else { self.0.nearest_group(0, u, v) }
     }
 }

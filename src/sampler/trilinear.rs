@@ -3,8 +3,8 @@
 
 use super::SampleKernel;
 use super::lod::UvDerivatives;
-use super::run::{Run, each_pixel};
-use super::texels::{Arith, Colors, FixedArith, FloatArith, LevelField, Slopes, Texels};
+use super::run::{GroupOp, RUN_LEN, Run, each_group, each_pixel};
+use super::texels::{Arith, Colors, FixedArith, FloatArith, GROUP, Group, LevelField, Slopes, Texels, per_lane};
 use super::wrap::WrapAxis;
 use super::LodParams;
 use crate::simd::Simd;
@@ -38,7 +38,18 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
 
     #[inline(always)]
     fn slope(&self, uv: Vec2, d: &UvDerivatives) -> Vec2 {
-        Self::in_levels(&Slopes::new(&self.texels), uv, self.lod.lambda_texels(d.to_texels(self.size)))
+        Self::in_levels(&Slopes::new(&self.texels), uv, self.lambda(d))
+    }
+
+    #[inline(always)]
+    fn values_run<S: Simd>(&self, _: S, run: &Run, out: &mut [Vec4; RUN_LEN]) {
+        // FloatArith's output is its value (`finish` is the identity).
+        each_group(run, out, InLevels { kernel: self, field: Colors::<_, _, _, FloatArith>::new(&self.texels) });
+    }
+
+    #[inline(always)]
+    fn slopes_run<S: Simd>(&self, _: S, run: &Run, out: &mut [Vec2; RUN_LEN]) {
+        each_group(run, out, InLevels { kernel: self, field: Slopes::new(&self.texels) });
     }
 
     #[inline(always)]
@@ -252,9 +263,56 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     }
 
     /// The filter at a clamped LOD `lambda` (from [`LodParams::lambda_texels`]).
+    /// The clamped LOD of a pixel with derivatives `d`.
+    #[inline(always)]
+    fn lambda(&self, d: &UvDerivatives) -> f32 {
+        self.lod.lambda_texels(d.to_texels(self.size))
+    }
+
     #[inline(always)]
     fn filter_at<A: Arith>(&self, uv: Vec2, lambda: f32) -> A::Out {
         A::finish(Self::in_levels(&Colors::<_, _, _, A>::new(&self.texels), uv, lambda))
+    }
+
+    /// [`Self::in_levels`] of a group of pixels: lanes that read the same
+    /// levels go through them together ([`LevelField::bilinear_group`]);
+    /// a group spanning more than two levels goes pixel by pixel.
+    #[inline(always)]
+    fn in_levels_group<F: LevelField>(f: &F, u: &Group<f32>, v: &Group<f32>, lambda: &Group<f32>) -> Group<F::Value> {
+        let last = f.last_level();
+        // Each lane's level and, for a lerp, the next one's weight: the
+        // rule of `in_levels` (and of `LevelField::trilinear`).
+        let plan: Group<(usize, Option<f32>)> = per_lane!(GROUP, k => Self::level_plan(lambda[k], last));
+        let lo = plan.iter().map(|p| p.0).min().unwrap_or(0);
+        let hi = plan.iter().map(|p| p.0 + p.1.is_some() as usize).max().unwrap_or(0);
+        let at = |l: usize| if LINEAR_TEXEL { f.bilinear_group(l, u, v) } else { f.nearest_group(l, u, v) };
+        match hi - lo {
+            0 => at(lo),
+            1 => {
+                let (a, b) = (at(lo), at(hi));
+                per_lane!(GROUP, k => match plan[k] {
+                    (l, None) => if l == lo { a[k] } else { b[k] },
+                    (_, Some(w)) => F::lerp(a[k], b[k], w),
+                })
+            }
+            _ => per_lane!(GROUP, k => Self::in_levels(f, Vec2::new(u[k], v[k]), lambda[k])),
+        }
+    }
+
+    /// The level a pixel with clamped LOD `lambda` reads and, for a lerp,
+    /// the next level's weight: the rule of `in_levels` (and of
+    /// `LevelField::trilinear`, `mip_linear`).
+    #[inline(always)]
+    fn level_plan(lambda: f32, last: usize) -> (usize, Option<f32>) {
+        if lambda <= 0.0 {
+            return (0, None);
+        }
+        let lambda = lambda.min(last as f32);
+        if !LINEAR_MIP {
+            return (nearest_level(lambda), None);
+        }
+        let d = lambda as usize;
+        if d >= last { (last, None) } else { (d, Some(lambda - d as f32)) }
     }
 
     /// The filter's level rule over any field (colours, height slopes) at
@@ -272,6 +330,23 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
             let level = nearest_level(lambda);
             if LINEAR_TEXEL { f.bilinear(level, uv) } else { f.nearest(level, uv) }
         }
+    }
+}
+
+/// A mip kernel's level rule over `field` for each group of pixels.
+struct InLevels<'k, 'a, WU, WV, D, F, const LINEAR_TEXEL: bool, const LINEAR_MIP: bool> {
+    kernel: &'k MipKernel<'a, WU, WV, D, LINEAR_TEXEL, LINEAR_MIP>,
+    field: F,
+}
+
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, F: LevelField, const LINEAR_TEXEL: bool, const LINEAR_MIP: bool> GroupOp
+    for InLevels<'_, '_, WU, WV, D, F, LINEAR_TEXEL, LINEAR_MIP>
+{
+    type Out = F::Value;
+    #[inline(always)]
+    fn group(&self, u: &Group<f32>, v: &Group<f32>, d: &Group<UvDerivatives>) -> Group<F::Value> {
+        let lambda = per_lane!(GROUP, k => self.kernel.lambda(&d[k]));
+        MipKernel::<WU, WV, D, LINEAR_TEXEL, LINEAR_MIP>::in_levels_group(&self.field, u, v, &lambda)
     }
 }
 
