@@ -310,16 +310,6 @@ pub(crate) trait LevelField {
         }
         Self::lerp(self.bilinear(d, uv), self.bilinear(d + 1, uv), lambda - d as f32)
     }
-
-    /// Nearest texels in the two levels around `lambda`, lerped.
-    #[inline(always)]
-    fn mip_linear(&self, lambda: f32, uv: Vec2) -> Self::Value {
-        let d = lambda as usize;
-        if d >= self.last_level() {
-            return self.nearest(self.last_level(), uv);
-        }
-        Self::lerp(self.nearest(d, uv), self.nearest(d + 1, uv), lambda - d as f32)
-    }
 }
 
 /// A texture's colours in arithmetic `A`, as a [`LevelField`].

@@ -280,8 +280,6 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     #[inline(always)]
     fn in_levels_group<F: LevelField>(f: &F, u: &Group<f32>, v: &Group<f32>, lambda: &Group<f32>) -> Group<F::Value> {
         let last = f.last_level();
-        // Each lane's level and, for a lerp, the next one's weight: the
-        // rule of `in_levels` (and of `LevelField::trilinear`).
         let plan: Group<(usize, Option<f32>)> = per_lane!(GROUP, k => Self::level_plan(lambda[k], last));
         let lo = plan.iter().map(|p| p.0).min().unwrap_or(0);
         let hi = plan.iter().map(|p| p.0 + p.1.is_some() as usize).max().unwrap_or(0);
@@ -300,8 +298,11 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     }
 
     /// The level a pixel with clamped LOD `lambda` reads and, for a lerp,
-    /// the next level's weight: the rule of `in_levels` (and of
-    /// `LevelField::trilinear`, `mip_linear`).
+    /// the next level's weight: level 0 when magnified (the texel filter
+    /// on level 0), the nearest level for nearest-level filters, else
+    /// `trunc` of the LOD clamped to the chain and the next level by its
+    /// fraction (the last level alone at or past the chain's end, as
+    /// `LevelField::trilinear` reads).
     #[inline(always)]
     fn level_plan(lambda: f32, last: usize) -> (usize, Option<f32>) {
         if lambda <= 0.0 {
@@ -319,16 +320,10 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     /// a clamped LOD `lambda`.
     #[inline(always)]
     fn in_levels<F: LevelField>(f: &F, uv: Vec2, lambda: f32) -> F::Value {
-        if lambda <= 0.0 {
-            // Magnification filter: same texel filter, level 0.
-            return if LINEAR_TEXEL { f.bilinear(0, uv) } else { f.nearest(0, uv) };
-        }
-        let lambda = lambda.min(f.last_level() as f32);
-        if LINEAR_MIP {
-            if LINEAR_TEXEL { f.trilinear(lambda, uv) } else { f.mip_linear(lambda, uv) }
-        } else {
-            let level = nearest_level(lambda);
-            if LINEAR_TEXEL { f.bilinear(level, uv) } else { f.nearest(level, uv) }
+        let at = |l: usize| if LINEAR_TEXEL { f.bilinear(l, uv) } else { f.nearest(l, uv) };
+        match Self::level_plan(lambda, f.last_level()) {
+            (l, None) => at(l),
+            (l, Some(w)) => F::lerp(at(l), at(l + 1), w),
         }
     }
 }
