@@ -459,14 +459,14 @@ mod tests {
         (a - b).abs() <= 1e-12
     }
 
-    /// Brute force: the visible candidate at each point of an n x n grid of
-    /// sample centres, by the per-sample rule (closed inside, z < 1, LESS in
+    /// Brute force: the visible candidate at each sample point, by the
+    /// per-sample rule (closed inside, z < 1, LESS in
     /// drawing order).
-    fn brute(x: f64, y: f64, c: &[Candidate], n: usize) -> Vec<f64> {
+    fn brute(x: f64, y: f64, c: &[Candidate], samples: Samples) -> Vec<f64> {
         let mut count = vec![0usize; c.len()];
-        for j in 0..n {
-            for i in 0..n {
-                let p = [x + (i as f64 + 0.5) / n as f64, y + (j as f64 + 0.5) / n as f64];
+        for [sx, sy] in samples.points() {
+            {
+                let p = [x + sx, y + sy];
                 let mut best: Option<(usize, f64)> = None;
                 for (k, t) in c.iter().enumerate() {
                     let v = t.vertices;
@@ -487,7 +487,29 @@ mod tests {
                 }
             }
         }
-        count.into_iter().map(|k| k as f64 / (n * n) as f64).collect()
+        count.into_iter().map(|k| k as f64 / samples.len() as f64).collect()
+    }
+
+    /// The Fibonacci lattice of `F_k` points in the unit square for
+    /// [`brute`], `((i + 1/2) / F_k, ((i F_{k-1}) mod F_k + 1/2) / F_k)`: it
+    /// has no rows or columns, so edges of small rational slope (those of
+    /// integer vertices) do not alias with it as they do with a grid, whose
+    /// error for them is up to a cell width per unit of edge.
+    #[derive(Clone, Copy)]
+    struct Samples(usize);
+
+    impl Samples {
+        fn len(self) -> usize {
+            fibonacci(self.0)
+        }
+        fn points(self) -> impl Iterator<Item = [f64; 2]> {
+            let (n, step) = (self.len(), fibonacci(self.0 - 1));
+            (0..n).map(move |i| [(i as f64 + 0.5) / n as f64, ((i * step % n) as f64 + 0.5) / n as f64])
+        }
+    }
+
+    fn fibonacci(k: usize) -> usize {
+        (0..k).fold((0usize, 1usize), |(a, b), _| (b, a + b)).0
     }
 
     /// Closed inside test on a candidate with a tolerance, either winding.
@@ -746,9 +768,16 @@ mod tests {
     }
 
     proptest::proptest! {
-        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+        // A fixed seed: the sampled areas carry their own (small) error, so
+        // a fresh seed per run could fail CI on an unlucky case that the
+        // exact areas get right; with the seed the cases are the same each
+        // run, and a failure reproduces.
+        #![proptest_config(proptest::prelude::ProptestConfig {
+            rng_seed: proptest::test_runner::RngSeed::Fixed(0x7e57_a5ea),
+            ..proptest::prelude::ProptestConfig::with_cases(48)
+        })]
 
-        /// Each candidate's area agrees with a 256 x 256 supersampled grid.
+        /// Each candidate's area agrees with 196418 Fibonacci-lattice samples.
         #[test]
         fn areas_agree_with_a_fine_supersampled_grid(
             n in 1usize..5,
@@ -759,7 +788,7 @@ mod tests {
             let z: Vec<f64> = z.chunks(3).flat_map(|z| [0.6 + z[0], z[1], z[2]]).collect();
             let c = candidates(x, y, &v[..6 * n], &z[..3 * n]);
             let f = run(x, y, &c);
-            let want = brute(x, y, &c, 256);
+            let want = brute(x, y, &c, Samples(27));
             for (k, w) in want.iter().enumerate() {
                 let got = area_of(&f, k);
                 proptest::prop_assert!((got - w).abs() <= 1e-3, "candidate {}: {} vs grid {}", k, got, w);
