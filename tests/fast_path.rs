@@ -149,6 +149,24 @@ fn coherent_batch(rng: &mut Rng, size: Vec2, last: usize) -> (Vec<Vec2>, Vec<UvD
     (uvs, ds)
 }
 
+/// A grazing span: runs of sixteen pixels sharing one strongly
+/// anisotropic footprint inside the chain (many probes on two levels) at
+/// neighbouring coordinates, so whole vector groups take the probes one
+/// pixel per lane (anisotropic/lines.rs and lines16.rs), with a run of
+/// mixed probe counts and one of one-probe pixels among them.
+fn line_batch(rng: &mut Rng, size: Vec2) -> (Vec<Vec2>, Vec<UvDerivatives>) {
+    let (mut uvs, mut ds) = (Vec::new(), Vec::new());
+    for run in 0..6 {
+        let d = random_derivs(rng, size, (1.5, 4.0), if run == 5 { 0.0 } else { 4.0 });
+        let start = random_uv(rng);
+        for j in 0..16 {
+            uvs.push(start + Vec2::new(j as f32 / size.x, 0.25 * j as f32 / size.y));
+            ds.push(if run == 4 && j % 3 == 0 { random_derivs(rng, size, (1.5, 4.0), 2.0) } else { d });
+        }
+    }
+    (uvs, ds)
+}
+
 /// Independent samples over magnification to far beyond the last level.
 fn random_batch(rng: &mut Rng, size: Vec2, n: usize) -> (Vec<Vec2>, Vec<UvDerivatives>) {
     let uvs = (0..n).map(|_| random_uv(rng)).collect();
@@ -410,6 +428,7 @@ fn vector_paths_equal_the_scalar_fixed_path_bit_for_bit() {
                                 random_batch(&mut rng, size, 67),
                                 extreme_batch(&mut rng, size),
                                 anisotropic_batch(&mut rng, size, 64),
+                                line_batch(&mut rng, size),
                             ];
                             for (uvs, ds) in &batches {
                                 let fast = rgba8(&sampler, tex, uvs, ds);

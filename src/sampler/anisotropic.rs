@@ -26,7 +26,9 @@ use super::trilinear::GroupLevels;
 use super::wrap::WrapAxis;
 use crate::simd::Simd;
 #[cfg(target_arch = "x86_64")]
-use crate::simd::Sse41;
+use super::{fixed::Accum, group};
+#[cfg(target_arch = "x86_64")]
+use crate::simd::{Sse41, Vector};
 use crate::texture::{Level, TexelDecode};
 use glam::{Vec2, Vec4};
 
@@ -35,6 +37,8 @@ pub mod fixed_line;
 mod fixed_line16;
 #[cfg(target_arch = "x86_64")]
 mod fixed_line8;
+#[cfg(target_arch = "x86_64")]
+mod lines;
 #[cfg(target_arch = "x86_64")]
 mod lines16;
 #[cfg(target_arch = "x86_64")]
@@ -117,9 +121,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for AnisoKernel<'_
     fn shade_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [u32]) {
         #[cfg(target_arch = "x86_64")]
         if let (true, Some(sse)) = (D::BYTES_ARE_LINEAR, simd.sse41()) {
-            if simd.avx2().is_some() {
+            if let Some(avx2) = simd.avx2() {
                 // SAFETY: the Avx2 token proves the CPU has AVX2.
-                return unsafe { self.run_avx2(simd, sse, run, out) };
+                return unsafe { self.run_avx2(simd, sse, avx2, run, out) };
             }
             // SAFETY: the Sse41 token proves the CPU has SSE4.1.
             return unsafe { self.run_sse41(sse, run, out) };
@@ -227,7 +231,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
 
     /// [`Self::filter`] in fixed point with the probes four at a time: the
     /// probes of one pixel share their LOD, so each group of four is two
-    /// [`wide::bilinear4`] calls. Same bits as the scalar fixed path.
+    /// four-lane group bilinears. Same bits as the scalar fixed path.
     #[cfg(target_arch = "x86_64")]
     #[inline]
     #[target_feature(enable = "sse4.1")]
@@ -259,26 +263,42 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     #[inline]
     #[target_feature(enable = "sse4.1")]
     fn float_probes4(&self, sse: Sse41, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
-        use super::fixed::Accum;
-        use super::wide::{bilinear4, weight_units4};
-        let p = *p;
         if p.probes < 3 {
-            return self.filter_planned::<FixedArith<Sse41>>(uv, &p, lambda);
+            return self.filter_planned::<FixedArith<Sse41>>(uv, p, lambda);
         }
+        self.float_probes(sse.v4(), uv, p, lambda)
+    }
+
+    /// The float-addressed probes of plan `p` (at least two) `N` at a
+    /// time: positions as [`Self::probe_at`] computes them, lane by lane,
+    /// the group bilinear and level lerp, and the unused lanes of a short
+    /// group masked out of the sum. Same bits as the scalar fixed path.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn float_probes<V: Vector>(&self, v: V, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
         let t = &self.texels;
         let levels = GroupLevels::linear_mip(lambda, t.last_level());
-        let probe4 = |u, v| match levels {
-            (GroupLevels::One(l), _) => bilinear4(sse, t, t.level(l), u, v),
-            (GroupLevels::Pair(l), w) => bilinear4(sse, t, t.level(l), u, v)
-                .lerp(bilinear4(sse, t, t.level(l + 1), u, v), weight_units4(sse, [w; 4])),
-        };
+        // probe_at: uv + span * (i * step - 0.5), per component, same
+        // order; lane j of group g is probe min(g + j, last probe).
+        let step = v.splat(1.0 / (p.probes - 1) as f32);
+        let (su, sv) = (v.splat(p.span.x), v.splat(p.span.y));
+        let (bu, bv) = (v.splat(uv.x), v.splat(uv.y));
+        let mut iota = V::Ia::default();
+        for (j, i) in iota.as_mut().iter_mut().enumerate() {
+            *i = j as i32;
+        }
+        let (iota, last_probe) = (v.set_i(iota), v.splat_i(p.probes as i32 - 1));
         let mut sum = Accum::zero();
-        for g in (0..p.probes).step_by(4) {
-            // A short last group repeats its last probe in the spare lanes,
-            // which are not added.
-            let used = (p.probes - g).min(4);
-            let at: [Vec2; 4] = std::array::from_fn(|j| Self::probe_at(&p, uv, g + (j as u32).min(used - 1)));
-            sum = probe4(at.map(|a| a.x), at.map(|a| a.y)).add_to(sum, used);
+        for g in (0..p.probes).step_by(V::N) {
+            let i = v.min_i(v.add_i(iota, v.splat_i(g as i32)), last_probe);
+            let s = v.sub(v.mul(v.to_float(i), step), v.splat(0.5));
+            let (u, vc) = (v.add(bu, v.mul(su, s)), v.add(bv, v.mul(sv, s)));
+            let probes = match levels {
+                (GroupLevels::One(l), _) => group::bilinear(v, t, t.level(l), u, vc),
+                (GroupLevels::Pair(l), w) => group::bilinear(v, t, t.level(l), u, vc)
+                    .lerp(group::bilinear(v, t, t.level(l + 1), u, vc), group::weight_units(v, v.splat(w))),
+            };
+            sum = probes.add_to(sum, p.probes - g);
         }
         sum.mean_to_rgba8(p.probes)
     }

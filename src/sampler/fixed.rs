@@ -19,7 +19,7 @@
 //! target.
 
 /// Fixed-point scale of one texel byte.
-pub const BYTE_SHIFT: i32 = 7;
+pub const BYTE_SHIFT: i32 = crate::simd::BYTE_SHIFT;
 /// One lerp weight unit: weights are in `1 / WEIGHT_ONE`.
 pub const WEIGHT_ONE: f32 = 32768.0;
 
@@ -126,6 +126,11 @@ mod imp {
         #[inline(always)]
         pub fn add_low<M: PairMath>(self, p: TexelPair<M>) -> Self {
             unsafe { Self(_mm_add_epi32(self.0, _mm_unpacklo_epi16(p.0, _mm_setzero_si128()))) }
+        }
+        /// Adds RGBA sums (a group's `Vector::pixel_sums`).
+        #[inline(always)]
+        pub fn add_sums(self, sums: [i32; 4]) -> Self {
+            unsafe { Self(_mm_add_epi32(self.0, _mm_loadu_si128(sums.as_ptr().cast()))) }
         }
         /// The mean of `n` added texels rounded to RGBA8.
         #[inline(always)]
@@ -235,6 +240,12 @@ mod portable {
         #[inline(always)]
         pub fn add_low<M: PairMath>(self, p: TexelPair<M>) -> Self {
             Self(std::array::from_fn(|i| self.0[i] + p.0[i] as i32))
+        }
+        /// Adds RGBA sums.
+        #[inline(always)]
+        #[allow(dead_code)]
+        pub fn add_sums(self, sums: [i32; 4]) -> Self {
+            Self(std::array::from_fn(|i| self.0[i] + sums[i]))
         }
         /// The mean of `n` added texels rounded to RGBA8.
         #[inline(always)]

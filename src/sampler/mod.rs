@@ -9,7 +9,9 @@
 
 mod anisotropic;
 mod ewa;
-mod fixed;
+pub(crate) mod fixed;
+#[cfg(target_arch = "x86_64")]
+mod group;
 mod lod;
 mod mode;
 mod point;
@@ -17,14 +19,6 @@ mod reference;
 mod run;
 pub(crate) mod texels;
 mod trilinear;
-#[cfg(target_arch = "x86_64")]
-mod wide;
-#[cfg(target_arch = "x86_64")]
-mod wide16;
-#[cfg(target_arch = "x86_64")]
-mod wide8;
-#[cfg(target_arch = "x86_64")]
-pub(crate) use wide8::store8;
 mod wrap;
 
 pub(crate) use anisotropic::AnisoKernel;

@@ -6,7 +6,9 @@ use super::run::{RUN_LEN, Run, by_groups_from, each_group, each_pixel};
 use super::texels::{Arith, Colors, FixedArith, FloatArith, Level0, LevelField, Slopes, Texels};
 use super::wrap::WrapAxis;
 #[cfg(target_arch = "x86_64")]
-use crate::simd::Sse41;
+use super::group;
+#[cfg(target_arch = "x86_64")]
+use crate::simd::{Avx2, Sse41, Vector};
 use crate::simd::{PairMath, Portable, Simd};
 use crate::texture::TexelDecode;
 use glam::{Vec2, Vec4};
@@ -125,11 +127,10 @@ fn level0_run<const BILINEAR: bool, K: SampleKernel, S: Simd, WU: WrapAxis, WV: 
     }
     #[cfg(target_arch = "x86_64")]
     if let Some(sse) = simd.sse41() {
-        let start = if simd.avx2().is_some() {
+        let start = match simd.avx2() {
             // SAFETY: the Avx2 token proves the CPU has AVX2.
-            unsafe { super::wide8::level0_run::<BILINEAR, _, _, _>(t, run, out) }
-        } else {
-            0
+            Some(avx2) => unsafe { level0_avx2::<BILINEAR, _, _, _>(avx2, t, run, out) },
+            None => 0,
         };
         // SAFETY: the Sse41 token proves the CPU has SSE4.1.
         return unsafe { level0_from_sse41::<BILINEAR, _, _, _>(sse, t, run, out, start) };
@@ -140,8 +141,51 @@ fn level0_run<const BILINEAR: bool, K: SampleKernel, S: Simd, WU: WrapAxis, WV: 
     by_groups_from(run, out, 0, four, one);
 }
 
-/// Pixels `start..` of a level-0 run four at a time, compiled with SSE4.1
-/// (so are its closures).
+/// Level 0 of the run's whole groups of `N` pixels from pixel `start`
+/// into `out`, bilinear when `BILINEAR` (else the nearest texels
+/// themselves); returns where the groups end. Whole groups only: for these cheap filters a last partial
+/// group over the padding costs more than the narrower tail it replaces.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn level0_groups<const BILINEAR: bool, V: Vector, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+    v: V,
+    t: &Texels<'_, WU, WV, D>,
+    run: &Run,
+    out: &mut [u32],
+    start: usize,
+) -> usize {
+    let n = run.len().min(out.len());
+    let start = start.min(n);
+    let end = start + (n - start) / V::N * V::N;
+    for (g, o) in out[start..end].chunks_exact_mut(V::N).enumerate() {
+        let (u, vc) = group::uv(v, run, start + V::N * g);
+        let rgba = if BILINEAR {
+            group::bilinear(v, t, t.level(0), u, vc).to_rgba8()
+        } else {
+            v.to_ua(group::nearest(v, t, t.level(0), u, vc))
+        };
+        o.copy_from_slice(rgba.as_ref());
+    }
+    end
+}
+
+/// [`level0_groups`] of eight, compiled with AVX2.
+///
+/// # Safety
+/// The CPU must have AVX2 (the token proves it).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn level0_avx2<const BILINEAR: bool, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+    avx2: Avx2,
+    t: &Texels<'_, WU, WV, D>,
+    run: &Run,
+    out: &mut [u32],
+) -> usize {
+    level0_groups::<BILINEAR, _, _, _, _>(avx2.v8(), t, run, out, 0)
+}
+
+/// Pixels `start..` of a level-0 run four at a time, compiled with SSE4.1.
 #[cfg(target_arch = "x86_64")]
 #[inline]
 #[target_feature(enable = "sse4.1")]
@@ -152,11 +196,8 @@ fn level0_from_sse41<const BILINEAR: bool, WU: WrapAxis, WV: WrapAxis, D: TexelD
     out: &mut [u32],
     start: usize,
 ) {
-    use super::wide::{bilinear4, nearest4};
-    let one = |k: usize| level0_texel::<BILINEAR, Sse41, _, _, _>(t, run.uv(k));
-    let four = |k| {
-        let (u, v) = (Run::four(&run.u, k), Run::four(&run.v, k));
-        if BILINEAR { bilinear4(sse, t, t.level(0), u, v).to_rgba8() } else { nearest4(sse, t, t.level(0), u, v) }
-    };
-    by_groups_from(run, out, start, four, one);
+    let end = level0_groups::<BILINEAR, _, _, _, _>(sse.v4(), t, run, out, start);
+    for (k, o) in out.iter_mut().enumerate().take(run.len()).skip(end) {
+        *o = level0_texel::<BILINEAR, Sse41, _, _, _>(t, run.uv(k));
+    }
 }

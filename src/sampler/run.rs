@@ -117,16 +117,6 @@ impl Run {
         self.dudy[k] = d.duv_dy.x;
         self.dvdy[k] = d.duv_dy.y;
     }
-
-    /// Four consecutive values of `c` from pixel `k` (`k + 4 <= len`).
-    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))] // the x86 vector paths
-    #[inline(always)]
-    pub(crate) fn four(c: &[f32; RUN_LEN], k: usize) -> [f32; 4] {
-        match c.get(k..k + 4) {
-            Some(&[a, b, c, d]) => [a, b, c, d],
-            _ => [0.0; 4],
-        }
-    }
 }
 
 /// Fills `out` (the run's pixels) from pixel `start` (a multiple of 4)

@@ -9,7 +9,11 @@ use super::wrap::WrapAxis;
 use super::LodParams;
 use crate::simd::Simd;
 #[cfg(target_arch = "x86_64")]
-use crate::simd::{Avx512, Sse41};
+use super::group::{self, FixedGroup};
+#[cfg(target_arch = "x86_64")]
+use crate::simd::{Avx2, Avx512, Sse41, Vector};
+#[cfg(target_arch = "x86_64")]
+use std::arch::x86_64::__m256;
 use crate::texture::TexelDecode;
 use glam::{Vec2, Vec4};
 
@@ -65,9 +69,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     fn shade_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [u32]) {
         #[cfg(target_arch = "x86_64")]
         if let (true, Some(sse)) = (D::BYTES_ARE_LINEAR, simd.sse41()) {
-            if simd.avx2().is_some() {
+            if let Some(avx2) = simd.avx2() {
                 // SAFETY: the Avx2 token proves the CPU has AVX2.
-                return unsafe { self.run_wide8(sse, simd.avx512(), run, out) };
+                return unsafe { self.run_wide8(sse, avx2, simd.avx512(), run, out) };
             }
             // SAFETY: the Sse41 token proves the CPU has SSE4.1.
             return unsafe { self.run_wide(sse, run, out) };
@@ -82,9 +86,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
 {
     /// The filter over a run in groups of four pixels: when the four are
     /// all magnified, or all use the same level (pair), their texels go
-    /// through [`wide::bilinear4`] / [`wide::nearest4`]; otherwise, and for
-    /// the last `n % 4` pixels, the scalar fixed-point filter. Both give the
-    /// same bits.
+    /// through [`group`]'s filters together; otherwise, and for the last
+    /// `n % 4` pixels, the scalar fixed-point filter. Both give the same
+    /// bits.
     #[cfg(target_arch = "x86_64")]
     #[inline]
     #[target_feature(enable = "sse4.1")]
@@ -105,21 +109,13 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     #[inline]
     #[target_feature(enable = "sse4.1")]
     fn group4(&self, sse: Sse41, run: &Run, k: usize, lam: Option<[f32; 4]>, o: &mut [u32]) {
-        use super::wide::{lambda4, weight_units4};
-        let last = self.texels.last_level();
-        let lam = match lam.or_else(|| lambda4(sse, &self.lod, self.size, run, k)) {
+        let v = sse.v4();
+        let lam = match lam.or_else(|| group::lambda(v, &self.lod, self.size, run, k).map(|l| v.to_fa(l))) {
             Some(l) => l,
             None => std::array::from_fn(|i| self.lod.lambda_texels(run.derivatives(k + i).to_texels(self.size))),
         };
-        let (u, v) = (Run::four(&run.u, k), Run::four(&run.v, k));
-        let vals = group_levels::<LINEAR_MIP>(&lam, last).map(|g| match g {
-            GroupLevels::One(l) => self.texel4(sse, l, u, v),
-            GroupLevels::Pair(l) => {
-                let w = weight_units4(sse, lam.map(|x| x.min(last as f32) - l as f32));
-                self.texel4(sse, l, u, v).lerp(self.texel4(sse, l + 1, u, v), w)
-            }
-        });
-        match vals {
+        let (u, vc) = group::uv(v, run, k);
+        match self.uniform(v, v.set_f(lam), u, vc) {
             Some(vals) => o.copy_from_slice(&vals.to_rgba8()),
             None => {
                 for (i, o) in o.iter_mut().enumerate() {
@@ -130,9 +126,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     }
 
     /// [`Self::run_wide`] eight pixels at a time: a group whose eight
-    /// pixels are all magnified or share a level (pair) goes through
-    /// [`wide8`](super::wide8); any other as two groups of four with the
-    /// LODs already computed. With AVX-512 they go sixteen pixels at a time
+    /// pixels are all magnified or share a level (pair) goes through the
+    /// eight-lane filters; any other as two groups of four with the LODs
+    /// already computed. With AVX-512 they go sixteen pixels at a time
     /// instead ([`Self::run_wide16`]). The same bits as the four-lane form.
     ///
     /// # Safety
@@ -140,13 +136,13 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     #[cfg(target_arch = "x86_64")]
     #[inline]
     #[target_feature(enable = "avx2")]
-    unsafe fn run_wide8(&self, sse: Sse41, avx512: Option<Avx512>, run: &Run, out: &mut [u32]) {
-        if avx512.is_some() {
+    unsafe fn run_wide8(&self, sse: Sse41, avx2: Avx2, avx512: Option<Avx512>, run: &Run, out: &mut [u32]) {
+        if let Some(avx512) = avx512 {
             // SAFETY: the Avx512 token proves AVX-512 F and BW.
-            return unsafe { self.run_wide16(sse, run, out) };
+            return unsafe { self.run_wide16(sse, avx2, avx512, run, out) };
         }
         // SAFETY: this function runs with AVX2.
-        unsafe { self.run_wide8_groups(sse, run, out) };
+        unsafe { self.run_wide8_groups(sse, avx2, run, out) };
     }
 
     /// [`Self::run_wide8`]'s groups of eight, the last one over the run's
@@ -157,20 +153,19 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     #[cfg(target_arch = "x86_64")]
     #[inline]
     #[target_feature(enable = "avx2")]
-    unsafe fn run_wide8_groups(&self, sse: Sse41, run: &Run, out: &mut [u32]) {
+    unsafe fn run_wide8_groups(&self, sse: Sse41, avx2: Avx2, run: &Run, out: &mut [u32]) {
         let n = run.len().min(out.len());
+        let v = avx2.v8();
         for k in (0..n.min(run.padded_len())).step_by(8) {
             let mut rgba = [0; 8];
             // SAFETY: this function runs with AVX2.
-            unsafe {
-                self.group8(sse, run, k, super::wide8::lambda8(&self.lod, self.size, run, k), &mut rgba);
-                super::wide8::store8(&mut out[k..n], &rgba);
-            }
+            unsafe { self.group8(sse, avx2, run, k, group::lambda(v, &self.lod, self.size, run, k), &mut rgba) };
+            v.store(&mut out[k..n], &rgba);
         }
     }
 
     /// Pixels `k..k + 8` into `o` with their clamped LODs `lam8` (`None`
-    /// when a lane needs a special case): through `wide8` when they all
+    /// when a lane needs a special case): eight lanes at once when they all
     /// read the same levels, else as two groups of four.
     ///
     /// # Safety
@@ -178,80 +173,45 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     #[cfg(target_arch = "x86_64")]
     #[inline]
     #[target_feature(enable = "avx2")]
-    unsafe fn group8(&self, sse: Sse41, run: &Run, k: usize, lam8: Option<std::arch::x86_64::__m256>, o: &mut [u32]) {
-        use super::wide8::{lanes, uv8};
+    unsafe fn group8(&self, sse: Sse41, avx2: Avx2, run: &Run, k: usize, lam8: Option<__m256>, o: &mut [u32]) {
+        let v = avx2.v8();
         if let Some(l8) = lam8 {
-            // SAFETY: this function runs with AVX2.
-            let vals = unsafe {
-                let (u, v) = uv8(run, k);
-                self.uniform8(l8, u, v)
-            };
-            if let Some(vals) = vals {
-                // SAFETY: as above.
-                o.copy_from_slice(&unsafe { vals.to_rgba8() });
+            let (u, vc) = group::uv(v, run, k);
+            if let Some(vals) = self.uniform(v, l8, u, vc) {
+                o.copy_from_slice(&vals.to_rgba8());
                 return;
             }
         }
-        let lam = lam8.map(lanes);
+        let lam = lam8.map(|l| v.to_fa(l));
         let (lo, hi) = o.split_at_mut(4);
         self.group4(sse, run, k, lam.map(|l| [l[0], l[1], l[2], l[3]]), lo);
         self.group4(sse, run, k + 4, lam.map(|l| [l[4], l[5], l[6], l[7]]), hi);
     }
 
-    /// Eight pixels with clamped LODs `lam` when all are magnified or all
+    /// A group with clamped LODs `lam` when all its pixels are magnified or
     /// share the level (pair) the filter reads; else `None`.
     #[cfg(target_arch = "x86_64")]
-    #[inline]
-    #[target_feature(enable = "avx2")]
-    unsafe fn uniform8(
-        &self,
-        lam: std::arch::x86_64::__m256,
-        u: std::arch::x86_64::__m256,
-        v: std::arch::x86_64::__m256,
-    ) -> Option<super::wide8::Oct> {
-        use super::wide8::{lanes, weight_units8};
-        use std::arch::x86_64::{_mm256_min_ps, _mm256_set1_ps, _mm256_sub_ps};
+    #[inline(always)]
+    fn uniform<V: Vector>(&self, v: V, lam: V::F, u: V::F, vc: V::F) -> Option<FixedGroup<V>> {
         let last = self.texels.last_level();
-        // SAFETY (both blocks): this function runs with AVX2.
-        Some(match group_levels::<LINEAR_MIP>(&lanes(lam), last)? {
-            GroupLevels::One(l) => unsafe { self.texel8(l, u, v) },
-            GroupLevels::Pair(l) => unsafe {
-                let lam = _mm256_min_ps(lam, _mm256_set1_ps(last as f32));
-                let w = weight_units8(_mm256_sub_ps(lam, _mm256_set1_ps(l as f32)));
-                self.texel8(l, u, v).lerp(self.texel8(l + 1, u, v), w)
-            },
+        Some(match group_levels::<LINEAR_MIP>(v.to_fa(lam).as_ref(), last)? {
+            GroupLevels::One(l) => self.texel_group(v, l, u, vc),
+            GroupLevels::Pair(l) => {
+                let w = group::weight_units(v, v.sub(v.min(lam, v.splat(last as f32)), v.splat(l as f32)));
+                self.texel_group(v, l, u, vc).lerp(self.texel_group(v, l + 1, u, vc), w)
+            }
         })
     }
 
-    /// The texel filter of level `l` for eight pixels.
+    /// The texel filter of level `l` for a group.
     #[cfg(target_arch = "x86_64")]
-    #[inline]
-    #[target_feature(enable = "avx2")]
-    unsafe fn texel8(
-        &self,
-        l: usize,
-        u: std::arch::x86_64::__m256,
-        v: std::arch::x86_64::__m256,
-    ) -> super::wide8::Oct {
-        use super::wide8::{Oct, bilinear8, nearest8};
-        let t = &self.texels;
-        // SAFETY: this function runs with AVX2.
-        unsafe {
-            if LINEAR_TEXEL { bilinear8(t, t.level(l), u, v) } else { Oct::from_texels(nearest8(t, t.level(l), u, v)) }
-        }
-    }
-
-    /// The texel filter of level `l` for four pixels, fixed point.
-    #[cfg(target_arch = "x86_64")]
-    #[inline]
-    #[target_feature(enable = "sse4.1")]
-    fn texel4(&self, sse: Sse41, l: usize, u: [f32; 4], v: [f32; 4]) -> super::wide::Quad {
-        use super::wide::{Quad, bilinear4, nearest4};
+    #[inline(always)]
+    fn texel_group<V: Vector>(&self, v: V, l: usize, u: V::F, vc: V::F) -> FixedGroup<V> {
         let t = &self.texels;
         if LINEAR_TEXEL {
-            bilinear4(sse, t, t.level(l), u, v)
+            group::bilinear(v, t, t.level(l), u, vc)
         } else {
-            Quad::from_texels(nearest4(sse, t, t.level(l), u, v))
+            FixedGroup::from_texels(v, group::nearest(v, t, t.level(l), u, vc))
         }
     }
 

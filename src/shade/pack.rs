@@ -142,11 +142,12 @@ fn copy_span<S: Simd>(simd: S, dst: &mut [u32], src: &[u32]) {
     #[cfg(not(target_arch = "x86_64"))]
     let _ = simd;
     #[cfg(target_arch = "x86_64")]
-    if simd.avx2().is_some() {
+    if let Some(avx2) = simd.avx2() {
+        use crate::simd::Vector;
+        let v = avx2.v8();
         for (k, d) in dst.chunks_mut(8).enumerate() {
             if let Some(eight) = src.get(8 * k..8 * k + 8).and_then(|s| <&[u32; 8]>::try_from(s).ok()) {
-                // SAFETY: the Avx2 token proves AVX2.
-                unsafe { crate::sampler::store8(d, eight) };
+                v.store(d, eight);
             }
         }
         return;

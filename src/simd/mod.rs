@@ -281,8 +281,23 @@ impl PairMath for Portable {
     }
 }
 
+mod vector;
+// Only x86_64 implements Vector so far (the portable path is scalar).
+#[cfg_attr(not(target_arch = "x86_64"), allow(unused_imports))]
+pub(crate) use vector::{BYTE_SHIFT, PAIR, Vector};
+
+#[cfg(target_arch = "x86_64")]
+mod avx2;
+#[cfg(target_arch = "x86_64")]
+mod avx512;
+#[cfg(target_arch = "x86_64")]
+mod sse41;
 #[cfg(target_arch = "x86_64")]
 mod x86;
+#[cfg(target_arch = "x86_64")]
+pub(crate) use avx2::V8;
+#[cfg(target_arch = "x86_64")]
+pub(crate) use avx512::{V16, channel_bits};
 #[cfg(target_arch = "x86_64")]
 pub(crate) use x86::{Avx2, Avx512, Avx512Vnni, Sse41};
 

@@ -60,20 +60,6 @@ impl Level {
         unsafe { *self.texels.get_unchecked(i as usize) }
     }
 
-    /// The packed texels at `i` and `i + 1` as one 64-bit load (texel `i`
-    /// in the low half), for a horizontal pair inside one row: callers
-    /// pass `i = y * width + x` with wrapped `x + 1 < width`, so `i + 1 <
-    /// len`. llvmpipe fetches a bilinear footprint's row pairs the same way.
-    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))] // the x86 vector paths
-    #[inline(always)]
-    pub(crate) fn texel_pair_at(&self, i: u32) -> u64 {
-        debug_assert!((i as usize) + 1 < self.texels.len());
-        // SAFETY: `i + 1 < len` by the caller's contract above (the wide
-        // path checks `x1 == x0 + 1` with both wrapped, so `x0 + 1 < width`);
-        // the read is unaligned-safe.
-        unsafe { self.texels.as_ptr().add(i as usize).cast::<u64>().read_unaligned() }
-    }
-
     /// The packed texel at column `x`, row `y`. Callers pass wrapped indices;
     /// an index outside the level is clamped rather than panicking.
     #[inline(always)]

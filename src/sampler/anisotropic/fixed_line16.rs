@@ -1,5 +1,5 @@
 //! The fixed-point probe line ([`super::fixed_line`]) sixteen lanes at a
-//! time with AVX-512 (run-time chosen, see [`super::super::wide16`]).
+//! time with AVX-512 (run-time chosen through the [`Avx512`] token).
 //!
 //! A lane is one line: one pixel's (the lines path, [`pixel_lines16`]) or
 //! one probe of a pixel's slot (the slots path, [`slot_lines16`]). Each
@@ -13,10 +13,10 @@
 //! 128-bit lane `b` holds the RGBA i32 sums of lane `2b + [0, 1, 8, 9][q]`
 //! (the order the texel-pair gathers deliver the lanes in).
 
-use crate::simd::Simd;
+use super::super::group::{wrap, wrap_next};
 use super::super::texels::Texels;
-use super::super::wide16::{four_lanes, shuffle, wrap_lanes, wrap_next};
-use super::super::wrap::{AxisSize, WrapAxis};
+use super::super::wrap::WrapAxis;
+use crate::simd::{Avx512, Simd, V16, Vector};
 use super::fixed_line::{COORD_BITS, COORD_LIMIT, FRACTION_BITS, FRACTION_ONE, ROUNDING, STEP_LIMIT};
 use crate::texture::{Level, TexelDecode};
 use std::arch::x86_64::*;
@@ -113,36 +113,13 @@ impl Lines16 {
     }
 }
 
-/// [`WrapAxis::wrap`] on sixteen lanes, lane by lane where the mode has
-/// no vector form ([`super::super::wrap::MixedWrap`]).
-#[inline]
-#[target_feature(enable = "avx512f,avx512bw")]
-unsafe fn wrap16<W: WrapAxis>(w: &W, i: __m512i, a: &AxisSize) -> __m512i {
-    if W::MODE.is_some() {
-        return unsafe { wrap_lanes::<W>(i, a) };
-    }
-    // SAFETY: same size; every bit pattern is valid.
-    let lanes = unsafe { std::mem::transmute::<__m512i, [i32; 16]>(i) };
-    unsafe { std::mem::transmute::<[i32; 16], __m512i>(lanes.map(|i| w.wrap(i, a) as i32)) }
-}
-
-/// The wrapped `i + 1` given `x = wrap(i)`.
-#[inline]
-#[target_feature(enable = "avx512f,avx512bw")]
-unsafe fn wrap_next16<W: WrapAxis>(w: &W, x: __m512i, i: __m512i, a: &AxisSize) -> __m512i {
-    if W::MODE.is_some() {
-        return unsafe { wrap_next::<W>(x, i, a) };
-    }
-    unsafe { wrap16(w, _mm512_add_epi32(i, _mm512_set1_epi32(1)), a) }
-}
-
 /// One probe of sixteen lanes at line coordinates `cu, cv` on `level`,
 /// added into `sums` for the lanes in `keep`: `line_sums`' body. A macro,
 /// not a function, so the round loops keep their sums in registers (see
 /// `bilinear16_expanded`).
 macro_rules! line_probe16 {
-    ($t:expr, $level:expr, $cu:expr, $cv:expr, $keep:expr, $sums:expr, $dot:ident) => {{
-        let (t, level, cu, cv, keep): (_, &Level, __m512i, __m512i, __mmask16) = ($t, $level, $cu, $cv, $keep);
+    ($v16:expr, $t:expr, $level:expr, $cu:expr, $cv:expr, $keep:expr, $sums:expr, $dot:ident) => {{
+        let (v16, t, level, cu, cv, keep): (V16, _, &Level, __m512i, __m512i, __mmask16) = ($v16, $t, $level, $cu, $cv, $keep);
         let sums: &mut Sums16 = $sums;
         let fraction = |c: __m512i| {
             _mm512_and_si512(_mm512_srli_epi32::<{ COORD_BITS - FRACTION_BITS }>(c), _mm512_set1_epi32(FRACTION_ONE - 1))
@@ -159,12 +136,12 @@ macro_rules! line_probe16 {
         let top_w = _mm512_maskz_mov_epi32(keep, _mm512_mullo_epi16(pair, twice(gy)));
         let bottom_w = _mm512_maskz_mov_epi32(keep, _mm512_mullo_epi16(pair, twice(fy)));
         let [ax, ay] = level.axes();
-        let x0 = wrap16(&t.wrap_u, i0, ax);
-        let x1 = wrap_next16(&t.wrap_u, x0, i0, ax);
+        let x0 = wrap(v16, &t.wrap_u, i0, ax);
+        let x1 = wrap_next(v16, &t.wrap_u, x0, i0, ax);
         let width = _mm512_set1_epi32(level.width() as i32);
-        let y0 = wrap16(&t.wrap_v, j0, ay);
+        let y0 = wrap(v16, &t.wrap_v, j0, ay);
         let r0 = _mm512_mullo_epi32(y0, width);
-        let r1 = _mm512_mullo_epi32(wrap_next16(&t.wrap_v, y0, j0, ay), width);
+        let r1 = _mm512_mullo_epi32(wrap_next(v16, &t.wrap_v, y0, j0, ay), width);
         let (i00, i01) = (_mm512_add_epi32(r0, x0), _mm512_add_epi32(r1, x0));
         // Each row as u64 texel pairs (left | right << 32), lanes 0..8 in
         // the first vector, 8..16 in the second. Every index is a wrapped
@@ -192,13 +169,13 @@ macro_rules! line_probe16 {
         // A lane's texel pair as i16 (left, right) per channel, times its
         // weight pair spread over the four channels.
         const Z: i8 = -128;
-        const EVEN: [i8; 64] = four_lanes([0, Z, 4, Z, 1, Z, 5, Z, 2, Z, 6, Z, 3, Z, 7, Z]);
-        const ODD: [i8; 64] = four_lanes([8, Z, 12, Z, 9, Z, 13, Z, 10, Z, 14, Z, 11, Z, 15, Z]);
+        const EVEN: [i8; 16] = [0, Z, 4, Z, 1, Z, 5, Z, 2, Z, 6, Z, 3, Z, 7, Z];
+        const ODD: [i8; 16] = [8, Z, 12, Z, 9, Z, 13, Z, 10, Z, 14, Z, 11, Z, 15, Z];
         let spread = _mm512_setr_epi32(0, 0, 0, 0, 2, 2, 2, 2, 4, 4, 4, 4, 6, 6, 6, 6);
         for (q, (g, m, base)) in [(0usize, &EVEN, 0), (0, &ODD, 1), (1, &EVEN, 8), (1, &ODD, 9)].into_iter().enumerate() {
             let of_lane = _mm512_add_epi32(spread, _mm512_set1_epi32(base));
-            let top = $dot(sums[q], shuffle(top[g], m), _mm512_permutexvar_epi32(of_lane, top_w));
-            sums[q] = $dot(top, shuffle(bottom[g], m), _mm512_permutexvar_epi32(of_lane, bottom_w));
+            let top = $dot(sums[q], v16.shuffle_bytes(top[g], m), _mm512_permutexvar_epi32(of_lane, top_w));
+            sums[q] = $dot(top, v16.shuffle_bytes(bottom[g], m), _mm512_permutexvar_epi32(of_lane, bottom_w));
         }
     }};
 }
@@ -227,6 +204,7 @@ macro_rules! line_rounds16_with {
         #[inline]
         #[target_feature(enable = $features)]
         pub(super) unsafe fn $name<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+            v16: V16,
             t: &Texels<'_, WU, WV, D>,
             first: (&Level, Lines16),
             second: Option<(&Level, Lines16)>,
@@ -243,7 +221,7 @@ macro_rules! line_rounds16_with {
                 match second {
                     None => {
                         for i in 0..rounds as i32 {
-                            line_probe16!(t, la, at_a[0], at_a[1], keep(i), &mut a, $dot);
+                            line_probe16!(v16, t, la, at_a[0], at_a[1], keep(i), &mut a, $dot);
                             step(&mut at_a, &lines_a);
                         }
                     }
@@ -251,8 +229,8 @@ macro_rules! line_rounds16_with {
                         let mut at_b = lines_b.start;
                         for i in 0..rounds as i32 {
                             let k = keep(i);
-                            line_probe16!(t, la, at_a[0], at_a[1], k, &mut a, $dot);
-                            line_probe16!(t, lb, at_b[0], at_b[1], k, &mut b, $dot);
+                            line_probe16!(v16, t, la, at_a[0], at_a[1], k, &mut a, $dot);
+                            line_probe16!(v16, t, lb, at_b[0], at_b[1], k, &mut b, $dot);
                             step(&mut at_a, &lines_a);
                             step(&mut at_b, &lines_b);
                         }
@@ -290,6 +268,7 @@ line_rounds16_with!(
 #[target_feature(enable = "avx2,avx512f,avx512bw")]
 pub(super) unsafe fn line_rounds16<S: Simd, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
     simd: S,
+    avx512: Avx512,
     t: &Texels<'_, WU, WV, D>,
     first: (&Level, Lines16),
     second: Option<(&Level, Lines16)>,
@@ -300,9 +279,9 @@ pub(super) unsafe fn line_rounds16<S: Simd, WU: WrapAxis, WV: WrapAxis, D: Texel
     // token's proof.
     unsafe {
         if simd.vnni().is_some() {
-            line_rounds16_vnni(t, first, second, rounds, keep)
+            line_rounds16_vnni(avx512.v16(), t, first, second, rounds, keep)
         } else {
-            line_rounds16_bw(t, first, second, rounds, keep)
+            line_rounds16_bw(avx512.v16(), t, first, second, rounds, keep)
         }
     }
 }

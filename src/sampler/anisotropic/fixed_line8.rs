@@ -1,6 +1,6 @@
 //! The fixed-point probe line ([`super::fixed_line`]) of one pixel with
-//! its probes eight at a time (AVX2, run-time chosen, see
-//! [`super::super::wide8`]), for CPUs without AVX-512.
+//! its probes eight at a time (AVX2, run-time chosen through the [`Avx2`]
+//! token), for CPUs without AVX-512.
 //!
 //! Lane j of round g is probe `g + j` of the line: its 16.16 coordinates
 //! `start + (g + j) * step`, the texel index and rounded 7-bit fraction,
@@ -9,7 +9,8 @@
 //! they equal the scalar `line_sums` exactly (tests/fast_path.rs).
 
 use super::super::texels::Texels;
-use super::super::wide8::{both_halves, shuffle, wrap_lanes, wrap_next};
+use super::super::group::{wrap, wrap_next};
+use crate::simd::{Avx2, V8, Vector};
 use super::super::wrap::WrapAxis;
 use super::fixed_line::{COORD_BITS, FRACTION_BITS, FRACTION_ONE, Line};
 use crate::texture::{Level, TexelDecode};
@@ -24,6 +25,7 @@ use std::arch::x86_64::*;
 #[inline]
 #[target_feature(enable = "avx2")]
 pub(super) unsafe fn line_sums8<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+    avx2: Avx2,
     t: &Texels<'_, WU, WV, D>,
     first: (&Level, Line),
     second: Option<(&Level, Line)>,
@@ -33,9 +35,9 @@ pub(super) unsafe fn line_sums8<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
     // SAFETY: this function runs with AVX2.
     unsafe {
         for g in (0..probes as i32).step_by(8) {
-            a = round8(t, first.0, &first.1, g, probes, a);
+            a = round8(avx2.v8(), t, first.0, &first.1, g, probes, a);
             if let Some((level, line)) = &second {
-                b = round8(t, level, line, g, probes, b);
+                b = round8(avx2.v8(), t, level, line, g, probes, b);
             }
         }
         (channel_sums(a), channel_sums(b))
@@ -56,6 +58,7 @@ fn channel_sums(sum: __m256i) -> [i32; 4] {
 #[inline]
 #[target_feature(enable = "avx2")]
 unsafe fn round8<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+    v8: V8,
     t: &Texels<'_, WU, WV, D>,
     level: &Level,
     line: &Line,
@@ -77,8 +80,8 @@ unsafe fn round8<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
     // pair spread over the four channels: EVEN takes the first u64 of each
     // 128-bit half, ODD the second.
     const Z: i8 = -128;
-    const EVEN: [i8; 32] = both_halves([0, Z, 4, Z, 1, Z, 5, Z, 2, Z, 6, Z, 3, Z, 7, Z]);
-    const ODD: [i8; 32] = both_halves([8, Z, 12, Z, 9, Z, 13, Z, 10, Z, 14, Z, 11, Z, 15, Z]);
+    const EVEN: [i8; 16] = [0, Z, 4, Z, 1, Z, 5, Z, 2, Z, 6, Z, 3, Z, 7, Z];
+    const ODD: [i8; 16] = [8, Z, 12, Z, 9, Z, 13, Z, 10, Z, 14, Z, 11, Z, 15, Z];
     // SAFETY (every block): this function runs with AVX2; every gather
     // index is a wrapped y * width + wrapped x, inside the level.
     unsafe {
@@ -93,11 +96,11 @@ unsafe fn round8<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
         let pair = _mm256_or_si256(gx, _mm256_slli_epi32::<16>(fx));
         let top_w = _mm256_and_si256(keep, _mm256_mullo_epi16(pair, twice(gy)));
         let bottom_w = _mm256_and_si256(keep, _mm256_mullo_epi16(pair, twice(fy)));
-        let x0 = wrap_lanes(&t.wrap_u, i0, ax);
-        let x1 = wrap_next(&t.wrap_u, x0, i0, ax);
-        let y0 = wrap_lanes(&t.wrap_v, j0, ay);
+        let x0 = wrap(v8, &t.wrap_u, i0, ax);
+        let x1 = wrap_next(v8, &t.wrap_u, x0, i0, ax);
+        let y0 = wrap(v8, &t.wrap_v, j0, ay);
         let r0 = _mm256_mullo_epi32(y0, width);
-        let r1 = _mm256_mullo_epi32(wrap_next(&t.wrap_v, y0, j0, ay), width);
+        let r1 = _mm256_mullo_epi32(wrap_next(v8, &t.wrap_v, y0, j0, ay), width);
         let (i00, i01) = (_mm256_add_epi32(r0, x0), _mm256_add_epi32(r1, x0));
         // Each row as u64 texel pairs (left | right << 32): lanes 0..4
         // in the first vector, 4..8 in the second.
@@ -123,8 +126,8 @@ unsafe fn round8<WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
             let of_lane = _mm256_setr_epi32(base, base, base, base, base + 2, base + 2, base + 2, base + 2);
             let tw = _mm256_permutevar8x32_epi32(top_w, of_lane);
             let bw = _mm256_permutevar8x32_epi32(bottom_w, of_lane);
-            sum = _mm256_add_epi32(sum, _mm256_madd_epi16(shuffle(top[h], m), tw));
-            sum = _mm256_add_epi32(sum, _mm256_madd_epi16(shuffle(bottom[h], m), bw));
+            sum = _mm256_add_epi32(sum, _mm256_madd_epi16(v8.shuffle_bytes(top[h], m), tw));
+            sum = _mm256_add_epi32(sum, _mm256_madd_epi16(v8.shuffle_bytes(bottom[h], m), bw));
         }
         sum
     }

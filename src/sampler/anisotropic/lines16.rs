@@ -1,5 +1,5 @@
 //! The probes of sixteen pixels at once, one lane per pixel, with AVX-512
-//! (run-time chosen, see [`super::super::wide16`]).
+//! (run-time chosen through the [`Avx512`] token).
 //!
 //! [`super::wide16`] gives each pixel a slot of lanes for its probes and
 //! pays, per pixel, for spreading its plan over the slot, for summing the
@@ -17,34 +17,15 @@
 //! same order. Either way every pixel is bit-identical to the scalar fixed
 //! path (tests/fast_path.rs).
 
-use crate::simd::Simd;
-use super::super::wide16::{Hex, channel_bits, probe_rounds16, weight_units16};
+use super::super::group::{self, FixedGroup};
+use super::lines::probe_levels;
+use crate::simd::{Avx512, Simd, V16, channel_bits};
 use super::super::wrap::WrapAxis;
 use super::AnisoKernel;
 use super::fixed_line16::{lane_means16, level_lines16, line_rounds16, lines16, lines_inside};
-use super::wide16::slot_lanes;
 use super::wide8::Plans8;
 use crate::texture::TexelDecode;
 use std::arch::x86_64::*;
-
-/// The steps of the sixteen pixels of `lo` and `hi` one lane per pixel
-/// (their largest probe count), or `None` where they go in slots instead:
-/// when they read different levels, or the steps would cost more lanes
-/// than their slots.
-pub(super) fn line_steps(lo: &Plans8, hi: &Plans8) -> Option<u32> {
-    let level = lo.level[0];
-    // One pass over both halves without early exits, so it vectorises.
-    let (mut same, mut steps, mut slots) = (true, 1, 0);
-    for p in [lo, hi] {
-        for (&l, &n) in p.level.iter().zip(&p.probes) {
-            same &= l == level;
-            steps = steps.max(n);
-            // The lanes the pixel would take in wide16's slots.
-            slots += slot_lanes(n);
-        }
-    }
-    (same && steps * 16 <= slots).then_some(steps)
-}
 
 /// Sixteen f32 lanes: pixels 0..8 from `lo`, 8..16 from `hi`.
 #[inline]
@@ -58,18 +39,26 @@ unsafe fn join(lo: &[f32; 12], hi: &[f32; 12]) -> __m512 {
 }
 
 /// A group's sum of kept probes, as RGBA i32 lanes in the order
-/// [`Hex::widen`] gives them.
+/// [`V16::widen`] gives them.
 struct Sums([__m512i; 4]);
 
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The colours of the sixteen pixels planned in `lo` and `hi`, in
-    /// pixel order, in the `steps` that [`line_steps`] gave them.
+    /// pixel order, in the `steps` that [`super::lines::line_steps`] gave them.
     ///
     /// # Safety
     /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    pub(super) unsafe fn probe_lines16<S: Simd>(&self, simd: S, lo: &Plans8, hi: &Plans8, steps: u32) -> [u32; 16] {
+    pub(super) unsafe fn probe_lines16<S: Simd>(
+        &self,
+        simd: S,
+        avx512: Avx512,
+        lo: &Plans8,
+        hi: &Plans8,
+        steps: u32,
+    ) -> [u32; 16] {
+        let v16 = avx512.v16();
         // SAFETY (every block): this function runs with AVX-512 F and BW,
         // and the arrays hold twelve lanes, of which join reads eight.
         unsafe {
@@ -77,12 +66,12 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             let (span_u, span_v) = (join(&lo.span_u, &hi.span_u), join(&lo.span_v, &hi.span_v));
             let step = join(&lo.step, &hi.step);
             let last_probe = _mm512_cvttps_epi32(join(&lo.last_probe, &hi.last_probe));
-            let (level, w) = (lo.level[0], weight_units16(join(&lo.weight, &hi.weight)));
+            let (level, w) = (lo.level[0], group::weight_units(v16, join(&lo.weight, &hi.weight)));
             if steps == 1 {
                 // One probe each, at uv (a zero span): its mean,
                 // trunc(x / 128 + 0.5) of a 15-bit channel x, is exactly
                 // the rounding (x + 64) >> 7 of to_rgba8.
-                return self.probes16(level, u, v, w).to_rgba8();
+                return self.probes16(v16, level, u, v, w).to_rgba8();
             }
             // Pixels of more than one probe are fixed-point lines, unless a
             // line leaves the limits; the others take the float probes
@@ -94,7 +83,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             let mut fixed = [0; 16];
             if lines != 0 {
                 let keep = |i: i32| lines & _mm512_cmpge_epi32_mask(last_probe, _mm512_set1_epi32(i));
-                let (a, b) = line_rounds16(simd, t, first, second, steps, keep);
+                let (a, b) = line_rounds16(simd, avx512, t, first, second, steps, keep);
                 // line_mean's factor 1 / (N * 2^14): the plan's 1 / (N * 128)
                 // times 2^-7, exactly.
                 let scale = _mm512_mul_ps(join(&lo.scale, &hi.scale), _mm512_set1_ps(1.0 / 128.0));
@@ -111,9 +100,12 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
                 let s = _mm512_sub_ps(_mm512_mul_ps(_mm512_cvtepi32_ps(index), step), _mm512_set1_ps(0.5));
                 (_mm512_add_ps(u, _mm512_mul_ps(span_u, s)), _mm512_add_ps(v, _mm512_mul_ps(span_v, s)))
             };
-            // Pixel j keeps probe i when i <= its last probe.
-            let add = |i: i32, h: Hex| sums.add(h, _mm512_cmpge_epi32_mask(last_probe, _mm512_set1_epi32(i)));
-            probe_rounds16(&self.texels, level, w, steps, at, add);
+            for i in 0..steps as i32 {
+                let (u, v) = at(i);
+                // Pixel j keeps probe i when i <= its last probe.
+                let keep = _mm512_cmpge_epi32_mask(last_probe, _mm512_set1_epi32(i));
+                sums.add(v16, probe_levels(v16, &self.texels, level, w, u, v), keep);
+            }
             let float = sums.mean_to_rgba8(join(&lo.scale, &hi.scale));
             std::array::from_fn(|k| if lines & (1 << k) != 0 { fixed[k] } else { float[k] })
         }
@@ -124,9 +116,9 @@ impl Sums {
     /// Adds the pixels of `h` whose bit in `keep` is set.
     #[inline]
     #[target_feature(enable = "avx512f,avx512bw")]
-    unsafe fn add(&mut self, h: Hex, keep: __mmask16) {
-        // SAFETY: this function runs with AVX-512 F and BW.
-        let wide = unsafe { h.widen() };
+    unsafe fn add(&mut self, v16: V16, h: FixedGroup<V16>, keep: __mmask16) {
+        let [a, b] = h.parts();
+        let wide = v16.widen(a, b);
         for (r, (s, x)) in self.0.iter_mut().zip(wide).enumerate() {
             *s = _mm512_mask_add_epi32(*s, channel_bits(keep, r as u16), *s, x);
         }

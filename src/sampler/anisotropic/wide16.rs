@@ -1,5 +1,5 @@
 //! The anisotropic probes sixteen lanes at a time with AVX-512 (run-time
-//! chosen, see [`super::super::wide16`]), packed across pixels.
+//! chosen through the [`Avx512`] token), packed across pixels.
 //!
 //! A pixel's probes fill a slot of 4, 8 or 16 lanes (the smallest that
 //! holds them), and consecutive pixels whose probes read the same levels
@@ -13,8 +13,8 @@
 //! mean are the scalar fixed path's, so every pixel is bit-identical to it
 //! (tests/fast_path.rs).
 
-use crate::simd::Simd;
-use super::super::wide16::{Hex, probe_rounds16, weight_units16};
+use super::super::group::{self, FixedGroup};
+use crate::simd::{Avx512, Simd, V16};
 use super::fixed_line16::{block_sums16, level_lines16, line_rounds16, lines16, lines_inside, slot_means16};
 use super::super::wrap::WrapAxis;
 use super::wide8::Plans8;
@@ -42,7 +42,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    pub(super) unsafe fn run_avx512<S: Simd>(&self, simd: S, p: &Plans8, out: &mut [u32]) {
+    pub(super) unsafe fn run_avx512<S: Simd>(&self, simd: S, avx512: Avx512, p: &Plans8, out: &mut [u32]) {
         let n = out.len().min(8);
         let mut j = 0;
         while j < n {
@@ -60,7 +60,11 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             // (A slot of one probe is plain trilinear, of more a fixed-point
             // line: the groups do not mix the two.)
             let rgba = unsafe {
-                if p.probes[j] > 1 { self.line_group(simd, p, j, count, width) } else { self.probe_group(p, j, count, width) }
+                if p.probes[j] > 1 {
+                    self.line_group(simd, avx512, p, j, count, width)
+                } else {
+                    self.probe_group(avx512, p, j, count, width)
+                }
             };
             // Four at once where they fit (the slots past `count` are the
             // next pixels', rewritten by the next groups); a variable-length
@@ -81,15 +85,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// (as [`Plans8::level`]: -1 for level 0, else `level` alone if it is
     /// the last, else it and the next, lerped by `w` in 1/32768 units).
     ///
-    /// # Safety
-    /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
-    #[inline]
-    #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    pub(super) unsafe fn probes16(&self, level: i32, u: __m512, v: __m512, w: __m512i) -> Hex {
-        // SAFETY (every block): this function runs with AVX-512 F and BW.
-        let mut out = unsafe { Hex::zero() };
-        unsafe { probe_rounds16(&self.texels, level, w, 1, |_| (u, v), |_, h| out = h) };
-        out
+    #[inline(always)]
+    pub(super) fn probes16(&self, v16: V16, level: i32, u: __m512, v: __m512, w: __m512i) -> FixedGroup<V16> {
+        super::lines::probe_levels(v16, &self.texels, level, w, u, v)
     }
 
     /// [`Self::probe_group`] for pixels of more than one probe, as
@@ -101,7 +99,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    unsafe fn line_group<S: Simd>(&self, simd: S, p: &Plans8, j: usize, count: usize, width: usize) -> [u32; 4] {
+    unsafe fn line_group<S: Simd>(&self, simd: S, avx512: Avx512, p: &Plans8, j: usize, count: usize, width: usize) -> [u32; 4] {
         let (slot, within) = slot_lanes16(width);
         // SAFETY (every block): this function runs with AVX-512 F and BW.
         let four = |c: &[f32; 12]| unsafe { four_pixels(c, j) };
@@ -112,7 +110,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             level_lines16(t, p.level[j], |l| unsafe { lines16(t, l, u, v, span_u, span_v, step).advanced(within) });
         let inside = lines_inside(&first, &second);
         let keep = slot_keep(p, j, count, width);
-        let (a, b) = unsafe { line_rounds16(simd, t, first, second, 1, |_| keep & inside) };
+        let (a, b) = unsafe { line_rounds16(simd, avx512, t, first, second, 1, |_| keep & inside) };
         let total = |s| unsafe { slot_totals(block_sums16(&s), width) };
         // line_mean's factor 1 / (N * 2^14) is the plan's 1 / (N * 128)
         // times 2^-7, exactly.
@@ -124,7 +122,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         if outside == 0 {
             return rgba;
         }
-        let float = unsafe { self.probe_group(p, j, count, width) };
+        let float = unsafe { self.probe_group(avx512, p, j, count, width) };
         std::array::from_fn(|s| if outside & (1 << s) != 0 { float[s] } else { rgba[s] })
     }
 
@@ -138,7 +136,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    unsafe fn probe_group(&self, p: &Plans8, j: usize, count: usize, width: usize) -> [u32; 4] {
+    unsafe fn probe_group(&self, avx512: Avx512, p: &Plans8, j: usize, count: usize, width: usize) -> [u32; 4] {
+        let v16 = avx512.v16();
         let (slot, within) = slot_lanes16(width);
         let four = |c: &[f32; 12]| unsafe { four_pixels(c, j) };
         let spread = |c: &[f32; 12]| unsafe { spread_slots(c, j, slot) };
@@ -148,11 +147,12 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         let u = _mm512_add_ps(spread(&p.u), _mm512_mul_ps(spread(&p.span_u), s));
         let v = _mm512_add_ps(spread(&p.v), _mm512_mul_ps(spread(&p.span_v), s));
         // SAFETY (every block below): this function runs with AVX-512 F and BW.
-        let probes = unsafe { self.probes16(p.level[j], u, v, weight_units16(spread(&p.weight))) };
+        let probes = self.probes16(v16, p.level[j], u, v, group::weight_units(v16, spread(&p.weight)));
         let keep = slot_keep(p, j, count, width);
         // Per 128-bit lane the sum of a block of four lanes; slot s's sum
         // gathered into 128-bit lane s (the blocks of a wider slot added).
-        let sums = slot_totals(unsafe { probes.block_sums(keep) }, width);
+        let [a, b] = probes.parts();
+        let sums = slot_totals(v16.block_sums(a, b, keep), width);
         // Accum::mean_to_rgba8 on the four slots at once: the same
         // factor per slot, the same operations per channel.
         let scale = _mm512_permutexvar_ps(

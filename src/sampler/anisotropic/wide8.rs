@@ -10,19 +10,25 @@
 //! the same order, so the plans, and the pixels, are bit-identical to the
 //! scalar path's (tests/fast_path.rs).
 
-use super::super::fixed::{Accum, BYTE_SHIFT};
+use super::super::fixed::BYTE_SHIFT;
 use super::super::lod::UvDerivatives;
 use super::super::mode::LodModel;
 use super::super::run::{RUN_LEN, Run};
-use super::super::wide8::{bilinear8, log2_8, store8, weight_units8};
-use super::super::wide16::store16;
-use crate::simd::{Simd, Sse41};
+use super::super::group;
+use crate::simd::{Avx2, Simd, Sse41, Vector};
 use super::super::wrap::WrapAxis;
-use super::super::trilinear::GroupLevels;
-use super::{AnisoKernel, AnisoPlan, PROBE_COUNT_SLACK, lines16};
+use super::lines::{LanePlans, line_steps};
+use super::wide16::slot_lanes;
+use super::{AnisoKernel, AnisoPlan, PROBE_COUNT_SLACK};
 use crate::texture::TexelDecode;
 use glam::Vec2;
 use std::arch::x86_64::*;
+
+/// The lanes a pixel of `probes` probes takes in [`AnisoKernel::probes_wide8`]:
+/// whole rounds of eight.
+fn eight_lane_rounds(probes: u32) -> u32 {
+    probes.div_ceil(8) * 8
+}
 
 /// The plans of eight pixels and their clamped LODs, and what the
 /// sixteen-lane probe groups read per pixel, one array per quantity
@@ -66,8 +72,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The CPU must have AVX2.
     #[inline]
     #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn run_avx2<S: Simd>(&self, simd: S, sse: Sse41, run: &Run, out: &mut [u32]) {
-        let wide16 = simd.avx512().is_some();
+    pub(super) unsafe fn run_avx2<S: Simd>(&self, simd: S, sse: Sse41, avx2: Avx2, run: &Run, out: &mut [u32]) {
+        let wide16 = simd.avx512();
+        let v8 = avx2.v8();
         let (mut p, mut q) = (Plans8::default(), Plans8::default());
         let n = run.len().min(out.len());
         let end = n.min(run.padded_len());
@@ -75,38 +82,41 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         while k < end {
             // SAFETY (every block): this function runs with AVX2, and
             // with AVX-512 F and BW when wide16 is true.
-            let planned = unsafe { self.plans8(run, k, &mut p, !wide16) };
-            if wide16 && planned && k + 8 < end && unsafe { self.plans8(run, k + 8, &mut q, false) } {
+            let planned = unsafe { self.plans8(avx2, run, k, &mut p, wide16.is_none()) };
+            if let (Some(avx512), true) = (wide16, planned && k + 8 < end && unsafe { self.plans8(avx2, run, k + 8, &mut q, false) }) {
                 // Sixteen planned pixels: one lane each where they suit
                 // it, else each eight in slots.
-                let rgba = if let Some(steps) = lines16::line_steps(&p, &q) {
-                    unsafe { self.probe_lines16(simd, &p, &q, steps) }
+                let rgba = if let Some(steps) = line_steps(&[&p, &q], slot_lanes) {
+                    unsafe { self.probe_lines16(simd, avx512, &p, &q, steps) }
                 } else {
                     let mut rgba = [0; 16];
-                    unsafe { self.run_avx512(simd, &p, &mut rgba[..8]) };
-                    unsafe { self.run_avx512(simd, &q, &mut rgba[8..]) };
+                    unsafe { self.run_avx512(simd, avx512, &p, &mut rgba[..8]) };
+                    unsafe { self.run_avx512(simd, avx512, &q, &mut rgba[8..]) };
                     rgba
                 };
-                unsafe { store16(&mut out[k..n], &rgba) };
+                avx512.v16().store(&mut out[k..n], &rgba);
                 k += 16;
                 continue;
             }
             let mut rgba = [0; 8];
-            match planned {
-                true if wide16 => unsafe { self.run_avx512(simd, &p, &mut rgba) },
-                true => {
-                    for (j, o) in rgba.iter_mut().enumerate().take(n - k) {
-                        *o = unsafe { self.probes_wide8(sse, run.uv(k + j), &p.plan[j], p.lambda[j]) };
+            match (planned, wide16) {
+                (true, Some(avx512)) => unsafe { self.run_avx512(simd, avx512, &p, &mut rgba) },
+                (true, None) => match line_steps(&[&p], eight_lane_rounds) {
+                    // Eight pixels one lane each.
+                    Some(steps) => rgba = self.probe_lines(v8, &LanePlans::of(v8, &p), steps),
+                    None => {
+                        for (j, o) in rgba.iter_mut().enumerate().take(n - k) {
+                            *o = unsafe { self.probes_wide8(sse, avx2, run.uv(k + j), &p.plan[j], p.lambda[j]) };
+                        }
                     }
-                }
-                false => {
+                },
+                (false, _) => {
                     for (j, o) in rgba.iter_mut().enumerate().take(n - k) {
-                        *o = unsafe { self.filter_fixed_wide8(sse, run.uv(k + j), &run.derivatives(k + j)) };
+                        *o = unsafe { self.filter_fixed_wide8(sse, avx2, run.uv(k + j), &run.derivatives(k + j)) };
                     }
                 }
             }
-            // SAFETY: this function runs with AVX2.
-            unsafe { store8(&mut out[k..n], &rgba) };
+            v8.store(&mut out[k..n], &rgba);
             k += 8;
         }
     }
@@ -122,7 +132,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The CPU must have AVX2.
     #[inline]
     #[target_feature(enable = "avx2")]
-    unsafe fn plans8(&self, run: &Run, k: usize, out: &mut Plans8, whole: bool) -> bool {
+    unsafe fn plans8(&self, avx2: Avx2, run: &Run, k: usize, out: &mut Plans8, whole: bool) -> bool {
         if self.lod.model == LodModel::Exact || k + 8 > RUN_LEN {
             return false;
         }
@@ -161,7 +171,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         let up = _mm256_castps_si256(_mm256_cmp_ps::<_CMP_LT_OQ>(_mm256_cvtepi32_ps(t), x));
         let probes = _mm256_sub_epi32(t, up);
         let probes = _mm256_min_epi32(_mm256_max_epi32(probes, _mm256_set1_epi32(1)), _mm256_set1_epi32(16));
-        let Some(log) = (unsafe { log2_8(_mm256_div_ps(rho_max, eta)) }) else {
+        let Some(log) = group::log2(avx2.v8(), _mm256_div_ps(rho_max, eta)) else {
             return false;
         };
         let lambda = _mm256_add_ps(log, splat(self.lod.bias));
@@ -178,7 +188,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         let probes_l: [u32; 8] = unsafe { std::mem::transmute::<__m256i, [u32; 8]>(probes) };
         out.probes = probes_l;
         if whole {
-            let lanes = |v: __m256| super::super::wide8::lanes(v);
+            let lanes = |x: __m256| avx2.v8().to_fa(x);
             let (eta_l, lambda_l, span_ul, span_vl) = (lanes(eta), lanes(lambda), lanes(span_u), lanes(span_v));
             for (j, plan) in out.plan.iter_mut().enumerate() {
                 let span = Vec2::new(span_ul[j], span_vl[j]);
@@ -217,27 +227,24 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The CPU must have AVX2.
     #[inline]
     #[target_feature(enable = "avx2")]
-    unsafe fn filter_fixed_wide8(&self, sse: Sse41, uv: Vec2, d: &UvDerivatives) -> u32 {
+    unsafe fn filter_fixed_wide8(&self, sse: Sse41, avx2: Avx2, uv: Vec2, d: &UvDerivatives) -> u32 {
         let (p, lambda) = self.plan_for(d);
         // SAFETY: this function runs with AVX2.
-        unsafe { self.probes_wide8(sse, uv, &p, lambda) }
+        unsafe { self.probes_wide8(sse, avx2, uv, &p, lambda) }
     }
 
     /// The probes of plan `p` at clamped LOD `lambda`: the fixed-point
     /// line eight probes at a time where it applies, else the float probes
-    /// (more than four of them eight at a time): positions as `probe_at` computes them,
-    /// lane by lane, the eight-lane bilinear and level lerp, and the unused
-    /// lanes of a short group masked out of the sum. Same bits as the
-    /// scalar fixed path.
+    /// (more than four of them eight at a time).
     ///
     /// # Safety
     /// The CPU must have AVX2.
     #[inline]
     #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn probes_wide8(&self, sse: Sse41, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
+    pub(super) unsafe fn probes_wide8(&self, sse: Sse41, avx2: Avx2, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
         // SAFETY: this function runs with AVX2.
         let line_sums8 = |a: super::LevelLine<'_>, b: Option<super::LevelLine<'_>>, n: u32| unsafe {
-            super::fixed_line8::line_sums8(&self.texels, a, b, n)
+            super::fixed_line8::line_sums8(avx2, &self.texels, a, b, n)
         };
         if let Some(rgba) = self.fixed_line_with(uv, p, lambda, line_sums8) {
             return rgba;
@@ -245,32 +252,6 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         if p.probes <= 4 {
             return self.float_probes4(sse, uv, p, lambda);
         }
-        let t = &self.texels;
-        let levels = GroupLevels::linear_mip(lambda, t.last_level());
-        // SAFETY (every block below): this function runs with AVX2.
-        let probe8 = |u, v| unsafe {
-            match levels {
-                (GroupLevels::One(l), _) => bilinear8(t, t.level(l), u, v),
-                (GroupLevels::Pair(l), w) => {
-                    let w = weight_units8(_mm256_set1_ps(w));
-                    bilinear8(t, t.level(l), u, v).lerp(bilinear8(t, t.level(l + 1), u, v), w)
-                }
-            }
-        };
-        // probe_at: uv + span * (i * step - 0.5), per component, same
-        // order; lane j of group g is probe min(g + j, last probe).
-        let step = _mm256_set1_ps(1.0 / (p.probes - 1) as f32);
-        let (su, sv) = (_mm256_set1_ps(p.span.x), _mm256_set1_ps(p.span.y));
-        let (bu, bv) = (_mm256_set1_ps(uv.x), _mm256_set1_ps(uv.y));
-        let iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-        let last_probe = _mm256_set1_epi32(p.probes as i32 - 1);
-        let mut sum = Accum::zero();
-        for g in (0..p.probes).step_by(8) {
-            let i = _mm256_min_epi32(_mm256_add_epi32(iota, _mm256_set1_epi32(g as i32)), last_probe);
-            let s = _mm256_sub_ps(_mm256_mul_ps(_mm256_cvtepi32_ps(i), step), _mm256_set1_ps(0.5));
-            let (u, v) = (_mm256_add_ps(bu, _mm256_mul_ps(su, s)), _mm256_add_ps(bv, _mm256_mul_ps(sv, s)));
-            sum = unsafe { probe8(u, v).add_to(sum, p.probes - g) };
-        }
-        sum.mean_to_rgba8(p.probes)
+        self.float_probes(avx2.v8(), uv, p, lambda)
     }
 }

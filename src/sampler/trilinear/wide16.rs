@@ -1,20 +1,18 @@
 //! The four mip filters sixteen pixels at a time with AVX-512 (run-time
-//! chosen, see [`super::super::wide16`]).
+//! chosen through the [`Avx512`] token).
 //!
 //! A group of sixteen pixels that all read the same levels (the rule of
-//! `group_levels`, here in mask form) is one [`bilinear16`] (or
-//! [`nearest16`]) per level and one lerp; any
-//! other group is two groups of eight, as the AVX2 path takes them. The
-//! LODs are [`lambda16`]'s, the eight-lane [`lambda8`]'s operations on
-//! sixteen lanes, so every lane does the scalar fixed path's operations in
-//! the same order (tests/fast_path.rs).
+//! `group_levels`, here in mask form) is one sixteen-lane texel filter per
+//! level and one lerp; a linear mip group straddling one level is three
+//! filters and a per-pixel select; any other group is two groups of eight,
+//! as the AVX2 path takes them. Every lane does the scalar fixed path's
+//! operations in the same order (tests/fast_path.rs).
 
-use crate::simd::Sse41;
-use super::super::run::{RUN_LEN, Run};
-use super::super::wide8::{lambda8, store8};
-use super::super::wide16::{Hex, bilinear16, halves, lambda16, nearest16, store16, weight_units16};
+use super::super::group::{self, FixedGroup};
+use super::super::run::Run;
 use super::super::wrap::WrapAxis;
 use super::{GroupLevels, MipKernel};
+use crate::simd::{Avx2, Avx512, Sse41, V16, Vector};
 use crate::texture::TexelDecode;
 use std::arch::x86_64::*;
 
@@ -28,40 +26,41 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    pub(super) unsafe fn run_wide16(&self, sse: Sse41, run: &Run, out: &mut [u32]) {
+    pub(super) unsafe fn run_wide16(&self, sse: Sse41, avx2: Avx2, avx512: Avx512, run: &Run, out: &mut [u32]) {
         let n = run.len().min(out.len());
+        let (v8, v) = (avx2.v8(), avx512.v16());
         for k in (0..n.min(run.padded_len())).step_by(16) {
             // SAFETY (every block): this function runs with AVX2 and AVX-512.
             if n - k <= 8 {
-                let lo = unsafe { lambda8(&self.lod, self.size, run, k) };
                 // A last group of at most eight pixels: eight lanes do.
                 let mut rgba = [0; 8];
-                unsafe {
-                    self.group8(sse, run, k, lo, &mut rgba);
-                    store8(&mut out[k..n], &rgba);
-                }
+                unsafe { self.group8(sse, avx2, run, k, group::lambda(v8, &self.lod, self.size, run, k), &mut rgba) };
+                v8.store(&mut out[k..n], &rgba);
                 continue;
             }
             // All sixteen LODs at once; when a lane is a special case,
-            // the halves as lambda8 gives them (one of them None).
-            let (lo, hi) = match unsafe { lambda16(&self.lod, self.size, run, k) } {
+            // the halves as the eight-lane LOD gives them (one of them None).
+            let (lo, hi) = match group::lambda(v, &self.lod, self.size, run, k) {
                 Some(lam) => {
-                    if let Some(rgba) = unsafe { self.uniform16(run, k, lam) } {
-                        unsafe { store16(&mut out[k..n], &rgba) };
+                    if let Some(rgba) = self.uniform16(v, run, k, lam) {
+                        v.store(&mut out[k..n], &rgba);
                         continue;
                     }
-                    let (lo, hi) = halves(lam);
+                    let (lo, hi) = v.halves(lam);
                     (Some(lo), Some(hi))
                 }
-                None => unsafe { (lambda8(&self.lod, self.size, run, k), lambda8(&self.lod, self.size, run, k + 8)) },
+                None => (
+                    group::lambda(v8, &self.lod, self.size, run, k),
+                    group::lambda(v8, &self.lod, self.size, run, k + 8),
+                ),
             };
             let mut rgba = [0; 16];
             let (first, second) = rgba.split_at_mut(8);
             unsafe {
-                self.group8(sse, run, k, lo, first);
-                self.group8(sse, run, k + 8, hi, second);
+                self.group8(sse, avx2, run, k, lo, first);
+                self.group8(sse, avx2, run, k + 8, hi, second);
             }
-            unsafe { store16(&mut out[k..n], &rgba) };
+            v.store(&mut out[k..n], &rgba);
         }
     }
 
@@ -72,47 +71,28 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     /// `l + 2`) instead of the eight- and four-lane groups; each pixel picks
     /// its two and lerps them by its own weight, so it gets the scalar
     /// path's operations. Else `None`.
-    ///
-    /// # Safety
-    /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
-    #[inline]
-    #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    unsafe fn uniform16(&self, run: &Run, k: usize, lam: __m512) -> Option<[u32; 16]> {
+    #[inline(always)]
+    fn uniform16(&self, v: V16, run: &Run, k: usize, lam: __m512) -> Option<[u32; 16]> {
         let last = self.texels.last_level();
-        // SAFETY: this function runs with AVX-512 F and BW.
-        let levels = unsafe { group_levels16::<LINEAR_MIP>(lam, last) }?;
-        let sixteen = |c: &[f32; RUN_LEN]| c.get(k..k + 16).map(|s| unsafe { _mm512_loadu_ps(s.as_ptr()) });
-        let (u, v) = (sixteen(&run.u)?, sixteen(&run.v)?);
+        let levels = group_levels16::<LINEAR_MIP>(v, lam, last)?;
+        let (u, vc) = group::uv(v, run, k);
         // A pixel's lerp weight: min(lam, last) - its first level.
-        let weight = |level: __m512| unsafe {
-            weight_units16(_mm512_sub_ps(_mm512_min_ps(lam, _mm512_set1_ps(last as f32)), level))
-        };
-        // SAFETY (every block): this function runs with AVX-512 F and BW.
+        let capped = v.min(lam, v.splat(last as f32));
         let texels = match levels {
-            Levels16::Same(GroupLevels::One(l)) => unsafe { self.texel16(l, u, v) },
-            Levels16::Same(GroupLevels::Pair(l)) => unsafe {
-                self.texel16(l, u, v).lerp(self.texel16(l + 1, u, v), weight(_mm512_set1_ps(l as f32)))
-            },
-            Levels16::Straddle { first: l, upper, level } => unsafe {
-                let (a, b, c) = (self.texel16(l, u, v), self.texel16(l + 1, u, v), self.texel16(l + 2, u, v));
-                a.select(b, upper).lerp(b.select(c, upper), weight(_mm512_cvtepi32_ps(level)))
-            },
+            Levels16::Same(GroupLevels::One(l)) => self.texel_group(v, l, u, vc),
+            Levels16::Same(GroupLevels::Pair(l)) => {
+                let w = group::weight_units(v, v.sub(capped, v.splat(l as f32)));
+                self.texel_group(v, l, u, vc).lerp(self.texel_group(v, l + 1, u, vc), w)
+            }
+            Levels16::Straddle { first: l, upper, level } => {
+                let w = group::weight_units(v, v.sub(capped, v.to_float(level)));
+                let (a, b, c) = (self.texel_group(v, l, u, vc), self.texel_group(v, l + 1, u, vc), self.texel_group(v, l + 2, u, vc));
+                let lower = FixedGroup::from_parts(v, v.select(a.parts(), b.parts(), upper));
+                let higher = FixedGroup::from_parts(v, v.select(b.parts(), c.parts(), upper));
+                lower.lerp(higher, w)
+            }
         };
-        Some(unsafe { texels.to_rgba8() })
-    }
-
-    /// The texel filter of level `l` for sixteen pixels.
-    ///
-    /// # Safety
-    /// The CPU must have AVX2, AVX-512 F and AVX-512 BW.
-    #[inline]
-    #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    unsafe fn texel16(&self, l: usize, u: __m512, v: __m512) -> Hex {
-        let t = &self.texels;
-        // SAFETY: this function runs with AVX2 and AVX-512 F and BW.
-        unsafe {
-            if LINEAR_TEXEL { bilinear16(t, t.level(l), u, v) } else { Hex::from_texels(nearest16(t, t.level(l), u, v)) }
-        }
+        Some(texels.to_rgba8())
     }
 }
 
@@ -125,7 +105,7 @@ enum Levels16 {
     /// `j` reads the pair `(level[j], level[j] + 1)`, which is
     /// `(first + 1, first + 2)` where bit `j` of `upper` is set, else
     /// `(first, first + 1)`; `first + 2` is at most the last level.
-    Straddle { first: usize, upper: __mmask16, level: __m512i },
+    Straddle { first: usize, upper: u16, level: __m512i },
 }
 
 /// [`group_levels`] of sixteen clamped LODs in mask form: the same rule
@@ -134,11 +114,20 @@ enum Levels16 {
 /// the pixels differ, a linear mip group that straddles one level is
 /// [`Levels16::Straddle`].
 ///
+/// The `V16` token proves AVX-512 F and BW for the intrinsics.
+#[inline(always)]
+fn group_levels16<const LINEAR_MIP: bool>(_: V16, lam: __m512, last: usize) -> Option<Levels16> {
+    // SAFETY: value operations of AVX-512 F and BW (the token above).
+    unsafe { group_levels16_in::<LINEAR_MIP>(lam, last) }
+}
+
+/// [`group_levels16`]'s body.
+///
 /// # Safety
 /// The CPU must have AVX-512 F and BW.
 #[inline]
 #[target_feature(enable = "avx512f,avx512bw")]
-unsafe fn group_levels16<const LINEAR_MIP: bool>(lam: __m512, last: usize) -> Option<Levels16> {
+unsafe fn group_levels16_in<const LINEAR_MIP: bool>(lam: __m512, last: usize) -> Option<Levels16> {
     let zero = _mm512_setzero_ps();
     if _mm512_cmp_ps_mask::<_CMP_LE_OQ>(lam, zero) == 0xffff {
         return Some(Levels16::Same(GroupLevels::One(0)));
