@@ -143,8 +143,9 @@ fn level0_run<const BILINEAR: bool, K: SampleKernel, S: Simd, WU: WrapAxis, WV: 
 
 /// Level 0 of the run's whole groups of `N` pixels from pixel `start`
 /// into `out`, bilinear when `BILINEAR` (else the nearest texels
-/// themselves); returns where the groups end. Whole groups only: for these cheap filters a last partial
-/// group over the padding costs more than the narrower tail it replaces.
+/// themselves); returns where the groups end. Whole groups only: for
+/// these cheap filters a last partial group over the padding costs more
+/// than the narrower tail it replaces.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn level0_groups<const BILINEAR: bool, V: Vector, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(

@@ -15,6 +15,11 @@
 //! (the way pulp's `Arch::dispatch` does it). Every set is compiled
 //! whatever the build's target CPU, so a crate that depends on texrast
 //! with default flags runs the same vector paths as this repository.
+//!
+//! Inside a root, kernels are written once over [`Vector`] (vector.rs):
+//! the lane operations they use, implemented per set (sse41.rs, avx2.rs,
+//! avx512.rs) and made from the set's token (`Sse41::v4`, `Avx2::v8`,
+//! `Avx512::v16`).
 
 use crate::error::{Error, Result};
 use std::fmt;
