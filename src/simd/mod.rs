@@ -16,7 +16,7 @@
 //! whatever the build's target CPU, so a crate that depends on texrast
 //! with default flags runs the same vector paths as this repository.
 //!
-//! Inside a root, kernels are written once over [`Vector`] (vector.rs):
+//! Inside a root, kernels are written once over `Vector` (vector.rs):
 //! the lane operations they use, implemented per set (sse41.rs, avx2.rs,
 //! avx512.rs) and made from the set's token (`Sse41::v4`, `Avx2::v8`,
 //! `Avx512::v16`).
