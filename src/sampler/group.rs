@@ -17,6 +17,8 @@
 //!
 //! The functions are `#[inline(always)]` and free of closures, so each is
 //! compiled into the `#[target_feature]` function of the set that calls it.
+//! Their f32 forms (the values of [`FloatArith`](super::texels::FloatArith)
+//! and the emboss slopes) are in [`float`].
 
 use super::LodParams;
 use super::fixed::{Accum, WEIGHT_ONE};
@@ -128,15 +130,22 @@ pub(crate) fn nearest<V: Vector, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
 }
 
 /// One axis of the bilinear footprint at texel coordinate `tc`: the first
-/// index and the weight of the second, with every clamp of the scalar path.
+/// index and the f32 weight of the second, with every clamp of the scalar
+/// path (`Texels::bilinear_cell`).
 #[inline(always)]
-fn clamped_axis<V: Vector>(v: V, tc: V::F) -> (V::I, V::I) {
+fn axis<V: Vector>(v: V, tc: V::F) -> (V::I, V::F) {
     let (limit, neg_limit) = (v.splat(INDEX_LIMIT), v.splat(-INDEX_LIMIT));
     let i0 = floor_index(v, tc);
     // The weight from the clamped coordinate; a NaN coordinate clamps to
     // -limit here and gives weight 0, as in the scalar path.
     let cl = v.min(v.max(tc, neg_limit), limit);
-    let w = v.min(v.max(v.sub(cl, v.to_float(i0)), v.splat(0.0)), v.splat(1.0));
+    (i0, v.min(v.max(v.sub(cl, v.to_float(i0)), v.splat(0.0)), v.splat(1.0)))
+}
+
+/// [`axis`] with the weight in fixed-point units.
+#[inline(always)]
+fn clamped_axis<V: Vector>(v: V, tc: V::F) -> (V::I, V::I) {
+    let (i0, w) = axis(v, tc);
     (i0, weight_units(v, w))
 }
 
@@ -183,13 +192,7 @@ pub(crate) fn footprint_rows<V: Vector, WU: WrapAxis, WV: WrapAxis, D: TexelDeco
     i0: V::I,
     j0: V::I,
 ) -> ([V::I; 2], [V::I; 2]) {
-    let [ax, ay] = level.axes();
-    let x0 = wrap(v, &t.wrap_u, i0, ax);
-    let x1 = wrap_next(v, &t.wrap_u, x0, i0, ax);
-    let width = v.splat_i(level.width() as i32);
-    let y0 = wrap(v, &t.wrap_v, j0, ay);
-    let r0 = v.mul_i(y0, width);
-    let r1 = v.mul_i(wrap_next(v, &t.wrap_v, y0, j0, ay), width);
+    let [x0, x1, r0, r1] = footprint_indices(v, t, level, i0, j0);
     let texels = level.texels();
     let (i00, i01) = (v.add_i(r0, x0), v.add_i(r1, x0));
     if v.eq_bits_i(x1, v.add_i(x0, v.splat_i(1))) == V::ALL {
@@ -209,6 +212,26 @@ pub(crate) fn footprint_rows<V: Vector, WU: WrapAxis, WV: WrapAxis, D: TexelDeco
             )
         }
     }
+}
+
+/// The wrapped columns `x0`, `x1` and row offsets `r0`, `r1` (wrapped row
+/// times the width) of each lane's bilinear footprint on `level` with
+/// texel `(i0, j0)` at its top left (unwrapped).
+#[inline(always)]
+fn footprint_indices<V: Vector, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+    v: V,
+    t: &Texels<'_, WU, WV, D>,
+    level: &Level,
+    i0: V::I,
+    j0: V::I,
+) -> [V::I; 4] {
+    let [ax, ay] = level.axes();
+    let x0 = wrap(v, &t.wrap_u, i0, ax);
+    let x1 = wrap_next(v, &t.wrap_u, x0, i0, ax);
+    let width = v.splat_i(level.width() as i32);
+    let y0 = wrap(v, &t.wrap_v, j0, ay);
+    let r1 = v.mul_i(wrap_next(v, &t.wrap_v, y0, j0, ay), width);
+    [x0, x1, v.mul_i(y0, width), r1]
 }
 
 /// Two pixels' bilinear values per block from their rows' texel pairs
@@ -268,7 +291,7 @@ pub(crate) fn wrap_next<V: Vector, W: WrapAxis>(v: V, w: &W, x: V::I, i: V::I, a
     wrap(v, w, v.add_i(i, one), a)
 }
 
-/// `i mod d` in `0..d` with `|i| <= 2^30 + 1`, `d <= 2^15`, `inv = 1 / d`
+/// `i mod d` in `0..d` with `|i| <= 2^30 + 2`, `d <= 2^15`, `inv = 1 / d`
 /// (see [`AxisSize::inverse`]): exact, the same integers as the scalar
 /// remainder. The f64 floor is one short only where the result came out
 /// as `d` or more.
@@ -287,11 +310,14 @@ pub(crate) fn lambda<V: Vector>(v: V, lod: &LodParams, size: Vec2, run: &Run, k:
     if k + V::N > run.dudx.len() {
         return None;
     }
+    lambda_of(v, lod, size, [v.load(&run.dudx, k), v.load(&run.dvdx, k), v.load(&run.dudy, k), v.load(&run.dvdy, k)])
+}
+
+/// [`lambda`] of the lanes' derivatives `[dudx, dvdx, dudy, dvdy]`.
+#[inline(always)]
+pub(crate) fn lambda_of<V: Vector>(v: V, lod: &LodParams, size: Vec2, d: [V::F; 4]) -> Option<V::F> {
     let (sx, sy) = (v.splat(size.x), v.splat(size.y));
-    let dudx = v.mul(v.load(&run.dudx, k), sx);
-    let dvdx = v.mul(v.load(&run.dvdx, k), sy);
-    let dudy = v.mul(v.load(&run.dudy, k), sx);
-    let dvdy = v.mul(v.load(&run.dvdy, k), sy);
+    let (dudx, dvdx, dudy, dvdy) = (v.mul(d[0], sx), v.mul(d[1], sy), v.mul(d[2], sx), v.mul(d[3], sy));
     // Jacobian::lod's guard: the sum is finite iff no entry is NaN/inf.
     let total = v.add(v.add(v.add(dudx, dudy), dvdx), dvdy);
     if v.lt_bits(v.abs(total), v.splat(f32::INFINITY)) != V::ALL {
@@ -337,6 +363,8 @@ pub(crate) fn log2<V: Vector>(v: V, x: V::F) -> Option<V::F> {
     Some(v.add(v.add(e, base), v.mul(step, frac)))
 }
 
+pub(crate) mod float;
+
 #[cfg(test)]
 mod tests {
     use super::super::wrap::{MirrorWrap, RepeatWrap};
@@ -346,7 +374,9 @@ mod tests {
     /// Indices across every size class and the whole index range, both
     /// ends and the multiples of `n`.
     fn indices(n: u32) -> Vec<i32> {
-        let edge = (1i32 << 30) + 1;
+        // Up to 2^30 + 2: the slopes' 4x4 blocks reach two texels past a
+        // clamped index.
+        let edge = (1i32 << 30) + 2;
         let mut idx: Vec<i32> = vec![-edge, edge, 0, -1, 1, edge - 1, -edge + 1];
         for k in -3i32..=3 {
             let m = k * n as i32;
@@ -361,6 +391,7 @@ mod tests {
             x ^= x << 5;
             idx.push((x as i64 % (2 * edge as i64 + 1) - edge as i64) as i32);
         }
+        idx.retain(|i| i.abs() <= edge);
         idx
     }
 

@@ -3,7 +3,7 @@
 use super::SampleKernel;
 use super::lod::UvDerivatives;
 use super::run::{RUN_LEN, Run, by_groups_from, each_group, each_pixel};
-use super::texels::{Arith, Colors, FixedArith, FloatArith, Level0, LevelField, Slopes, Texels};
+use super::texels::{Arith, Colors, FixedArith, FloatArith, Level0, LevelField, OnLanes, Slopes, Texels};
 use super::wrap::WrapAxis;
 #[cfg(target_arch = "x86_64")]
 use super::group;
@@ -29,13 +29,13 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for PointKernel<'_
     }
 
     #[inline(always)]
-    fn slopes_run<S: Simd>(&self, _: S, run: &Run, out: &mut [Vec2; RUN_LEN]) {
-        each_group(run, out, Level0::<_, false>(Slopes::new(&self.0)));
+    fn slopes_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [Vec2; RUN_LEN]) {
+        each_group(run, out, Level0::<_, false>(OnLanes(Slopes::new(&self.0), simd)));
     }
 
     #[inline(always)]
-    fn values_run<S: Simd>(&self, _: S, run: &Run, out: &mut [Vec4; RUN_LEN]) {
-        each_group(run, out, Level0::<_, false>(Colors::<_, _, _, FloatArith>::new(&self.0)));
+    fn values_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [Vec4; RUN_LEN]) {
+        each_group(run, out, Level0::<_, false>(OnLanes(Colors::<_, _, _, FloatArith>::new(&self.0), simd)));
     }
 
     #[inline(always)]
@@ -65,13 +65,13 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> SampleKernel for BilinearKernel
     }
 
     #[inline(always)]
-    fn slopes_run<S: Simd>(&self, _: S, run: &Run, out: &mut [Vec2; RUN_LEN]) {
-        each_group(run, out, Level0::<_, true>(Slopes::new(&self.0)));
+    fn slopes_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [Vec2; RUN_LEN]) {
+        each_group(run, out, Level0::<_, true>(OnLanes(Slopes::new(&self.0), simd)));
     }
 
     #[inline(always)]
-    fn values_run<S: Simd>(&self, _: S, run: &Run, out: &mut [Vec4; RUN_LEN]) {
-        each_group(run, out, Level0::<_, true>(Colors::<_, _, _, FloatArith>::new(&self.0)));
+    fn values_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [Vec4; RUN_LEN]) {
+        each_group(run, out, Level0::<_, true>(OnLanes(Colors::<_, _, _, FloatArith>::new(&self.0), simd)));
     }
 
     #[inline(always)]

@@ -141,6 +141,23 @@ pub(crate) fn by_groups_from(
     }
 }
 
+/// The coordinates and derivatives of a group of [`GROUP`] pixels, one
+/// array per quantity (as a run holds them, so lanes load them whole).
+pub(crate) struct GroupCoords {
+    pub(crate) u: Group<f32>,
+    pub(crate) v: Group<f32>,
+    /// `[dudx, dvdx, dudy, dvdy]`.
+    pub(crate) d: [Group<f32>; 4],
+}
+
+impl GroupCoords {
+    /// Pixel `k`'s derivatives.
+    #[inline(always)]
+    pub(crate) fn derivatives(&self, k: usize) -> UvDerivatives {
+        UvDerivatives::new(self.d[0][k], self.d[1][k], self.d[2][k], self.d[3][k])
+    }
+}
+
 /// What [`each_group`] computes for a group of [`GROUP`] pixels (a trait,
 /// not a closure: its `#[inline(always)]` body is compiled into the
 /// instruction set's root, where a closure this large would stay a
@@ -148,8 +165,8 @@ pub(crate) fn by_groups_from(
 pub(crate) trait GroupOp {
     /// One pixel's result.
     type Out: Copy;
-    /// The results of pixels with coordinates `u`, `v` and derivatives `d`.
-    fn group(&self, u: &Group<f32>, v: &Group<f32>, d: &Group<UvDerivatives>) -> Group<Self::Out>;
+    /// The results of the pixels of `g`.
+    fn group(&self, g: &GroupCoords) -> Group<Self::Out>;
 }
 
 /// `op` of each group of [`GROUP`] pixels of `run` into `out`. The last
@@ -161,10 +178,17 @@ pub(crate) fn each_group<Op: GroupOp>(run: &Run, out: &mut [Op::Out; RUN_LEN], o
     let mut k0 = 0;
     while k0 < n {
         let at = |k: usize| (k0 + k).min(n - 1);
-        let u = per_lane!(GROUP, k => run.u[at(k)]);
-        let v = per_lane!(GROUP, k => run.v[at(k)]);
-        let d = per_lane!(GROUP, k => run.derivatives(at(k)));
-        let r = op.group(&u, &v, &d);
+        let g = GroupCoords {
+            u: per_lane!(GROUP, k => run.u[at(k)]),
+            v: per_lane!(GROUP, k => run.v[at(k)]),
+            d: [
+                per_lane!(GROUP, k => run.dudx[at(k)]),
+                per_lane!(GROUP, k => run.dvdx[at(k)]),
+                per_lane!(GROUP, k => run.dudy[at(k)]),
+                per_lane!(GROUP, k => run.dvdy[at(k)]),
+            ],
+        };
+        let r = op.group(&g);
         let m = GROUP.min(n - k0);
         out[k0..k0 + m].copy_from_slice(&r[..m]);
         k0 += GROUP;

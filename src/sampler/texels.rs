@@ -4,7 +4,11 @@
 
 use super::fixed::{Accum, TexelPair, Weights, weight_units};
 use super::wrap::{INDEX_LIMIT, WrapAxis, floor_index};
-use crate::simd::{PairMath, Portable};
+#[cfg(target_arch = "x86_64")]
+use super::group::float;
+#[cfg(target_arch = "x86_64")]
+use crate::simd::Vector;
+use crate::simd::{PairMath, Portable, Simd};
 use crate::texture::{Level, TexelDecode};
 use std::marker::PhantomData;
 use glam::{Vec2, Vec4};
@@ -300,6 +304,16 @@ pub(crate) trait LevelField {
         per_lane!(GROUP, k => self.bilinear(l, Vec2::new(u[k], v[k])))
     }
 
+    /// The clamped LODs of a group's pixels on the field's lanes, where it
+    /// has lanes and no pixel needs the scalar special cases (the same
+    /// bits as [`LodParams::lambda_texels`](super::LodParams::lambda_texels)
+    /// of each); `None` otherwise.
+    #[inline(always)]
+    fn group_lambda(&self, lod: &super::LodParams, size: Vec2, g: &super::run::GroupCoords) -> Option<Group<f32>> {
+        let _ = (lod, size, g);
+        None
+    }
+
     /// Bilinear in the two levels around `lambda` (clamped to `[0, last
     /// level]`), lerped by its fraction.
     #[inline(always)]
@@ -492,6 +506,139 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LevelField for Slopes<'_, '_, W
     }
 }
 
+/// A field whose texel filters also have a form over vector lanes
+/// ([`group::float`](super::group::float)): the f32 colours and the emboss
+/// slopes. [`OnLanes`] runs its groups on them.
+pub(crate) trait LaneField: LevelField<Value: Default> {
+    /// The texel filter (`LINEAR`: bilinear, else nearest) on level `l` of
+    /// the pixels whose coordinates are the lanes of `u` and `v`, into
+    /// `out[..V::N]`; the same bits as [`LevelField::nearest`] or
+    /// [`LevelField::bilinear`] of each.
+    #[cfg(target_arch = "x86_64")]
+    fn filter_lanes<V: Vector, const LINEAR: bool>(&self, v: V, l: usize, u: V::F, vc: V::F, out: &mut [Self::Value]);
+}
+
+#[cfg(target_arch = "x86_64")]
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LaneField for Colors<'_, '_, WU, WV, D, FloatArith> {
+    #[inline(always)]
+    fn filter_lanes<V: Vector, const LINEAR: bool>(&self, v: V, l: usize, u: V::F, vc: V::F, out: &mut [Vec4]) {
+        let level = self.texels.level(l);
+        let c = if LINEAR { float::bilinear(v, self.texels, level, u, vc) } else { float::nearest(v, self.texels, level, u, vc) };
+        let (r, g, b, a) = (v.to_fa(c[0]), v.to_fa(c[1]), v.to_fa(c[2]), v.to_fa(c[3]));
+        for (k, o) in out.iter_mut().enumerate().take(V::N) {
+            *o = Vec4::new(r.as_ref()[k], g.as_ref()[k], b.as_ref()[k], a.as_ref()[k]);
+        }
+    }
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LaneField for Colors<'_, '_, WU, WV, D, FloatArith> {}
+
+#[cfg(target_arch = "x86_64")]
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LaneField for Slopes<'_, '_, WU, WV, D> {
+    #[inline(always)]
+    fn filter_lanes<V: Vector, const LINEAR: bool>(&self, v: V, l: usize, u: V::F, vc: V::F, out: &mut [Vec2]) {
+        let level = self.texels.level(l);
+        let s = self.to_level0(level);
+        let (gx, gy) =
+            if LINEAR { float::bilinear_slopes(v, self.texels, level, u, vc, s) } else { float::nearest_slopes(v, self.texels, level, u, vc, s) };
+        let (gx, gy) = (v.to_fa(gx), v.to_fa(gy));
+        for (k, o) in out.iter_mut().enumerate().take(V::N) {
+            *o = Vec2::new(gx.as_ref()[k], gy.as_ref()[k]);
+        }
+    }
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LaneField for Slopes<'_, '_, WU, WV, D> {}
+
+/// A field whose groups run on the widest f32 lanes the token `S` proves:
+/// eight from AVX2 on (a group is eight pixels), four with SSE4.1, and one
+/// pixel at a time without either. Every width gives the same bits.
+pub(crate) struct OnLanes<F, S>(pub(crate) F, pub(crate) S);
+
+impl<F: LaneField, S: Simd> OnLanes<F, S> {
+    #[inline(always)]
+    fn group<const LINEAR: bool>(&self, l: usize, u: &Group<f32>, v: &Group<f32>) -> Group<F::Value> {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if let Some(avx2) = self.1.avx2() {
+                return lanes_group::<F, _, LINEAR>(&self.0, avx2.v8(), l, u, v);
+            }
+            if let Some(sse) = self.1.sse41() {
+                return lanes_group::<F, _, LINEAR>(&self.0, sse.v4(), l, u, v);
+            }
+        }
+        if LINEAR { self.0.bilinear_group(l, u, v) } else { self.0.nearest_group(l, u, v) }
+    }
+}
+
+/// A group's texel filter on `f`, `V::N` pixels at a time.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn lanes_group<F: LaneField, V: Vector, const LINEAR: bool>(f: &F, v: V, l: usize, u: &Group<f32>, vc: &Group<f32>) -> Group<F::Value> {
+    let mut out = [F::Value::default(); GROUP];
+    for k in (0..GROUP).step_by(V::N) {
+        f.filter_lanes::<V, LINEAR>(v, l, v.load(u, k), v.load(vc, k), &mut out[k..]);
+    }
+    out
+}
+
+impl<F: LaneField, S: Simd> LevelField for OnLanes<F, S> {
+    type Value = F::Value;
+    #[inline(always)]
+    fn last_level(&self) -> usize {
+        self.0.last_level()
+    }
+    #[inline(always)]
+    fn nearest(&self, l: usize, uv: Vec2) -> F::Value {
+        self.0.nearest(l, uv)
+    }
+    #[inline(always)]
+    fn bilinear(&self, l: usize, uv: Vec2) -> F::Value {
+        self.0.bilinear(l, uv)
+    }
+    #[inline(always)]
+    fn nearest_group(&self, l: usize, u: &Group<f32>, v: &Group<f32>) -> Group<F::Value> {
+        self.group::<false>(l, u, v)
+    }
+    #[inline(always)]
+    fn bilinear_group(&self, l: usize, u: &Group<f32>, v: &Group<f32>) -> Group<F::Value> {
+        self.group::<true>(l, u, v)
+    }
+    #[inline(always)]
+    fn lerp(a: F::Value, b: F::Value, w: f32) -> F::Value {
+        F::lerp(a, b, w)
+    }
+    #[inline(always)]
+    fn group_lambda(&self, lod: &super::LodParams, size: Vec2, g: &super::run::GroupCoords) -> Option<Group<f32>> {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if let Some(avx2) = self.1.avx2() {
+                return lanes_lambda(avx2.v8(), lod, size, g);
+            }
+            if let Some(sse) = self.1.sse41() {
+                return lanes_lambda(sse.v4(), lod, size, g);
+            }
+        }
+        let _ = (lod, size, g);
+        None
+    }
+}
+
+/// [`LevelField::group_lambda`] `V::N` pixels at a time.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn lanes_lambda<V: Vector>(v: V, lod: &super::LodParams, size: Vec2, g: &super::run::GroupCoords) -> Option<Group<f32>> {
+    let mut out = [0.0; GROUP];
+    for k in (0..GROUP).step_by(V::N) {
+        let d = [v.load(&g.d[0], k), v.load(&g.d[1], k), v.load(&g.d[2], k), v.load(&g.d[3], k)];
+        let l = v.to_fa(super::group::lambda_of(v, lod, size, d)?);
+        out[k..k + V::N].copy_from_slice(l.as_ref());
+    }
+    Some(out)
+}
+
 /// A field's texel filter on level 0 for each group of pixels (point and
 /// bilinear kernels): [`LevelField::bilinear_group`] if `LINEAR`, else
 /// [`LevelField::nearest_group`].
@@ -500,7 +647,7 @@ pub(crate) struct Level0<F, const LINEAR: bool>(pub(crate) F);
 impl<F: LevelField, const LINEAR: bool> super::run::GroupOp for Level0<F, LINEAR> {
     type Out = F::Value;
     #[inline(always)]
-    fn group(&self, u: &Group<f32>, v: &Group<f32>, _: &Group<super::UvDerivatives>) -> Group<F::Value> {
-        if LINEAR { self.0.bilinear_group(0, u, v) } else { self.0.nearest_group(0, u, v) }
+    fn group(&self, g: &super::run::GroupCoords) -> Group<F::Value> {
+        if LINEAR { self.0.bilinear_group(0, &g.u, &g.v) } else { self.0.nearest_group(0, &g.u, &g.v) }
     }
 }

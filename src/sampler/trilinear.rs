@@ -3,8 +3,8 @@
 
 use super::SampleKernel;
 use super::lod::UvDerivatives;
-use super::run::{GroupOp, RUN_LEN, Run, each_group, each_pixel};
-use super::texels::{Arith, Colors, FixedArith, FloatArith, GROUP, Group, LevelField, Slopes, Texels, per_lane};
+use super::run::{GroupCoords, GroupOp, RUN_LEN, Run, each_group, each_pixel};
+use super::texels::{Arith, Colors, FixedArith, FloatArith, GROUP, Group, LevelField, OnLanes, Slopes, Texels, per_lane};
 use super::wrap::WrapAxis;
 use super::LodParams;
 use crate::simd::Simd;
@@ -46,14 +46,14 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
     }
 
     #[inline(always)]
-    fn values_run<S: Simd>(&self, _: S, run: &Run, out: &mut [Vec4; RUN_LEN]) {
+    fn values_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [Vec4; RUN_LEN]) {
         // FloatArith's output is its value (`finish` is the identity).
-        each_group(run, out, InLevels { kernel: self, field: Colors::<_, _, _, FloatArith>::new(&self.texels) });
+        each_group(run, out, InLevels { kernel: self, field: OnLanes(Colors::<_, _, _, FloatArith>::new(&self.texels), simd) });
     }
 
     #[inline(always)]
-    fn slopes_run<S: Simd>(&self, _: S, run: &Run, out: &mut [Vec2; RUN_LEN]) {
-        each_group(run, out, InLevels { kernel: self, field: Slopes::new(&self.texels) });
+    fn slopes_run<S: Simd>(&self, simd: S, run: &Run, out: &mut [Vec2; RUN_LEN]) {
+        each_group(run, out, InLevels { kernel: self, field: OnLanes(Slopes::new(&self.texels), simd) });
     }
 
     #[inline(always)]
@@ -299,9 +299,13 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, F: LevelField, const LINEAR_TEX
 {
     type Out = F::Value;
     #[inline(always)]
-    fn group(&self, u: &Group<f32>, v: &Group<f32>, d: &Group<UvDerivatives>) -> Group<F::Value> {
-        let lambda = per_lane!(GROUP, k => self.kernel.lambda(&d[k]));
-        MipKernel::<WU, WV, D, LINEAR_TEXEL, LINEAR_MIP>::in_levels_group(&self.field, u, v, &lambda)
+    fn group(&self, g: &GroupCoords) -> Group<F::Value> {
+        let k = self.kernel;
+        let lambda = match self.field.group_lambda(&k.lod, k.size, g) {
+            Some(l) => l,
+            None => per_lane!(GROUP, i => k.lambda(&g.derivatives(i))),
+        };
+        MipKernel::<WU, WV, D, LINEAR_TEXEL, LINEAR_MIP>::in_levels_group(&self.field, &g.u, &g.v, &lambda)
     }
 }
 

@@ -61,7 +61,8 @@ pub struct AxisSize {
     inv2: u64,
 }
 
-/// Indices reaching the wrap lie within +-(2^30 + 1) (see [`INDEX_LIMIT`]);
+/// Indices reaching the wrap lie within +-(2^30 + 2) (see [`INDEX_LIMIT`]:
+/// the emboss slopes' 4x4 blocks reach two texels past a clamped index);
 /// adding a multiple of the period at least this large makes them
 /// non-negative and below 2^32.
 const INDEX_SPAN: u64 = (1 << 30) + 2;

@@ -54,8 +54,32 @@ pub trait TexelDecode: Copy + Send + Sync {
     /// True when the stored bytes are already the linear values (UNORM), so
     /// the fixed-point fast path may filter them without decoding.
     const BYTES_ARE_LINEAR: bool = false;
+    /// Which of the built-in decodes [`Self::decode`] is, so the vector
+    /// paths decode many texels at once; [`TexelLayout::Other`] (the
+    /// default) decodes one texel at a time through [`Self::decode`].
+    const LAYOUT: TexelLayout = TexelLayout::Other;
     /// The linear value of one packed texel.
     fn decode(&self, texel: u32) -> Vec4;
+}
+
+/// The bits-to-value rule of a [`TexelDecode`], as its vector form needs it.
+/// A layout other than `Other` is a promise that `decode` computes exactly
+/// that rule.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TexelLayout {
+    /// Four UNORM8 channels, R in the low byte: `byte as f32 * (1 / 255)`.
+    Unorm8,
+    /// sRGB bytes through the 256-entry table for RGB, UNORM8 alpha.
+    Srgb8,
+    /// Two UNORM16 channels: `(lo * (1 / 65535), hi * (1 / 65535), 0, 1)`.
+    Unorm16Pair,
+    /// Anything else: one texel at a time.
+    Other,
+}
+
+/// The table [`SrgbDecode`] reads.
+pub(crate) fn srgb_table() -> &'static [f32; 256] {
+    &SRGB_LUT
 }
 
 /// UNORM decode: `k / 255` per channel.
@@ -64,6 +88,7 @@ pub struct UnormDecode;
 
 impl TexelDecode for UnormDecode {
     const BYTES_ARE_LINEAR: bool = true;
+    const LAYOUT: TexelLayout = TexelLayout::Unorm8;
     #[inline(always)]
     fn decode(&self, texel: u32) -> Vec4 {
         unorm_bytes_to_vec4(texel) * (1.0 / 255.0)
@@ -83,6 +108,7 @@ impl Default for SrgbDecode {
 }
 
 impl TexelDecode for SrgbDecode {
+    const LAYOUT: TexelLayout = TexelLayout::Srgb8;
     #[inline(always)]
     fn decode(&self, texel: u32) -> Vec4 {
         let [r, g, b, a] = texel.to_le_bytes();
@@ -100,6 +126,7 @@ impl TexelDecode for SrgbDecode {
 pub struct Pair16Decode;
 
 impl TexelDecode for Pair16Decode {
+    const LAYOUT: TexelLayout = TexelLayout::Unorm16Pair;
     #[inline(always)]
     fn decode(&self, texel: u32) -> Vec4 {
         Vec4::new((texel & 0xffff) as f32 * (1.0 / 65535.0), (texel >> 16) as f32 * (1.0 / 65535.0), 0.0, 1.0)

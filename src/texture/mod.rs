@@ -9,9 +9,10 @@ mod mip;
 mod size;
 
 pub use encoding::{
-    ColorEncoding, Pair16Decode, SrgbDecode, TexelDecode, UnormDecode, decode_channel_f64, linear_to_srgb,
+    ColorEncoding, Pair16Decode, SrgbDecode, TexelDecode, TexelLayout, UnormDecode, decode_channel_f64, linear_to_srgb,
     pack_pair16, pack_rgba8, quantize_unorm8, srgb_to_linear,
 };
+pub(crate) use encoding::srgb_table;
 pub use io::{load_png, load_png_with_reference};
 pub use level::Level;
 pub use linear::LinearImage;
