@@ -2,8 +2,10 @@
 """Writes docs/perf.md from criterion's results, so no throughput number in
 the README is typed by hand.
 
-    cargo bench --bench sampler && cargo bench --bench raster && cargo bench --bench antialiasing
+    cargo bench --bench sampler && cargo bench --bench raster && cargo bench --bench antialiasing \
+        && cargo bench --bench bump
     python3 tools/bench_table.py [--criterion target/criterion] [--out docs/perf.md]
+    python3 tools/bench_table.py --only aa|bump --out docs/perf_aa.md|docs/perf_bump.md
     python3 tools/readme_tables.py      (copies the tables into README.md)
 
 Reads every `<bench>/new/benchmark.json` + `estimates.json` under the
@@ -15,6 +17,8 @@ Tables:
 - `## mips`: mip-chain build time.
 - `## raster`: ms per frame and Mpixels/s per scene, filter and thread count.
 - `## anti-aliasing`: ms per frame per scene and method, 1 and 2 threads.
+- `## bump mapping`: ms per frame, plain and bump-mapped, per scene, mode
+  and instruction set, one thread.
 The machine, the load average and the commit are written above the tables:
 numbers are comparable only within one run on one machine.
 """
@@ -90,7 +94,7 @@ def paths_table(res):
              "| --- | --- | ---: | ---: | ---: | ---: |"]
     groups = sorted({k[0] for k in res if k[0].startswith("paths/") and len(k) == 3})
     for g in groups:
-        for isa in ["portable", "sse4.1", "avx2", "avx512", "avx512vnni"]:
+        for isa in ISA_ORDER:
             pt, tri, ani = (res.get((g, m, isa)) for m in ("point", "trilinear", "aniso16"))
             if tri and ani and pt:
                 lines.append(f"| {g.split('/', 1)[1]} | {isa} | {pt[0] / 1e6:.2f} | {tri[0] / 1e6:.2f} | "
@@ -127,6 +131,45 @@ def aa_section(res):
     ]
 
 
+ISA_ORDER = ["portable", "sse4.1", "avx2", "avx512", "avx512vnni"]
+
+
+def bump_table(res):
+    lines = ["| scene | mode | instruction set | plain ms | bump ms | bump / plain |",
+             "| --- | --- | --- | ---: | ---: | ---: |"]
+    groups = sorted({k[0] for k in res if k[0].startswith("bump/") and len(k) == 3})
+    for g in groups:
+        names = {k[1] for k in res if k[0] == g}
+        for mode in MODE_ORDER:
+            bumped = [n for n in names if n.startswith(f"{mode}/") and not n.endswith("/plain")]
+            for isa in ISA_ORDER:
+                plain = res.get((g, f"{mode}/plain", isa))
+                for n in bumped:
+                    b = res.get((g, n, isa))
+                    if plain and b:
+                        lines.append(f"| {g.split('/', 1)[1]} ({n.split('/', 1)[1]}) | {mode} | {isa} | "
+                                     f"{plain[0] / 1e6:.2f} | {b[0] / 1e6:.2f} | {b[0] / plain[0]:.1f}x |")
+    return lines
+
+
+def bump_section(res):
+    return [
+        "`benches/bump.rs`: the report's emboss floor and EMBM plane at 320x240 (the scenes docs/peers.md "
+        "compares with llvmpipe), each with and without its bump stage, one thread, with each instruction "
+        "set this CPU has forced.",
+        "",
+        *bump_table(res),
+        "",
+    ]
+
+
+# --only NAME: the title, the bench and the section of a file of one table.
+ONLY = {
+    "aa": ("Anti-aliasing frame times", "antialiasing", aa_section),
+    "bump": ("Bump-mapped frame times", "bump", bump_section),
+}
+
+
 MODE_ORDER = ["point", "bilinear", "mip_point", "mip_bilinear", "mip_linear", "trilinear",
               "aniso2", "aniso4", "aniso8", "aniso16", "ewa"]
 
@@ -135,8 +178,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--criterion", default=str(ROOT / "target" / "criterion"))
     ap.add_argument("--out", default=str(ROOT / "docs" / "perf.md"))
-    ap.add_argument("--aa-only", action="store_true",
-                    help="write only the anti-aliasing table (cargo bench --bench antialiasing alone)")
+    ap.add_argument("--only", choices=sorted(ONLY),
+                    help="write only that table (after its bench alone: cargo bench --bench antialiasing or bump)")
     a = ap.parse_args()
     folder = pathlib.Path(a.criterion)
     if not folder.is_dir():
@@ -148,17 +191,18 @@ def main():
     stamp = (f"- Written {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%dT%H:%M:%SZ')}, "
              f"texrast {commit()}, {os.cpu_count()} cores ({cpu_model()}); load average when written "
              f"{load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f}.")
-    if a.aa_only:
+    if a.only:
+        title, bench, section = ONLY[a.only]
         text = [
-            "# Anti-aliasing frame times",
+            f"# {title}",
             "",
-            "Written by `python3 tools/bench_table.py --aa-only --out docs/perf_aa.md` from the latest "
-            "`cargo bench --bench antialiasing`; do not edit by hand.",
+            f"Written by `python3 tools/bench_table.py --only {a.only} --out {os.path.relpath(a.out, ROOT)}` from the latest "
+            f"`cargo bench --bench {bench}`; do not edit by hand.",
             "",
             stamp,
             "- Medians of criterion's samples. Compare rows within one run only.",
             "",
-            *aa_section(res),
+            *section(res),
         ]
         pathlib.Path(a.out).write_text("\n".join(text))
         return
@@ -208,6 +252,9 @@ def main():
         "## anti-aliasing",
         "",
         *aa_section(res),
+        "## bump mapping",
+        "",
+        *bump_section(res),
     ]
     pathlib.Path(a.out).write_text("\n".join(text))
     print(f"wrote {a.out} ({len(res)} benchmarks)")

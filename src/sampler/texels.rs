@@ -510,6 +510,13 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LevelField for Slopes<'_, '_, W
 /// ([`group::float`](super::group::float)): the f32 colours and the emboss
 /// slopes. [`OnLanes`] runs its groups on them.
 pub(crate) trait LaneField: LevelField<Value: Default> {
+    /// Whether four lanes (SSE4.1) beat the one-pixel code, for the
+    /// nearest and the bilinear filter: they pay for the slopes' bilinear
+    /// arithmetic on one height per pixel, not for nearest's few
+    /// operations around lane-by-lane loads, nor for colours, whose
+    /// one-pixel code already holds a pixel's four channels in one
+    /// register (as measured on SSE4.1).
+    const FOUR_LANES_PAY: [bool; 2];
     /// The texel filter (`LINEAR`: bilinear, else nearest) on level `l` of
     /// the pixels whose coordinates are the lanes of `u` and `v`, into
     /// `out[..V::N]`; the same bits as [`LevelField::nearest`] or
@@ -520,6 +527,7 @@ pub(crate) trait LaneField: LevelField<Value: Default> {
 
 #[cfg(target_arch = "x86_64")]
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LaneField for Colors<'_, '_, WU, WV, D, FloatArith> {
+    const FOUR_LANES_PAY: [bool; 2] = [false, false];
     #[inline(always)]
     fn filter_lanes<V: Vector, const LINEAR: bool>(&self, v: V, l: usize, u: V::F, vc: V::F, out: &mut [Vec4]) {
         let level = self.texels.level(l);
@@ -532,10 +540,13 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LaneField for Colors<'_, '_, WU
 }
 
 #[cfg(not(target_arch = "x86_64"))]
-impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LaneField for Colors<'_, '_, WU, WV, D, FloatArith> {}
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LaneField for Colors<'_, '_, WU, WV, D, FloatArith> {
+    const FOUR_LANES_PAY: [bool; 2] = [false, false];
+}
 
 #[cfg(target_arch = "x86_64")]
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LaneField for Slopes<'_, '_, WU, WV, D> {
+    const FOUR_LANES_PAY: [bool; 2] = [false, true];
     #[inline(always)]
     fn filter_lanes<V: Vector, const LINEAR: bool>(&self, v: V, l: usize, u: V::F, vc: V::F, out: &mut [Vec2]) {
         let level = self.texels.level(l);
@@ -550,11 +561,14 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LaneField for Slopes<'_, '_, WU
 }
 
 #[cfg(not(target_arch = "x86_64"))]
-impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LaneField for Slopes<'_, '_, WU, WV, D> {}
+impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LaneField for Slopes<'_, '_, WU, WV, D> {
+    const FOUR_LANES_PAY: [bool; 2] = [false, true];
+}
 
 /// A field whose groups run on the widest f32 lanes the token `S` proves:
-/// eight from AVX2 on (a group is eight pixels), four with SSE4.1, and one
-/// pixel at a time without either. Every width gives the same bits.
+/// eight from AVX2 on (a group is eight pixels), four with SSE4.1 where
+/// they pay ([`LaneField::FOUR_LANES_PAY`]), and one pixel at a time
+/// otherwise. Every width gives the same bits.
 pub(crate) struct OnLanes<F, S>(pub(crate) F, pub(crate) S);
 
 impl<F: LaneField, S: Simd> OnLanes<F, S> {
@@ -565,7 +579,7 @@ impl<F: LaneField, S: Simd> OnLanes<F, S> {
             if let Some(avx2) = self.1.avx2() {
                 return lanes_group::<F, _, LINEAR>(&self.0, avx2.v8(), l, u, v);
             }
-            if let Some(sse) = self.1.sse41() {
+            if let (true, Some(sse)) = (F::FOUR_LANES_PAY[LINEAR as usize], self.1.sse41()) {
                 return lanes_group::<F, _, LINEAR>(&self.0, sse.v4(), l, u, v);
             }
         }
