@@ -97,7 +97,7 @@ pub mod simd;
 pub mod texture;
 
 pub use aa::AaMode;
-pub use bump::{BumpMaps, BumpMethod, BumpTextures, DudvMap, Embm, Emboss, HeightMap, Material};
+pub use bump::{BumpMaps, BumpMethod, BumpTextures, DudvMap, Embm, Emboss, HeightMap, Luminance, Material};
 /// The vector types of the API (`Vec2` uv, `Vec4` colours).
 pub use glam;
 pub use error::{Error, Result};

@@ -5,7 +5,7 @@
 use texrast::scenes::{checker, grazing_plane, textured_quad};
 use texrast::{
     AaMode, BumpMaps, DudvMap, Embm, Emboss, FilterMode, HeightMap, Image, InstructionSet, Material, MaxAnisotropy,
-    RenderOptions, Renderer, Scene, Texture, Wrap, WrapMode,
+    RenderOptions, Renderer, Scene, Texture, Wrap, WrapMode, Luminance,
 };
 
 fn modes() -> [FilterMode; 8] {
@@ -240,6 +240,38 @@ fn luminance_scales_the_reflection() {
     let p = Embm::new([[0.0; 2]; 2], 1.0, Some([2.0, -0.3])).unwrap();
     let img = render(&r, &scene, Material::bumped(&base, BumpMaps::Embm(&map, &env, p)), &RenderOptions::with_mode(FilterMode::Bilinear));
     assert_eq!(img.pixel(7, 7)[0], 100);
+}
+
+#[test]
+fn eight_bit_luminance_in_the_du_dv_texel_renders_as_a_sixteen_bit_map_of_its_own() {
+    let r = Renderer::new(1).unwrap();
+    let scene = with_env(&grazing_plane(80, 60, 25.0, 5.0, Wrap::both(WrapMode::Repeat)).unwrap());
+    let base = with_mips(checker(64, 64, 8).unwrap());
+    let env = with_mips(checker(32, 16, 4).unwrap());
+    let q = |x: u32, y: u32| [(x * 16) as u16, (y * 16) as u16, ((x + 2 * y) * 5) as u16];
+    let eight = dudv(16, 16, q);
+    // The same values at 16 bits (q * 257 is q / 255 exactly).
+    let wide: Vec<[u16; 3]> = (0..16).flat_map(|y| (0..16).map(move |x| q(x, y).map(|c| c * 257))).collect();
+    let mut sixteen = DudvMap::from_channels(16, 16, 16, &wide, true).unwrap();
+    sixteen.build_mips();
+    assert!(matches!(eight.luminance(), Some(Luminance::Third)));
+    assert!(matches!(sixteen.luminance(), Some(Luminance::Own(_))));
+    let p = Embm::new([[0.05, 0.0], [0.0, 0.05]], 0.5, Some([1.5, -0.2])).unwrap();
+    for mode in modes() {
+        let opts = RenderOptions::with_mode(mode);
+        let a = render(&r, &scene, Material::bumped(&base, BumpMaps::Embm(&eight, &env, p)), &opts);
+        let b = render(&r, &scene, Material::bumped(&base, BumpMaps::Embm(&sixteen, &env, p)), &opts);
+        // Level 0 holds the same values (to the last bit of their f32
+        // decode); the mip chains round their box averages to 8 and to 16
+        // bits. A nearest-texel lookup jumps a whole texel where that moves
+        // (s', t') across a texel boundary, so those modes may differ in a
+        // few pixels.
+        let step = if matches!(mode, FilterMode::Point | FilterMode::Bilinear) { 1 } else { 2 };
+        let off = a.as_bytes().chunks_exact(4).zip(b.as_bytes().chunks_exact(4)).filter(|(p, q)| p.iter().zip(*q).any(|(x, y)| x.abs_diff(*y) > step)).count();
+        let nearest = matches!(mode, FilterMode::Point | FilterMode::MipPoint | FilterMode::MipLinear);
+        let allowed = if nearest { a.as_bytes().len() / 4 / 200 } else { 0 };
+        assert!(off <= allowed, "{mode}: {off} pixels off by more than {step}");
+    }
 }
 
 #[test]

@@ -283,8 +283,8 @@ fn bump_scene_files_match_the_report_fixtures() {
     let want = wave_dudv_map(64).unwrap();
     assert_eq!(d.texture().reference_image(), want.texture().reference_image());
     assert_eq!(
-        d.luminance().map(|l| l.reference_image()),
-        want.luminance().map(|l| l.reference_image())
+        d.luminance_image(),
+        want.luminance_image()
     );
     assert_eq!(env.reference_image(), sky_texture(128, 64).unwrap().reference_image());
     assert_eq!(p, bump_embm_params().unwrap());

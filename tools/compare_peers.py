@@ -7,7 +7,8 @@
 For every scene and thread count this runs llvmpipe once (through
 ../shared/peers/render.py, all modes in one process, PNGs written) and our
 `target/release/examples/render` once per mode (point, bilinear, trilinear,
-and trilinear with `--lod-granularity quad`), then compares the images:
+and trilinear with `--lod-granularity quad`, and msaa4; scenes with `bump`:
+point, bilinear, trilinear and aniso16), then compares the images:
 
 - point, bilinear: % of pixels within 2/255 of llvmpipe on every channel
   (SCENES.md asks for >= 99%);
@@ -29,15 +30,29 @@ worktree, or at $TEXRAST_SHARED. The peer virtualenv is `<repo>/.venv-peers`
 import argparse, datetime, json, math, os, platform, subprocess, sys, time
 
 DEFAULT_SCENES = ["assets/scenes/plane_grazing.json", "assets/scenes/tunnel.json",
-                  "assets/peers/floor_grid.json"]
+                  "assets/peers/floor_grid.json", "assets/scenes/bump_emboss.json",
+                  "assets/scenes/bump_embm.json"]
 # (row label, our --mode, extra args, llvmpipe mode to compare with, tolerance /255, required %)
 ROWS = [
     ("point", "point", [], "point", 2, 99.0),
     ("bilinear", "bilinear", [], "bilinear", 2, 99.0),
     ("trilinear", "trilinear", [], "trilinear", 8, None),  # default (pixel) LOD: timing; image not judged
     ("trilinear, quad LOD", "trilinear", ["--lod-granularity", "quad"], "trilinear", 8, 97.0),
+    # llvmpipe's MSAA is at most 4x; the images differ by design (its sample positions), so timing only.
+    ("trilinear, msaa4", "trilinear", ["--aa", "msaa4"], "trilinear_msaa4", 8, None),
 ]
-PEER_MODES = ["point", "bilinear", "trilinear"]
+# Scenes with `bump` (llvmpipe runs SCENES.md's formulas as GLSL shaders): every row is timed; the
+# images are judged by RMSE against the truth (tools/peer_truth.py), so agreement is informative.
+BUMP_ROWS = [
+    ("point", "point", [], "point", 2, None),
+    ("bilinear", "bilinear", [], "bilinear", 2, None),
+    ("trilinear", "trilinear", [], "trilinear", 8, None),
+    ("aniso16", "aniso16", [], "aniso16", 8, None),
+]
+
+
+def peer_modes(rows):
+    return list(dict.fromkeys(r[3] for r in rows))
 
 
 def fail(msg):
@@ -112,9 +127,9 @@ def run_ours(binary, scene, mode, extra, threads, frames, out):
     return r
 
 
-def run_llvmpipe(py, render_py, scene, threads, out_dir):
+def run_llvmpipe(py, render_py, scene, threads, out_dir, modes):
     cmd = [py, render_py, scene, "--driver", "llvmpipe", "--threads", str(threads),
-           "--modes", ",".join(PEER_MODES), "--out-dir", out_dir]
+           "--modes", ",".join(modes), "--out-dir", out_dir]
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode != 0:
         fail(f"render.py failed ({' '.join(cmd)}):\n{p.stderr.strip()}")
@@ -163,8 +178,10 @@ def main():
                          "sse4.1,avx2 for one table per set against llvmpipe in the same run")
     a = ap.parse_args()
     isas = a.isa.split(",")
-    rows = [(label if isa == "auto" else f"{label} [{isa}]", mode, extra + ([] if isa == "auto" else ["--isa", isa]),
-             pmode, tol, need) for isa in isas for label, mode, extra, pmode, tol, need in ROWS]
+
+    def per_isa(table):
+        return [(label if isa == "auto" else f"{label} [{isa}]", mode, extra + ([] if isa == "auto" else ["--isa", isa]),
+                 pmode, tol, need) for isa in isas for label, mode, extra, pmode, tol, need in table]
 
     repo = find_repo()
     shared = find_shared(repo)
@@ -201,17 +218,19 @@ def main():
             sc = json.load(f)
         name = sc["name"]
         entry = {"scene": scene, "name": name, "width": sc["width"], "height": sc["height"],
-                 "triangles": len(sc["triangles"]), "runs": []}
+                 "triangles": len(sc["triangles"]), "bump": (sc.get("bump") or {}).get("method"), "runs": []}
+        rows = per_isa(BUMP_ROWS if entry["bump"] else ROWS)
         for t in threads:
             peer_dir = os.path.join(work, f"llvmpipe_t{t}")
             print(f"[{name}] llvmpipe, {t} thread(s) ...", file=sys.stderr, flush=True)
-            peer = run_llvmpipe(venv_py, render_py, scene, t, peer_dir)
+            peer = run_llvmpipe(venv_py, render_py, scene, t, peer_dir, peer_modes(rows))
             entry.setdefault("texture_size", peer.get("texture_size"))
             entry.setdefault("mesa", peer["info"]["GL_VERSION"] + " / " + peer["info"]["GL_RENDERER"])
             pres = {r["mode"]: r for r in peer["results"]}
             for label, mode, extra, pmode, tol, need in rows:
                 isa = extra[extra.index("--isa") + 1] if "--isa" in extra else None
-                tag = mode + ("_quad" if "--lod-granularity" in extra else "") + (f"_{isa}" if isa else "")
+                tag = (mode + ("_quad" if "--lod-granularity" in extra else "")
+                       + (f"_{extra[extra.index('--aa') + 1]}" if "--aa" in extra else "") + (f"_{isa}" if isa else ""))
                 out = os.path.join(work, f"ours_t{t}", f"{name}__{tag}.png")
                 os.makedirs(os.path.dirname(out), exist_ok=True)
                 print(f"[{name}] ours {label}, {t} thread(s) ...", file=sys.stderr, flush=True)
@@ -276,12 +295,15 @@ def write_markdown(a, repo, report, threads):
              "channel (rounded down; n off = pixels outside tol); max = largest channel difference. Required (SCENES.md): point and bilinear >= 99% "
              "within 2/255; trilinear with `--lod-granularity quad` >= 97% within 8/255 on power-of-two "
              "textures. Our default (per-pixel) trilinear is timed as the speed criterion uses default "
-             "options; its agreement is informative only.\n")
+             "options; its agreement is informative only, as is msaa4's (llvmpipe's sample positions are "
+             "its own). Bump-mapped scenes are judged by RMSE against the truth (docs/peer_truth, "
+             "`tools/peer_truth.py`); here they are timed, agreement informative.\n")
     for s in report["scenes"]:
         tw, th = (s.get("texture_size") or [0, 0])
         pot = is_pot(tw) and is_pot(th)
         L.append(f"## {s['name']} (`{s['scene']}`)\n")
-        L.append(f"{s['width']}x{s['height']}, {s['triangles']} triangles, texture {tw}x{th}"
+        bump = f", bump mapping: {s['bump']}" if s.get("bump") else ""
+        L.append(f"{s['width']}x{s['height']}, {s['triangles']} triangles, texture {tw}x{th}{bump}"
                  f"{'' if pot else ' (NPOT: trilinear is judged against the truth, not llvmpipe)'}.\n")
         L.append("| mode | threads | ours ms | llvmpipe ms | ratio | agreement | tol | max | required | load (ours / llvmpipe) |")
         L.append("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- | --- |")

@@ -2,7 +2,8 @@
 //! docs/scene-format.md pins for them.
 
 use crate::error::{Error, Result};
-use crate::texture::Texture;
+use crate::texture::{ColorEncoding, LinearImage, Texture};
+use glam::Vec4;
 use image::{DynamicImage, ImageReader, Limits};
 use std::path::Path;
 use std::time::Duration;
@@ -40,52 +41,105 @@ impl HeightMap {
 
 /// A du/dv map: signed du and dv from the first two channels, `d = (q -
 /// 2^(b-1)) / (2^(b-1) - 1)` for a stored integer `q` of `b` bits with `q
-/// = 0` read as 1, and L (UNORM) from the third. The values are stored
-/// as UNORM16 (q scaled to 16 bits exactly), so filtering the stored
-/// values and then mapping them is filtering the signed values (the map is
-/// affine and the filters' weights sum to one), and the mip chain is the
-/// box average of the signed values.
+/// = 0` read as 1, and L (UNORM) from the third. The stored values are
+/// UNORM of q (8-bit maps as UNORM8, 16-bit maps as UNORM16), so filtering
+/// the stored values and then mapping them is filtering the signed values
+/// (the map is affine and the filters' weights sum to one), and the mip
+/// chain is the box average of the signed values (rounded to the map's
+/// bits, as a GPU's chain of the same texture is).
 #[derive(Debug, Clone)]
 pub struct DudvMap {
     signed: Texture,
-    luminance: Option<Texture>,
+    luminance: LuminanceStore,
     bits: u32,
+}
+
+/// Where a [`DudvMap`] keeps its luminance.
+#[derive(Debug, Clone)]
+enum LuminanceStore {
+    None,
+    /// The third channel of the du/dv texture.
+    Third,
+    /// A texture of its own (L in its first channel).
+    Own(Texture),
+}
+
+/// Where a [`DudvMap`] keeps L ([`DudvMap::luminance`]).
+#[derive(Debug, Clone, Copy)]
+pub enum Luminance<'a> {
+    /// The third channel of [`DudvMap::texture`]: 8-bit maps hold du, dv
+    /// and L in one RGBA8 texel, so one lookup filters all three.
+    Third,
+    /// A texture of its own, L in its first channel: 16-bit maps, whose
+    /// three 16-bit channels do not fit one texel.
+    Own(&'a Texture),
 }
 
 impl DudvMap {
     /// A map from `(q_du, q_dv, q_l)` integers of `bits` (8 or 16) bits per
-    /// texel; `with_luminance` keeps the third channel (a texture of its
-    /// own, sampled only when the material scales by it).
+    /// texel; `with_luminance` keeps the third channel (sampled only when
+    /// the material scales by it).
     pub fn from_channels(width: u32, height: u32, bits: u32, texels: &[[u16; 3]], with_luminance: bool) -> Result<Self> {
-        let scale = match bits {
-            8 => 257u32,
-            16 => 1,
+        let max = match bits {
+            8 | 16 => (1u32 << bits) - 1,
             _ => return Err(Error::InvalidTexture(format!("du/dv maps have 8 or 16 bits, not {bits}"))),
         };
-        let max = (1u32 << bits) - 1;
         if let Some(q) = texels.iter().flatten().find(|&&q| q as u32 > max) {
             return Err(Error::InvalidTexture(format!("du/dv value {q} does not fit {bits} bits")));
         }
-        let wide = |q: u16| (q as u32 * scale) as u16;
-        let pairs: Vec<[u16; 2]> = texels.iter().map(|t| [wide(t[0].max(1)), wide(t[1].max(1))]).collect();
+        if bits == 8 {
+            let l = |t: &[u16; 3]| if with_luminance { t[2] as u8 } else { 0 };
+            let bytes: Vec<u8> = texels.iter().flat_map(|t| [t[0].max(1) as u8, t[1].max(1) as u8, l(t), 255]).collect();
+            let signed = Texture::from_rgba8(width, height, &bytes, ColorEncoding::Linear)?;
+            let luminance = if with_luminance { LuminanceStore::Third } else { LuminanceStore::None };
+            return Ok(Self { signed, luminance, bits });
+        }
+        let pairs: Vec<[u16; 2]> = texels.iter().map(|t| [t[0].max(1), t[1].max(1)]).collect();
         let signed = Texture::from_pair16(width, height, &pairs)?;
         let luminance = if with_luminance {
-            let l: Vec<[u16; 2]> = texels.iter().map(|t| [wide(t[2]), 0]).collect();
-            Some(Texture::from_pair16(width, height, &l)?)
+            let l: Vec<[u16; 2]> = texels.iter().map(|t| [t[2], 0]).collect();
+            LuminanceStore::Own(Texture::from_pair16(width, height, &l)?)
         } else {
-            None
+            LuminanceStore::None
         };
         Ok(Self { signed, luminance, bits })
     }
 
-    /// The stored du, dv texture (UNORM16 of q; see [`Self::to_signed`]).
+    /// The stored du, dv texture (UNORM of q in its first two channels;
+    /// see [`Self::to_signed`]).
     pub fn texture(&self) -> &Texture {
         &self.signed
     }
 
-    /// The luminance texture, when kept.
-    pub fn luminance(&self) -> Option<&Texture> {
-        self.luminance.as_ref()
+    /// Where L is kept, when kept.
+    pub fn luminance(&self) -> Option<Luminance<'_>> {
+        match &self.luminance {
+            LuminanceStore::None => None,
+            LuminanceStore::Third => Some(Luminance::Third),
+            LuminanceStore::Own(t) => Some(Luminance::Own(t)),
+        }
+    }
+
+    /// L at level 0 as a linear image (L in channel x), when kept.
+    pub fn luminance_image(&self) -> Option<LinearImage> {
+        match &self.luminance {
+            LuminanceStore::None => None,
+            LuminanceStore::Own(t) => Some(t.reference_image()),
+            LuminanceStore::Third => {
+                let img = self.signed.reference_image();
+                let l = img.texels().iter().map(|t| Vec4::new(t.z, 0.0, 0.0, 1.0)).collect();
+                Some(LinearImage::from_texels(img.size(), l))
+            }
+        }
+    }
+
+    /// Every texture the map samples (the du/dv one, and L's own).
+    pub fn textures(&self) -> impl Iterator<Item = &Texture> {
+        let own = match &self.luminance {
+            LuminanceStore::Own(t) => Some(t),
+            _ => None,
+        };
+        std::iter::once(&self.signed).chain(own)
     }
 
     /// The source's bits per channel.
@@ -109,7 +163,11 @@ impl DudvMap {
 
     /// Builds the mip chains; returns the time it took.
     pub fn build_mips(&mut self) -> Duration {
-        self.signed.build_mips() + self.luminance.as_mut().map_or(Duration::ZERO, |l| l.build_mips())
+        let own = match &mut self.luminance {
+            LuminanceStore::Own(l) => l.build_mips(),
+            _ => Duration::ZERO,
+        };
+        self.signed.build_mips() + own
     }
 }
 
@@ -197,16 +255,22 @@ mod tests {
     fn dudv_decode_follows_the_pinned_encoding() {
         let m = DudvMap::from_channels(3, 1, 8, &[[0, 128, 255], [1, 255, 0], [128, 128, 7]], true).unwrap();
         let r = m.texture().reference_image();
-        // q = 0 reads as 1: -1; 128: 0; 255: +1.
-        assert_eq!(m.to_signed(r.texel(0, 0).x as f64), -1.0);
+        // q = 0 reads as 1: -1; 128: 0; 255: +1 (to the f32 of q / 255).
+        assert!((m.to_signed(r.texel(0, 0).x as f64) + 1.0).abs() < 1e-6);
         assert!(m.to_signed(r.texel(0, 0).y as f64).abs() < 1e-6);
         assert_eq!(m.to_signed(r.texel(1, 0).y as f64), 1.0);
-        assert_eq!(m.luminance().unwrap().reference_image().texel(0, 0).x, 1.0);
+        assert!(matches!(m.luminance(), Some(Luminance::Third)), "8-bit L shares the du/dv texel");
+        assert_eq!(m.luminance_image().unwrap().texel(0, 0).x, 1.0);
+        assert_eq!(m.luminance_image().unwrap().texel(2, 0).x, 7.0 / 255.0);
         let m16 = DudvMap::from_channels(1, 1, 16, &[[32768, 65535, 0]], false).unwrap();
         let r = m16.texture().reference_image();
         assert!(m16.to_signed(r.texel(0, 0).x as f64).abs() < 1e-6);
         assert!((m16.to_signed(r.texel(0, 0).y as f64) - 1.0).abs() < 1e-6);
-        assert!(m16.luminance().is_none());
+        assert!(m16.luminance().is_none() && m16.luminance_image().is_none());
+        let l16 = DudvMap::from_channels(1, 1, 16, &[[1, 2, 65535]], true).unwrap();
+        assert!(matches!(l16.luminance(), Some(Luminance::Own(_))));
+        assert_eq!(l16.luminance_image().unwrap().texel(0, 0).x, 1.0);
+        assert_eq!(l16.textures().count(), 2);
         assert!(DudvMap::from_channels(1, 1, 8, &[[256, 0, 0]], false).is_err());
         assert!(DudvMap::from_channels(1, 1, 12, &[[0, 0, 0]], false).is_err());
     }

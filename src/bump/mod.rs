@@ -13,7 +13,7 @@
 mod maps;
 pub(crate) mod stage;
 
-pub use maps::{DudvMap, HeightMap, load_dudv, load_height};
+pub use maps::{DudvMap, HeightMap, Luminance, load_dudv, load_height};
 
 use crate::error::{Error, Result};
 use crate::texture::{ColorEncoding, Texture};
@@ -189,8 +189,7 @@ impl<'a> Material<'a> {
         match self.bump {
             Some(BumpMaps::Emboss(h, _)) => t.push(h.texture()),
             Some(BumpMaps::Embm(d, env, _)) => {
-                t.push(d.texture());
-                t.extend(d.luminance());
+                t.extend(d.textures());
                 t.push(env);
             }
             None => {}

@@ -7,7 +7,7 @@
 //! loop is compiled once per base kernel and not once per combination of
 //! base and map kernels (thousands of loops).
 
-use super::{BumpMaps, Embm, Emboss, Material};
+use super::{BumpMaps, Embm, Emboss, Luminance, Material};
 use crate::error::Result;
 use crate::framebuffer::pack_unorm8;
 use crate::sampler::texels::{GROUP, Group, per_lane};
@@ -148,7 +148,7 @@ impl BumpStage for EmbossStage<'_> {
 /// the reflection; base and reflection blend by `reflect`.
 pub(crate) struct EmbmStage<'k> {
     dudv: &'k dyn MapKernel,
-    luminance: Option<&'k dyn MapKernel>,
+    luminance: Option<LuminanceSource<'k>>,
     env: &'k dyn MapKernel,
     /// `m00, m01, m10, m11`.
     matrix: [f32; 4],
@@ -158,10 +158,20 @@ pub(crate) struct EmbmStage<'k> {
     signed: (f32, f32),
 }
 
+/// Where the stage reads L ([`Luminance`]).
+#[derive(Clone, Copy)]
+pub(crate) enum LuminanceSource<'k> {
+    /// Channel z of the du/dv lookup.
+    Third,
+    /// Channel x of a lookup of its own.
+    Map(&'k dyn MapKernel),
+}
+
 impl<'k> EmbmStage<'k> {
+    /// `luminance`: where L is read, when the material scales by it.
     pub(crate) fn new(
         dudv: &'k dyn MapKernel,
-        luminance: Option<&'k dyn MapKernel>,
+        luminance: Option<LuminanceSource<'k>>,
         env: &'k dyn MapKernel,
         p: &Embm,
         signed: (f64, f64),
@@ -184,9 +194,76 @@ impl<'k> EmbmStage<'k> {
     #[inline(always)]
     fn signed(&self, q: Vec4) -> (f32, f32) {
         let (a, c) = self.signed;
-        #[allow(clippy::manual_clamp)]
-        let d = |f: f32| (f * a + c).max(-1.0).min(1.0);
-        (d(q.x), d(q.y))
+        (clamp_unit(q.x * a + c), clamp_unit(q.y * a + c))
+    }
+}
+
+/// `x` clamped to [-1, 1], NaN to -1.
+#[inline(always)]
+#[allow(clippy::manual_clamp)]
+fn clamp_unit(x: f32) -> f32 {
+    x.max(-1.0).min(1.0)
+}
+
+/// The environment coordinates moved by a run's du/dv values, in a set's
+/// root (so the loop vectorizes with the set's lanes).
+struct Perturb<'a> {
+    stage: &'a EmbmStage<'a>,
+    q: &'a [Vec4; RUN_LEN],
+    st: &'a mut Run,
+}
+
+impl WithSimd for Perturb<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, _: S) {
+        let [m00, m01, m10, m11] = self.stage.matrix;
+        // The whole run (a fixed trip count); lanes past its length are
+        // computed and never read.
+        for k in 0..RUN_LEN {
+            let (du, dv) = self.stage.signed(self.q[k]);
+            self.st.u[k] += m00 * du + m01 * dv;
+            self.st.v[k] += m10 * du + m11 * dv;
+        }
+    }
+}
+
+/// The EMBM colours of a run from its base colours, reflections and
+/// luminance values (`l`: the values and the channel holding L), in a
+/// set's root.
+struct EmbmBlend<'a> {
+    stage: &'a EmbmStage<'a>,
+    e: &'a [Vec4; RUN_LEN],
+    l: Option<(&'a [Vec4; RUN_LEN], usize)>,
+    out: &'a mut [u32],
+}
+
+impl WithSimd for EmbmBlend<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, _: S) {
+        // The reflection's factor (1 without luminance: e * 1 is e).
+        let mut f = [1.0f32; RUN_LEN];
+        let [a, b] = self.stage.lum;
+        match self.l {
+            Some((l, 2)) => {
+                for (f, l) in f.iter_mut().zip(l) {
+                    *f = (l.z * a + b).clamp(0.0, 1.0);
+                }
+            }
+            Some((l, _)) => {
+                for (f, l) in f.iter_mut().zip(l) {
+                    *f = (l.x * a + b).clamp(0.0, 1.0);
+                }
+            }
+            None => {}
+        }
+        let r = self.stage.reflect;
+        for ((o, e), f) in self.out.iter_mut().zip(self.e).zip(&f) {
+            let base = unpack(*o);
+            let mix = base * (1.0 - r) + *e * *f * r;
+            *o = pack_unorm8(Vec4::new(mix.x, mix.y, mix.z, base.w));
+        }
     }
 }
 
@@ -197,27 +274,19 @@ impl BumpStage for EmbmStage<'_> {
         self.dudv.values(lanes, run, &mut q);
         // The environment lookups: (s', t') with the derivatives of (s, t).
         let mut moved = env.clone();
-        let [m00, m01, m10, m11] = self.matrix;
-        for (k, q) in q.iter().enumerate().take(n) {
-            let (du, dv) = self.signed(*q);
-            moved.u[k] += m00 * du + m01 * dv;
-            moved.v[k] += m10 * du + m11 * dv;
-        }
+        lanes.dispatch(Perturb { stage: self, q: &q, st: &mut moved });
         let mut e = [Vec4::ZERO; RUN_LEN];
         self.env.values(lanes, &moved, &mut e);
-        if let Some(l) = self.luminance {
-            let mut lum = [Vec4::ZERO; RUN_LEN];
-            l.values(lanes, run, &mut lum);
-            for (e, l) in e.iter_mut().zip(&lum).take(n) {
-                *e *= (l.x * self.lum[0] + self.lum[1]).clamp(0.0, 1.0);
+        let mut own = [Vec4::ZERO; RUN_LEN];
+        let l = match self.luminance {
+            None => None,
+            Some(LuminanceSource::Third) => Some((&q, 2)),
+            Some(LuminanceSource::Map(m)) => {
+                m.values(lanes, run, &mut own);
+                Some((&own, 0))
             }
-        }
-        let r = self.reflect;
-        for (o, e) in out[..n].iter_mut().zip(&e) {
-            let base = unpack(*o);
-            let mix = base * (1.0 - r) + *e * r;
-            *o = pack_unorm8(Vec4::new(mix.x, mix.y, mix.z, base.w));
-        }
+        };
+        lanes.dispatch(EmbmBlend { stage: self, e: &e, l, out: &mut out[..n] });
     }
 }
 
@@ -301,11 +370,14 @@ pub(crate) fn with_stage<R>(
             sampler.dispatch(
                 dudv.texture(),
                 Bind(|d: &dyn MapKernel| {
-                    let with_env = |l: Option<&dyn MapKernel>| {
+                    let with_env = |l: Option<LuminanceSource<'_>>| {
                         sampler.dispatch(env, Bind(|e: &dyn MapKernel| draw(Some(&EmbmStage::new(d, l, e, &p, signed)))))?
                     };
                     match (p.luminance, dudv.luminance()) {
-                        (Some(_), Some(lum)) => sampler.dispatch(lum, Bind(|l: &dyn MapKernel| with_env(Some(l))))?,
+                        (Some(_), Some(Luminance::Third)) => with_env(Some(LuminanceSource::Third)),
+                        (Some(_), Some(Luminance::Own(lum))) => {
+                            sampler.dispatch(lum, Bind(|l: &dyn MapKernel| with_env(Some(LuminanceSource::Map(l)))))?
+                        }
                         (Some(_), None) => Err(crate::error::Error::InvalidTexture(
                             "bump.luminance needs the du/dv map's third channel (load_dudv with luminance)".into(),
                         )),

@@ -102,8 +102,8 @@ impl TruthMaterial<'static> {
     }
 
     fn embm_bump(d: &DudvMap, env: LinearImage, params: Embm) -> Result<TruthBump<'static>> {
-        let luminance = match (params.luminance, d.luminance()) {
-            (Some(_), Some(l)) => Some(Cow::Owned(l.reference_image())),
+        let luminance = match (params.luminance, d.luminance_image()) {
+            (Some(_), Some(l)) => Some(Cow::Owned(l)),
             (Some(_), None) => {
                 return Err(Error::InvalidTexture(
                     "EMBM luminance scaling needs the du/dv map's third channel, which was not kept".into(),

@@ -2,11 +2,14 @@
 //! of arrays so four-pixel groups load each quantity with one instruction.
 
 use super::lod::UvDerivatives;
-use super::texels::{GROUP, Group, per_lane};
+use super::texels::{GROUP, Group};
 use glam::Vec2;
 
 /// The most pixels in one run (a tile row).
 pub const RUN_LEN: usize = 64;
+
+// A run is a whole number of groups (each_group copies whole groups).
+const _: () = assert!(RUN_LEN.is_multiple_of(GROUP));
 
 /// uv and derivatives of `len` pixels, one array per component.
 #[derive(Debug, Clone)]
@@ -171,28 +174,39 @@ pub(crate) trait GroupOp {
 
 /// `op` of each group of [`GROUP`] pixels of `run` into `out`. The last
 /// group is padded with its last pixel, so padding lanes read the levels
-/// the real ones do; their results are dropped.
+/// the real ones do; their results land in `out` past the run's length,
+/// which callers ignore.
 #[inline(always)]
 pub(crate) fn each_group<Op: GroupOp>(run: &Run, out: &mut [Op::Out; RUN_LEN], op: Op) {
     let n = run.len();
     let mut k0 = 0;
     while k0 < n {
-        let at = |k: usize| (k0 + k).min(n - 1);
         let g = GroupCoords {
-            u: per_lane!(GROUP, k => run.u[at(k)]),
-            v: per_lane!(GROUP, k => run.v[at(k)]),
-            d: [
-                per_lane!(GROUP, k => run.dudx[at(k)]),
-                per_lane!(GROUP, k => run.dvdx[at(k)]),
-                per_lane!(GROUP, k => run.dudy[at(k)]),
-                per_lane!(GROUP, k => run.dvdy[at(k)]),
-            ],
+            u: group_at(&run.u, k0, n),
+            v: group_at(&run.v, k0, n),
+            d: [group_at(&run.dudx, k0, n), group_at(&run.dvdx, k0, n), group_at(&run.dudy, k0, n), group_at(&run.dvdy, k0, n)],
         };
-        let r = op.group(&g);
-        let m = GROUP.min(n - k0);
-        out[k0..k0 + m].copy_from_slice(&r[..m]);
+        // The whole group, padding lanes too (RUN_LEN is a whole number of
+        // groups): a copy of fixed size, not a call to memmove.
+        out[k0..k0 + GROUP].copy_from_slice(&op.group(&g));
         k0 += GROUP;
     }
+}
+
+/// Lanes `k0..k0 + GROUP` of a run's component `c` of `n` pixels, past
+/// the last pixel its value: one copy of a whole group, lane by lane only
+/// for the last group of a run.
+#[inline(always)]
+fn group_at(c: &[f32; RUN_LEN], k0: usize, n: usize) -> Group<f32> {
+    let mut g = [0.0; GROUP];
+    if k0 + GROUP <= n {
+        g.copy_from_slice(&c[k0..k0 + GROUP]);
+    } else {
+        for (k, g) in g.iter_mut().enumerate() {
+            *g = c[(k0 + k).min(n - 1)];
+        }
+    }
+    g
 }
 
 /// `out[k] = f(uv, derivatives)` for each pixel of the run, the derivatives

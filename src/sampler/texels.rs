@@ -532,10 +532,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LaneField for Colors<'_, '_, WU
     fn filter_lanes<V: Vector, const LINEAR: bool>(&self, v: V, l: usize, u: V::F, vc: V::F, out: &mut [Vec4]) {
         let level = self.texels.level(l);
         let c = if LINEAR { float::bilinear(v, self.texels, level, u, vc) } else { float::nearest(v, self.texels, level, u, vc) };
-        let (r, g, b, a) = (v.to_fa(c[0]), v.to_fa(c[1]), v.to_fa(c[2]), v.to_fa(c[3]));
-        for (k, o) in out.iter_mut().enumerate().take(V::N) {
-            *o = Vec4::new(r.as_ref()[k], g.as_ref()[k], b.as_ref()[k], a.as_ref()[k]);
-        }
+        v.store_pixels(c, out);
     }
 }
 
@@ -553,10 +550,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> LaneField for Slopes<'_, '_, WU
         let s = self.to_level0(level);
         let (gx, gy) =
             if LINEAR { float::bilinear_slopes(v, self.texels, level, u, vc, s) } else { float::nearest_slopes(v, self.texels, level, u, vc, s) };
-        let (gx, gy) = (v.to_fa(gx), v.to_fa(gy));
-        for (k, o) in out.iter_mut().enumerate().take(V::N) {
-            *o = Vec2::new(gx.as_ref()[k], gy.as_ref()[k]);
-        }
+        v.store_pairs([gx, gy], out);
     }
 }
 

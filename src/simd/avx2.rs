@@ -3,6 +3,7 @@
 
 use super::Avx2;
 use super::vector::{BYTE_SHIFT, Vector};
+use glam::{Vec2, Vec4};
 use std::arch::x86_64::*;
 
 /// Eight lanes, made from the [`Avx2`] proof.
@@ -326,6 +327,36 @@ impl Vector for V8 {
         unsafe {
             let mask = _mm256_cmpgt_epi32(_mm256_set1_epi32(n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
             _mm256_maskstore_epi32(out.as_mut_ptr().cast(), mask, _mm256_loadu_si256(rgba.as_ptr().cast()));
+        }
+    }
+    #[inline(always)]
+    fn store_pixels(self, c: [__m256; 4], out: &mut [Vec4]) {
+        let out = &mut out[..8];
+        // SAFETY: `out` holds eight Vec4s (32 f32, written below); the
+        // rest are value operations. Per 128-bit block, pixels k and k + 4.
+        unsafe {
+            let (rg_lo, ba_lo) = (_mm256_unpacklo_ps(c[0], c[1]), _mm256_unpacklo_ps(c[2], c[3]));
+            let (rg_hi, ba_hi) = (_mm256_unpackhi_ps(c[0], c[1]), _mm256_unpackhi_ps(c[2], c[3]));
+            let p0 = _mm256_shuffle_ps::<0x44>(rg_lo, ba_lo);
+            let p1 = _mm256_shuffle_ps::<0xee>(rg_lo, ba_lo);
+            let p2 = _mm256_shuffle_ps::<0x44>(rg_hi, ba_hi);
+            let p3 = _mm256_shuffle_ps::<0xee>(rg_hi, ba_hi);
+            let o = out.as_mut_ptr().cast::<f32>();
+            _mm256_storeu_ps(o, _mm256_permute2f128_ps::<0x20>(p0, p1));
+            _mm256_storeu_ps(o.add(8), _mm256_permute2f128_ps::<0x20>(p2, p3));
+            _mm256_storeu_ps(o.add(16), _mm256_permute2f128_ps::<0x31>(p0, p1));
+            _mm256_storeu_ps(o.add(24), _mm256_permute2f128_ps::<0x31>(p2, p3));
+        }
+    }
+    #[inline(always)]
+    fn store_pairs(self, c: [__m256; 2], out: &mut [Vec2]) {
+        let out = &mut out[..8];
+        // SAFETY: `out` holds eight Vec2s (16 f32, written below).
+        unsafe {
+            let (lo, hi) = (_mm256_unpacklo_ps(c[0], c[1]), _mm256_unpackhi_ps(c[0], c[1]));
+            let o = out.as_mut_ptr().cast::<f32>();
+            _mm256_storeu_ps(o, _mm256_permute2f128_ps::<0x20>(lo, hi));
+            _mm256_storeu_ps(o.add(8), _mm256_permute2f128_ps::<0x31>(lo, hi));
         }
     }
 }

@@ -3,6 +3,7 @@
 
 use super::Sse41;
 use super::vector::{BYTE_SHIFT, Vector};
+use glam::{Vec2, Vec4};
 use std::arch::x86_64::*;
 
 /// Four lanes, made from the [`Sse41`] proof.
@@ -306,6 +307,30 @@ impl Vector for V4 {
     fn store(self, out: &mut [u32], rgba: &[u32; 4]) {
         let n = out.len().min(4);
         out[..n].copy_from_slice(&rgba[..n]);
+    }
+    #[inline(always)]
+    fn store_pixels(self, c: [__m128; 4], out: &mut [Vec4]) {
+        let out = &mut out[..4];
+        // SAFETY: `out` holds four Vec4s (16 f32, written below).
+        unsafe {
+            let (rg_lo, ba_lo) = (_mm_unpacklo_ps(c[0], c[1]), _mm_unpacklo_ps(c[2], c[3]));
+            let (rg_hi, ba_hi) = (_mm_unpackhi_ps(c[0], c[1]), _mm_unpackhi_ps(c[2], c[3]));
+            let o = out.as_mut_ptr().cast::<f32>();
+            _mm_storeu_ps(o, _mm_movelh_ps(rg_lo, ba_lo));
+            _mm_storeu_ps(o.add(4), _mm_movehl_ps(ba_lo, rg_lo));
+            _mm_storeu_ps(o.add(8), _mm_movelh_ps(rg_hi, ba_hi));
+            _mm_storeu_ps(o.add(12), _mm_movehl_ps(ba_hi, rg_hi));
+        }
+    }
+    #[inline(always)]
+    fn store_pairs(self, c: [__m128; 2], out: &mut [Vec2]) {
+        let out = &mut out[..4];
+        // SAFETY: `out` holds four Vec2s (8 f32, written below).
+        unsafe {
+            let o = out.as_mut_ptr().cast::<f32>();
+            _mm_storeu_ps(o, _mm_unpacklo_ps(c[0], c[1]));
+            _mm_storeu_ps(o.add(4), _mm_unpackhi_ps(c[0], c[1]));
+        }
     }
 }
 

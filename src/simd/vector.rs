@@ -18,6 +18,8 @@
 // Only x86_64 implements the trait so far (the portable path is scalar).
 #![cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 
+use glam::{Vec2, Vec4};
+
 /// The fixed-point format of the 16-bit channel lanes: a byte `b` is
 /// `b << BYTE_SHIFT` (15 bits, so `pmulhrsw` lerps stay in range).
 pub(crate) const BYTE_SHIFT: i32 = 7;
@@ -179,4 +181,83 @@ pub(crate) trait Vector: Copy + Send + Sync + 'static {
     /// The first `out.len()` (at most `N`) of `rgba` into `out`, one
     /// masked store where the set has it.
     fn store(self, out: &mut [u32], rgba: &Self::Ua);
+
+    /// Pixels from channel lanes (a 4 x N transpose): `out[k]` is lane `k`
+    /// of `c[0]`, `c[1]`, `c[2]`, `c[3]`, for `k < N` (`out` holds at
+    /// least `N`). Sets with in-lane shuffles override this lane-by-lane
+    /// form.
+    #[inline(always)]
+    fn store_pixels(self, c: [Self::F; 4], out: &mut [Vec4]) {
+        let (r, g, b, a) = (self.to_fa(c[0]), self.to_fa(c[1]), self.to_fa(c[2]), self.to_fa(c[3]));
+        for (k, o) in out[..Self::N].iter_mut().enumerate() {
+            *o = Vec4::new(r.as_ref()[k], g.as_ref()[k], b.as_ref()[k], a.as_ref()[k]);
+        }
+    }
+    /// Pairs from two channels' lanes: `out[k]` is lane `k` of `c[0]`,
+    /// `c[1]`, for `k < N` (`out` holds at least `N`).
+    #[inline(always)]
+    fn store_pairs(self, c: [Self::F; 2], out: &mut [Vec2]) {
+        let (x, y) = (self.to_fa(c[0]), self.to_fa(c[1]));
+        for (k, o) in out[..Self::N].iter_mut().enumerate() {
+            *o = Vec2::new(x.as_ref()[k], y.as_ref()[k]);
+        }
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+    use crate::simd::{InstructionSet, Simd, WithSimd};
+
+    /// Lane `k` of channel `c` is `10 k + c`.
+    fn channel<V: Vector>(v: V, c: usize) -> V::F {
+        let mut a = V::Fa::default();
+        for (k, x) in a.as_mut().iter_mut().enumerate() {
+            *x = (10 * k + c) as f32;
+        }
+        v.set_f(a)
+    }
+
+    fn check<V: Vector>(v: V) {
+        let mut px = [Vec4::NAN; 17];
+        v.store_pixels([channel(v, 0), channel(v, 1), channel(v, 2), channel(v, 3)], &mut px);
+        let mut pairs = [Vec2::NAN; 17];
+        v.store_pairs([channel(v, 0), channel(v, 1)], &mut pairs);
+        for k in 0..V::N {
+            let x = (10 * k) as f32;
+            assert_eq!(px[k], Vec4::new(x, x + 1.0, x + 2.0, x + 3.0), "{} lanes, pixel {k}", V::N);
+            assert_eq!(pairs[k], Vec2::new(x, x + 1.0), "{} lanes, pair {k}", V::N);
+        }
+        assert!(px[V::N].is_nan() && pairs[V::N].is_nan(), "nothing past N is written");
+    }
+
+    struct Transposes;
+
+    impl WithSimd for Transposes {
+        type Output = usize;
+        fn with_simd<S: Simd>(self, s: S) -> usize {
+            let mut checked = 0;
+            if let Some(x) = s.sse41() {
+                check(x.v4());
+                checked += 1;
+            }
+            if let Some(x) = s.avx2() {
+                check(x.v8());
+                checked += 1;
+            }
+            if let Some(x) = s.avx512() {
+                check(x.v16());
+                checked += 1;
+            }
+            checked
+        }
+    }
+
+    #[test]
+    fn pixels_and_pairs_are_the_channel_lanes_transposed_on_every_set() {
+        // The widest set's token proves every narrower one.
+        let widest = InstructionSet::detect().resolve().unwrap();
+        let sets = [InstructionSet::Sse41, InstructionSet::Avx2, InstructionSet::Avx512];
+        assert_eq!(widest.dispatch(Transposes), sets.iter().filter(|s| s.is_available()).count());
+    }
 }
