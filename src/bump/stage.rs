@@ -277,12 +277,15 @@ impl BumpStage for EmbmStage<'_> {
         lanes.dispatch(Perturb { stage: self, q: &q, st: &mut moved });
         let mut e = [Vec4::ZERO; RUN_LEN];
         self.env.values(lanes, &moved, &mut e);
-        let mut own = [Vec4::ZERO; RUN_LEN];
+        // L's own lookup, only where L has a texture of its own.
+        let own;
         let l = match self.luminance {
             None => None,
             Some(LuminanceSource::Third) => Some((&q, 2)),
             Some(LuminanceSource::Map(m)) => {
-                m.values(lanes, run, &mut own);
+                let mut values = [Vec4::ZERO; RUN_LEN];
+                m.values(lanes, run, &mut values);
+                own = values;
                 Some((&own, 0))
             }
         };
