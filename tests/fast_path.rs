@@ -732,3 +732,46 @@ fn renders_are_the_same_on_every_vector_path() {
         assert!(err.unwrap_err().to_string().contains(&isa.to_string()));
     }
 }
+
+/// Every vector path is chosen at run time, so the build's target CPU
+/// cannot change which code runs: no `cfg(target_feature = ...)` (or
+/// `cfg!`) anywhere in the library, and no target CPU or features in the
+/// repository's build flags. This is what lets CI skip a second build of
+/// the suite with `-C target-cpu=x86-64-v3`: there is no branch it would
+/// reach that the default build does not.
+#[test]
+fn no_code_depends_on_the_build_target_cpu() {
+    fn rust_files(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                rust_files(&p, out);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                out.push(p);
+            }
+        }
+    }
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    rust_files(&root.join("src"), &mut files);
+    assert!(files.len() > 20, "the walk found the library's sources");
+    let mut found = Vec::new();
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap();
+        for (i, line) in text.lines().enumerate() {
+            let code = line.split("//").next().unwrap_or("");
+            let squeezed: String = code.chars().filter(|c| !c.is_whitespace()).collect();
+            if squeezed.contains("target_feature=") {
+                found.push(format!("{}:{}: {}", f.display(), i + 1, line.trim()));
+            }
+        }
+    }
+    assert!(found.is_empty(), "compile-time instruction-set branches:\n{}", found.join("\n"));
+    let config = std::fs::read_to_string(root.join(".cargo/config.toml")).unwrap_or_default();
+    for line in config.lines().filter(|l| !l.trim_start().starts_with('#')) {
+        assert!(
+            !line.contains("target-cpu") && !line.contains("target-feature"),
+            ".cargo/config.toml sets build flags a dependent crate would not get: {line}"
+        );
+    }
+}
