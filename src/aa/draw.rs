@@ -6,8 +6,8 @@
 use super::resolve::{ColorSum, Resolve, add_weighted};
 use crate::framebuffer::TileBuffers;
 use crate::raster::{LodGranularity, Piece, to_uv_derivatives};
-use crate::sampler::{RUN_LEN, SampleKernel, UvDerivatives, shade_points};
-use crate::shade::{ShadeParams, shade_tile};
+use crate::sampler::{RUN_LEN, Run, SampleKernel, UvDerivatives, shade_run};
+use crate::shade::{ShadeParams, shade_tile, span_coords};
 use crate::simd::Lanes;
 use glam::Vec2;
 
@@ -76,27 +76,24 @@ pub(crate) enum Target {
 }
 
 /// Fragments waiting to be shaded, in the order they were pushed (so a
-/// later fragment's colour lands after an earlier one's).
+/// later fragment's colour lands after an earlier one's): a run of their
+/// coordinates (and environment coordinates, for EMBM draws) and where
+/// each lane's colour goes.
 #[derive(Debug)]
 pub(crate) struct FragmentBatch {
-    uvs: Vec<Vec2>,
-    derivs: Vec<UvDerivatives>,
-    /// Environment coordinates and derivatives (EMBM draws only).
-    env_uvs: Vec<Vec2>,
-    env_derivs: Vec<UvDerivatives>,
-    targets: Vec<Target>,
-    colors: Vec<u32>,
+    run: Run,
+    env: Run,
+    targets: [Target; RUN_LEN],
+    colors: [u32; RUN_LEN],
 }
 
 impl Default for FragmentBatch {
     fn default() -> Self {
         Self {
-            uvs: Vec::with_capacity(RUN_LEN),
-            derivs: Vec::with_capacity(RUN_LEN),
-            env_uvs: Vec::new(),
-            env_derivs: Vec::new(),
-            targets: Vec::with_capacity(RUN_LEN),
-            colors: vec![0; RUN_LEN],
+            run: Run::default(),
+            env: Run::default(),
+            targets: [Target::Weighted { pixel: 0, weight: 0.0 }; RUN_LEN],
+            colors: [0; RUN_LEN],
         }
     }
 }
@@ -125,30 +122,73 @@ impl FragmentBatch {
         target: Target,
         sinks: &mut Sinks<'_>,
     ) {
-        if self.uvs.len() == RUN_LEN {
+        if self.run.len() == RUN_LEN {
             self.flush(draw, sinks);
         }
+        let lane = self.run.len();
         let piece = &draw.pieces[k as usize];
         let (uv, d) = draw.coords_at(piece, at, pixel);
-        self.uvs.push(uv);
-        self.derivs.push(d);
+        self.run.set_uv(lane, uv);
+        self.run.set_derivatives(lane, d);
+        self.run.set_len(lane + 1);
         if let Some(env) = piece.env_view() {
             let (st, e) = draw.coords_at(&env, at, pixel);
-            self.env_uvs.push(st);
-            self.env_derivs.push(e);
+            self.env.set_uv(lane, st);
+            self.env.set_derivatives(lane, e);
+            self.env.set_len(lane + 1);
         }
-        self.targets.push(target);
+        self.targets[lane] = target;
+    }
+
+    /// Adds the fragments of piece `k` shaded at the centres of pixels
+    /// `a..b` of row `j`, written to the samples `masks[i - a]` of tile
+    /// pixel `pixel + i - a`: their coordinates in one stepped span (the
+    /// tile loop's formula), flushing whenever the batch fills.
+    pub(crate) fn push_centres<K: SampleKernel>(
+        &mut self,
+        draw: &TileDraw<'_, K>,
+        (k, pixel): (u32, u32),
+        (a, b, j): (u32, u32, u32),
+        masks: &[u32],
+        sinks: &mut Sinks<'_>,
+    ) {
+        let piece = &draw.pieces[k as usize];
+        let env = piece.env_view();
+        let mut i = a;
+        while i < b {
+            if self.run.len() == RUN_LEN {
+                self.flush(draw, sinks);
+            }
+            let lane = self.run.len();
+            let end = b.min(i + (RUN_LEN - lane) as u32);
+            let span = (i, end, j);
+            span_coords(draw.lanes, draw.derivs, piece, draw.params, span, lane, &mut self.run);
+            if let Some(env) = &env {
+                span_coords(draw.lanes, draw.derivs, env, draw.params, span, lane, &mut self.env);
+            }
+            for (t, x) in self.targets[lane..].iter_mut().zip(i..end) {
+                let at = x - a;
+                *t = Target::Samples { pixel: pixel + at, mask: masks[at as usize] };
+            }
+            i = end;
+        }
     }
 
     /// Shades the waiting fragments and writes them, in order.
     pub(crate) fn flush<K: SampleKernel>(&mut self, draw: &TileDraw<'_, K>, sinks: &mut Sinks<'_>) {
-        let n = self.uvs.len();
+        let n = self.run.len();
         if n == 0 {
             return;
         }
-        let env = (self.env_uvs.len() == n).then_some((&self.env_uvs[..], &self.env_derivs[..]));
-        shade_points(draw.lanes, draw.kernel, &self.uvs, &self.derivs, env, &mut self.colors[..n]);
-        for (t, &c) in self.targets.iter().zip(&self.colors) {
+        if K::PADDED_TAIL {
+            self.run.pad_tail_of(draw.derivs);
+            if self.env.len() == n {
+                self.env.pad_tail_of(draw.derivs);
+            }
+        }
+        let env = (self.env.len() == n).then_some(&self.env);
+        shade_run(draw.lanes, draw.kernel, &self.run, env, &mut self.colors[..n]);
+        for (t, &c) in self.targets[..n].iter().zip(&self.colors) {
             match *t {
                 Target::Samples { pixel, mask } => {
                     let base = pixel as usize * sinks.samples;
@@ -162,10 +202,7 @@ impl FragmentBatch {
                 Target::Weighted { pixel, weight } => add_weighted(&mut sinks.sums[pixel as usize], c, weight),
             }
         }
-        self.uvs.clear();
-        self.derivs.clear();
-        self.env_uvs.clear();
-        self.env_derivs.clear();
-        self.targets.clear();
+        self.run.set_len(0);
+        self.env.set_len(0);
     }
 }

@@ -98,6 +98,8 @@ pub(crate) struct SampleScratch {
     moved: Vec<Option<TriangleSetup>>,
     walks: Vec<Option<crate::raster::setup::SpanWalk>>,
     dz: Vec<f64>,
+    /// The sample masks of a row's run of centre-shaded pixels.
+    centres: Vec<u32>,
     batch: FragmentBatch,
     no_sums: Vec<ColorSum>,
 }
@@ -126,7 +128,7 @@ pub(crate) fn render_samples<K: SampleKernel>(
     let (w, h) = (rect.width() as usize, rect.height() as usize);
     let fixed: Vec<[i64; 2]> = samples.iter().map(|&p| super::pattern::to_fixed(p)).collect();
     let offsets: Vec<[f64; 2]> = fixed.iter().map(|f| f.map(|c| c as f64 / SUBPIXEL as f64)).collect();
-    let SampleScratch { colors, depth, written, row, moved, walks, dz, batch, no_sums } = scratch;
+    let SampleScratch { colors, depth, written, row, moved, walks, dz, centres, batch, no_sums } = scratch;
     colors.clear();
     colors.resize(w * h * ns, draw.clear);
     written.clear();
@@ -176,9 +178,15 @@ pub(crate) fn render_samples<K: SampleKernel>(
                 }
             }
             let (c0, c1) = centre.next_row();
+            // Consecutive pixels shaded at their centres go in as one span
+            // (`centres` their sample masks, from pixel `first`), so their
+            // coordinates come from the tile loop's stepped formula.
+            let mut first = lo;
+            centres.clear();
             for i in lo..hi {
                 let cov = std::mem::take(&mut row[(i - rect.x0) as usize]);
                 if cov == 0 {
+                    end_span(draw, batch, (k, rect), (first, j), centres, &mut sinks);
                     continue;
                 }
                 let pixel = (j - rect.y0) as usize * w + (i - rect.x0) as usize;
@@ -204,22 +212,47 @@ pub(crate) fn render_samples<K: SampleKernel>(
                     pass |= u32::from(visible) << b;
                 }
                 if pass == 0 {
+                    end_span(draw, batch, (k, rect), (first, j), centres, &mut sinks);
                     continue;
                 }
                 written[pixel] |= pass;
-                let at = if (c0..c1).contains(&i) {
-                    (i as f64 + 0.5, j as f64 + 0.5)
+                if (c0..c1).contains(&i) {
+                    if centres.is_empty() {
+                        first = i;
+                    }
+                    centres.push(pass);
                 } else {
-                    let first = cov.trailing_zeros() as usize;
-                    (i as f64 + offsets[first][0], j as f64 + offsets[first][1])
-                };
-                batch.push(draw, k, at, (i, j), Target::Samples { pixel: pixel as u32, mask: pass }, &mut sinks);
+                    end_span(draw, batch, (k, rect), (first, j), centres, &mut sinks);
+                    let s = cov.trailing_zeros() as usize;
+                    let at = (i as f64 + offsets[s][0], j as f64 + offsets[s][1]);
+                    batch.push(draw, k, at, (i, j), Target::Samples { pixel: pixel as u32, mask: pass }, &mut sinks);
+                }
             }
+            end_span(draw, batch, (k, rect), (first, j), centres, &mut sinks);
         }
     }
     batch.flush(draw, &mut sinks);
     for (p, o) in out.iter_mut().enumerate().take(w * h) {
         *o = draw.resolve.mean_of(&colors[p * ns..(p + 1) * ns]);
+    }
+}
+
+/// Pushes the pending centre-shaded pixels of piece `k` (`centres` their
+/// sample masks, from pixel `first` of row `j` of `rect`) as one span and
+/// empties them.
+#[inline(always)]
+fn end_span<K: SampleKernel>(
+    draw: &TileDraw<'_, K>,
+    batch: &mut FragmentBatch,
+    (k, rect): (u32, TileRect),
+    (first, j): (u32, u32),
+    centres: &mut Vec<u32>,
+    sinks: &mut Sinks<'_>,
+) {
+    if !centres.is_empty() {
+        let pixel = (j - rect.y0) * rect.width() + (first - rect.x0);
+        batch.push_centres(draw, (k, pixel), (first, first + centres.len() as u32, j), centres, sinks);
+        centres.clear();
     }
 }
 

@@ -419,46 +419,33 @@ impl KernelVisitor for Rgba8Batch<'_> {
     }
 }
 
-/// Shades `uvs` with derivatives `derivs` into `out` (equal lengths) with
-/// kernel `k` on `lanes`: points anywhere (anti-aliasing's sample and
-/// fragment positions). `env` are the points' environment coordinates
-/// and derivatives (EMBM), when the draw has them.
-pub(crate) fn shade_points<K: SampleKernel>(
+/// Shades `run` into `out` (its length) with kernel `k` on `lanes`: points
+/// anywhere (anti-aliasing's sample and fragment positions). `env` are the
+/// points' environment coordinates and derivatives (EMBM), when the draw
+/// has them.
+pub(crate) fn shade_run<K: SampleKernel>(
     lanes: crate::simd::Lanes,
     k: &K,
-    uvs: &[Vec2],
-    derivs: &[UvDerivatives],
-    env: Option<(&[Vec2], &[UvDerivatives])>,
+    run: &Run,
+    env: Option<&Run>,
     out: &mut [u32],
 ) {
-    lanes.dispatch(PointsOp { k, uvs, derivs, env, out });
+    lanes.dispatch(RunOp { k, run, env: env.unwrap_or(run), out });
 }
 
-/// [`shade_points`] compiled for one instruction set.
-struct PointsOp<'a, K> {
+/// [`shade_run`] compiled for one instruction set.
+struct RunOp<'a, K> {
     k: &'a K,
-    uvs: &'a [Vec2],
-    derivs: &'a [UvDerivatives],
-    env: Option<(&'a [Vec2], &'a [UvDerivatives])>,
+    run: &'a Run,
+    env: &'a Run,
     out: &'a mut [u32],
 }
 
-impl<K: SampleKernel> WithSimd for PointsOp<'_, K> {
+impl<K: SampleKernel> WithSimd for RunOp<'_, K> {
     type Output = ();
     #[inline(always)]
     fn with_simd<S: Simd>(self, simd: S) {
-        let Self { k, uvs, derivs, env, out } = self;
-        let Some((env_uvs, env_derivs)) = env else {
-            batch_runs::<K>(uvs, derivs, out, |run, out| k.shade_run_env(simd, run, run, out));
-            return;
-        };
-        let mut env = Run::default();
-        let mut start = 0;
-        batch_runs::<K>(uvs, derivs, out, |run, out| {
-            fill_run(&mut env, &env_uvs[start..start + run.len()], &env_derivs[start..start + run.len()]);
-            start += run.len();
-            k.shade_run_env(simd, run, &env, out);
-        });
+        self.k.shade_run_env(simd, self.run, self.env, self.out);
     }
 }
 

@@ -17,6 +17,7 @@ use crate::sampler::{RUN_LEN, Run, SampleKernel, UvDerivatives};
 use crate::simd::{Lanes, Simd, WithSimd};
 use glam::{DVec2, Vec2};
 use pack::SpanPacker;
+pub(crate) use pack::span_coords;
 
 /// Interpolation settings of a draw.
 #[derive(Debug, Clone, Copy, PartialEq)]

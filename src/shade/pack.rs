@@ -18,7 +18,7 @@
 use super::{ShadeParams, SpanLanes, run_coords};
 use crate::raster::Piece;
 use crate::sampler::{RUN_LEN, Run, SampleKernel};
-use crate::simd::Simd;
+use crate::simd::{Lanes, Simd, WithSimd};
 
 /// Where a span of the run goes.
 #[derive(Debug, Clone, Copy, Default)]
@@ -132,6 +132,45 @@ fn run_coords_on<const DERIVS: bool, S: Simd>(simd: S, piece: &Piece, params: Sh
         return unsafe { super::run_coords_avx2::<DERIVS>(piece, params, at, run) };
     }
     run_coords::<DERIVS>(piece, params, at, run);
+}
+
+/// uv and, with `derivs`, derivatives of pixels `a..b` of row `j` of
+/// `piece` into the lanes from `lane` of `run` (at most to [`RUN_LEN`]),
+/// which then ends there: the tile loop's stepped span formula on the
+/// widest f64 lanes of `lanes`, for anti-aliasing's fragments shaded at
+/// their pixel centres.
+pub(crate) fn span_coords(
+    lanes: Lanes,
+    derivs: bool,
+    piece: &Piece,
+    params: ShadeParams,
+    (a, b, j): (u32, u32, u32),
+    lane: usize,
+    run: &mut Run,
+) {
+    lanes.dispatch(SpanCoords { derivs, piece, params, at: SpanLanes { a, b, j, lane }, run });
+}
+
+/// [`span_coords`] in a set's root.
+struct SpanCoords<'a> {
+    derivs: bool,
+    piece: &'a Piece,
+    params: ShadeParams,
+    at: SpanLanes,
+    run: &'a mut Run,
+}
+
+impl WithSimd for SpanCoords<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let Self { derivs, piece, params, at, run } = self;
+        if derivs {
+            run_coords_on::<true, S>(simd, piece, params, at, run);
+        } else {
+            run_coords_on::<false, S>(simd, piece, params, at, run);
+        }
+    }
 }
 
 /// `dst.copy_from_slice(&src[..dst.len()])`, with AVX2 in masked groups of
