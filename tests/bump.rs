@@ -263,10 +263,12 @@ fn eight_bit_luminance_in_the_du_dv_texel_renders_as_a_sixteen_bit_map_of_its_ow
         let b = render(&r, &scene, Material::bumped(&base, BumpMaps::Embm(&sixteen, &env, p)), &opts);
         // Level 0 holds the same values (to the last bit of their f32
         // decode); the mip chains round their box averages to 8 and to 16
-        // bits. A nearest-texel lookup jumps a whole texel where that moves
-        // (s', t') across a texel boundary, so those modes may differ in a
-        // few pixels.
-        let step = if matches!(mode, FilterMode::Point | FilterMode::Bilinear) { 1 } else { 2 };
+        // bits. The reflection is rounded to 8 bits before the blend, so a
+        // last-bit difference in (s', t') can move it a step and the
+        // blend's rounding another: 2 steps. A nearest-texel lookup jumps
+        // a whole texel where that moves (s', t') across a texel boundary,
+        // so those modes may differ in a few pixels.
+        let step = 2;
         let off = a.as_bytes().chunks_exact(4).zip(b.as_bytes().chunks_exact(4)).filter(|(p, q)| p.iter().zip(*q).any(|(x, y)| x.abs_diff(*y) > step)).count();
         let nearest = matches!(mode, FilterMode::Point | FilterMode::MipPoint | FilterMode::MipLinear);
         let allowed = if nearest { a.as_bytes().len() / 4 / 200 } else { 0 };

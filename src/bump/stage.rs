@@ -23,44 +23,64 @@ pub(crate) trait MapKernel: Sync {
     fn values(&self, lanes: Lanes, run: &Run, out: &mut [Vec4; RUN_LEN]);
     /// The emboss height slopes of the run's pixels ([`SampleKernel::slope`]).
     fn slopes(&self, lanes: Lanes, run: &Run, out: &mut [Vec2; RUN_LEN]);
+    /// The filtered colours of the run's pixels, RGBA8 (linear): the
+    /// kernel's own fast path ([`SampleKernel::shade_run`]).
+    fn colors(&self, lanes: Lanes, run: &Run, out: &mut [u32; RUN_LEN]);
 }
 
 impl<K: SampleKernel> MapKernel for K {
     fn values(&self, lanes: Lanes, run: &Run, out: &mut [Vec4; RUN_LEN]) {
-        lanes.dispatch(ValuesRun { k: self, run, out });
+        lanes.dispatch(MapRun { k: self, run, out });
     }
     fn slopes(&self, lanes: Lanes, run: &Run, out: &mut [Vec2; RUN_LEN]) {
-        lanes.dispatch(SlopesRun { k: self, run, out });
+        lanes.dispatch(MapRun { k: self, run, out });
+    }
+    fn colors(&self, lanes: Lanes, run: &Run, out: &mut [u32; RUN_LEN]) {
+        lanes.dispatch(MapRun { k: self, run, out });
     }
 }
 
-/// A run's values ([`SampleKernel::values_run`]) in a set's root.
-struct ValuesRun<'a, K> {
-    k: &'a K,
-    run: &'a Run,
-    out: &'a mut [Vec4; RUN_LEN],
+/// What a kernel computes over a run, by the array it fills.
+trait RunOutput {
+    fn fill<K: SampleKernel, S: Simd>(&mut self, k: &K, simd: S, run: &Run);
 }
 
-impl<K: SampleKernel> WithSimd for ValuesRun<'_, K> {
-    type Output = ();
+impl RunOutput for [Vec4; RUN_LEN] {
+    /// [`SampleKernel::values_run`].
     #[inline(always)]
-    fn with_simd<S: Simd>(self, simd: S) {
-        self.k.values_run(simd, self.run, self.out);
+    fn fill<K: SampleKernel, S: Simd>(&mut self, k: &K, simd: S, run: &Run) {
+        k.values_run(simd, run, self);
     }
 }
 
-/// A run's slopes ([`SampleKernel::slopes_run`]) in a set's root.
-struct SlopesRun<'a, K> {
-    k: &'a K,
-    run: &'a Run,
-    out: &'a mut [Vec2; RUN_LEN],
+impl RunOutput for [Vec2; RUN_LEN] {
+    /// [`SampleKernel::slopes_run`].
+    #[inline(always)]
+    fn fill<K: SampleKernel, S: Simd>(&mut self, k: &K, simd: S, run: &Run) {
+        k.slopes_run(simd, run, self);
+    }
 }
 
-impl<K: SampleKernel> WithSimd for SlopesRun<'_, K> {
+impl RunOutput for [u32; RUN_LEN] {
+    /// [`SampleKernel::shade_run`] of the run's pixels.
+    #[inline(always)]
+    fn fill<K: SampleKernel, S: Simd>(&mut self, k: &K, simd: S, run: &Run) {
+        k.shade_run(simd, run, &mut self[..run.len()]);
+    }
+}
+
+/// A kernel's run filter in a set's root.
+struct MapRun<'a, K, O> {
+    k: &'a K,
+    run: &'a Run,
+    out: &'a mut O,
+}
+
+impl<K: SampleKernel, O: RunOutput> WithSimd for MapRun<'_, K, O> {
     type Output = ();
     #[inline(always)]
     fn with_simd<S: Simd>(self, simd: S) {
-        self.k.slopes_run(simd, self.run, self.out);
+        self.out.fill(self.k, simd, self.run);
     }
 }
 
@@ -228,12 +248,12 @@ impl WithSimd for Perturb<'_> {
     }
 }
 
-/// The EMBM colours of a run from its base colours, reflections and
-/// luminance values (`l`: the values and the channel holding L), in a
+/// The EMBM colours of a run from its base colours, reflections (RGBA8)
+/// and luminance values (`l`: the values and the channel holding L), in a
 /// set's root.
 struct EmbmBlend<'a> {
     stage: &'a EmbmStage<'a>,
-    e: &'a [Vec4; RUN_LEN],
+    e: &'a [u32; RUN_LEN],
     l: Option<(&'a [Vec4; RUN_LEN], usize)>,
     out: &'a mut [u32],
 }
@@ -261,7 +281,7 @@ impl WithSimd for EmbmBlend<'_> {
         let r = self.stage.reflect;
         for ((o, e), f) in self.out.iter_mut().zip(self.e).zip(&f) {
             let base = unpack(*o);
-            let mix = base * (1.0 - r) + *e * *f * r;
+            let mix = base * (1.0 - r) + unpack(*e) * *f * r;
             *o = pack_unorm8(Vec4::new(mix.x, mix.y, mix.z, base.w));
         }
     }
@@ -272,11 +292,15 @@ impl BumpStage for EmbmStage<'_> {
         let n = run.len().min(out.len());
         let mut q = [Vec4::ZERO; RUN_LEN];
         self.dudv.values(lanes, run, &mut q);
-        // The environment lookups: (s', t') with the derivatives of (s, t).
+        // The environment lookups: (s', t') with the derivatives of (s, t),
+        // through the kernel's RGBA8 path (the reflection rounds to 8 bits
+        // before the blend, as the base colour does and as llvmpipe's
+        // filtered RGBA8 does; the fixed-point filter is the fast one).
         let mut moved = env.clone();
         lanes.dispatch(Perturb { stage: self, q: &q, st: &mut moved });
-        let mut e = [Vec4::ZERO; RUN_LEN];
-        self.env.values(lanes, &moved, &mut e);
+        moved.pad_tail();
+        let mut e = [0u32; RUN_LEN];
+        self.env.colors(lanes, &moved, &mut e);
         // L's own lookup, only where L has a texture of its own.
         let own;
         let l = match self.luminance {
