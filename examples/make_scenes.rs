@@ -6,10 +6,11 @@
 //!
 //! Scenes: plane_grazing, plane_offset_1e7, floor_grid, texel_grid, tunnel,
 //! near_plane_crossing, mirror_npot, wrap_mirror_clamp, ramp16_magnified,
-//! fan, and the bump-mapped bump_emboss and bump_embm (the report's bump
-//! scenes, src/scenes.rs). Textures go to `textures/` beside them; the
-//! grids are RGB8, the checker is 8-bit gray and the ramp is 16-bit RGBA,
-//! so the loader's format paths are all exercised. The bump maps: heights
+//! fan, edges (the report's anti-aliasing scene), and the bump-mapped
+//! bump_emboss and bump_embm (the report's bump scenes, src/scenes.rs).
+//! Textures go to `textures/` beside them; the grids are RGB8, the
+//! checkers are 8-bit gray and the ramp is 16-bit RGBA, so the loader's
+//! format paths are all exercised. The bump maps: heights
 //! as 8-bit gray (16-bit heights would load here, but the peers' harness
 //! reads PNGs through Pillow's `convert("RGBA")`, which clips 16-bit gray
 //! to 255 instead of scaling it), du/dv as RGB8 with the pinned encoding
@@ -37,7 +38,7 @@ mod run {
     use texrast::scene_file::{BumpSpec, write_bump_scene, write_scene};
     use texrast::scenes::{
         brick_heights, brick_texture, bump_embm_params, bump_embm_scene, bump_emboss_params,
-        bump_emboss_scene, checker, fan, floor_plane, grazing_plane, grid_texture,
+        bump_emboss_scene, checker, edge_scene, fan, floor_plane, grazing_plane, grid_texture,
         near_plane_crossing, ramp16_data, renamed, rgba8_bytes, round_significant, shift_uv,
         sky_texture, textured_quad, tunnel, water_texture, wave_dudv,
     };
@@ -100,6 +101,12 @@ mod run {
                 &rgba8_bytes(&g),
             )?;
         }
+        save_gray(
+            &tex_dir.join("checker64.png"),
+            64,
+            64,
+            &rgba8_bytes(&checker(64, 64, 8)?),
+        )?;
         save_rgba16(
             &tex_dir.join("ramp16_128.png"),
             128,
@@ -189,6 +196,9 @@ mod run {
             ),
             // 64 triangles around one vertex, both windings: watertightness.
             (fan(256, 256, [127.3, 128.6], 120.0, 64)?, "grid256x256.png"),
+            // Anti-aliasing: silhouettes, slivers, two triangles crossing in
+            // depth (the report's edge scene, at 640x480 for the peers).
+            (edge_scene(640, 480)?, "checker64.png"),
         ];
         for (scene, texture) in &scenes {
             let path = args.out.join(format!("{}.json", scene.name()));

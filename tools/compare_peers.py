@@ -30,8 +30,8 @@ worktree, or at $TEXRAST_SHARED. The peer virtualenv is `<repo>/.venv-peers`
 import argparse, datetime, json, math, os, platform, subprocess, sys, time
 
 DEFAULT_SCENES = ["assets/scenes/plane_grazing.json", "assets/scenes/tunnel.json",
-                  "assets/peers/floor_grid.json", "assets/scenes/bump_emboss.json",
-                  "assets/scenes/bump_embm.json"]
+                  "assets/peers/floor_grid.json", "assets/scenes/edges.json", "assets/scenes/fan.json",
+                  "assets/scenes/bump_emboss.json", "assets/scenes/bump_embm.json"]
 # (row label, our --mode, extra args, llvmpipe mode to compare with, tolerance /255, required %)
 ROWS = [
     ("point", "point", [], "point", 2, 99.0),

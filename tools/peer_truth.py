@@ -2,7 +2,8 @@
 """Score Mesa's images against the same truth as ours and write docs/peer_truth/.
 
     cargo build --release --example report
-    python3 tools/peer_truth.py [SCENE.json ...] [--out docs/peer_truth] [--frames 3]
+    python3 tools/peer_truth.py [SCENE.json ...] [--edge-scenes SCENE.json ...]
+                                [--out docs/peer_truth] [--frames 3]
 
 SCENES.md judges every mode by its RMSE against the truth: at most 1.1x
 llvmpipe's for point, bilinear, the mip modes and trilinear, softpipe's
@@ -10,7 +11,9 @@ anisoN for anisoN and softpipe's aniso16 (an EWA) for ewa. This renders
 each scene with both drivers through ../shared/peers/render.py (llvmpipe:
 the non-anisotropic modes, whose anisotropic path ignores the limit and
 takes minutes; softpipe: aniso2..16; a scene with `bump`, judged against
-llvmpipe in every mode, gets every mode from llvmpipe), PNGs into
+llvmpipe in every mode, gets every mode from llvmpipe; an edge scene
+("Anti-aliasing": our msaa4 against llvmpipe's trilinear_msaa4) gets
+trilinear and trilinear_msaa4 from llvmpipe), PNGs into
 target/peers/<driver>/, then
 runs our report over the same scenes with `--peer` for each driver, so
 report.md gains an "Against the peers" section computed from the images.
@@ -30,6 +33,8 @@ def fail(msg):
 DEFAULT_SCENES = ["assets/scenes/plane_grazing.json", "assets/scenes/tunnel.json",
                   "assets/peers/floor_grid.json", "assets/scenes/mirror_npot.json",
                   "assets/scenes/bump_emboss.json", "assets/scenes/bump_embm.json"]
+DEFAULT_EDGE_SCENES = ["assets/scenes/edges.json", "assets/scenes/fan.json"]
+EDGE_MODES = {"llvmpipe": "trilinear,trilinear_msaa4"}
 DRIVER_MODES = {
     "llvmpipe": "point,bilinear,mip_point,mip_bilinear,mip_linear,trilinear",
     "softpipe": "aniso2,aniso4,aniso8,aniso16",
@@ -39,6 +44,8 @@ DRIVER_MODES = {
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scenes", nargs="*", default=DEFAULT_SCENES)
+    ap.add_argument("--edge-scenes", nargs="*", default=DEFAULT_EDGE_SCENES,
+                    help="scenes rendered with every anti-aliasing method (the report's --edge-scenes)")
     ap.add_argument("--out", default="docs/peer_truth", help="report folder, relative to the repository")
     ap.add_argument("--frames", type=int, default=3, help="our timed frames per configuration")
     a = ap.parse_args()
@@ -52,19 +59,22 @@ def main():
         fail(f"{report} missing; run `cargo build --release --example report` first")
     # Paths relative to the repository, so the report names no machine's folders.
     scenes = [os.path.relpath(os.path.abspath(s), repo) for s in a.scenes]
-    for s in scenes:
+    edge_scenes = [os.path.relpath(os.path.abspath(s), repo) for s in a.edge_scenes]
+    for s in scenes + edge_scenes:
         if not os.path.exists(os.path.join(repo, s)):
             fail(f"{s}: no such scene file")
     peer_args = []
     for driver, modes in DRIVER_MODES.items():
         out = os.path.join("target", "peers", driver)
         os.makedirs(os.path.join(repo, out), exist_ok=True)
-        for s in scenes:
+        for s in scenes + edge_scenes:
             with open(os.path.join(repo, s)) as f:
                 bump = "bump" in json.load(f)
             # Bump scenes are judged against llvmpipe in every mode (SCENES.md).
             scene_modes = modes
-            if bump:
+            if s in edge_scenes:
+                scene_modes = EDGE_MODES.get(driver, "")
+            elif bump:
                 scene_modes = ",".join(DRIVER_MODES.values()) if driver == "llvmpipe" else ""
             if not scene_modes:
                 continue
@@ -77,7 +87,8 @@ def main():
                 fail(f"render.py {driver} {s} failed ({r.returncode})")
         peer_args += ["--peer", f"{driver}={out}"]
     r = subprocess.run([report, "--out", a.out, "--frames", str(a.frames), "--no-images",
-                        "--scenes", *scenes, *peer_args], cwd=repo)
+                        "--scenes", *scenes, *(["--edge-scenes", *edge_scenes] if edge_scenes else []),
+                        *peer_args], cwd=repo)
     if r.returncode != 0:
         fail(f"report failed ({r.returncode})")
 

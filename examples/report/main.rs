@@ -4,7 +4,8 @@
 //!
 //! ```text
 //! cargo run --release --example report -- --out report/ \
-//!     [--scenes default|SCENE.json...] [--frames N] [--threads N] [--quick] \
+//!     [--scenes default|SCENE.json...] [--edge-scenes SCENE.json...] \
+//!     [--frames N] [--threads N] [--quick] \
 //!     [--truth-max-grid N] [--flip-ppd PPD] [--peer NAME=DIR ...] [--no-images]
 //! ```
 //!
@@ -71,6 +72,10 @@ struct Args {
     /// `default` (the built-in set) or scene files (JSON, see SCENES.md).
     #[arg(long, num_args = 1.., default_value = "default")]
     scenes: Vec<String>,
+    /// Scene files rendered as edge scenes: every anti-aliasing method
+    /// (trilinear) instead of every filter mode; added to `--scenes`.
+    #[arg(long, num_args = 1..)]
+    edge_scenes: Vec<String>,
     /// Timed frames per configuration after one warm-up frame (1..=1000).
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=1000))]
     frames: u32,
@@ -347,9 +352,9 @@ fn default_scenes(quick: bool) -> texrast::Result<Vec<ReportScene>> {
     Ok(v)
 }
 
-/// Scenes from files; names from the file stem (made unique).
-fn file_scenes(paths: &[String]) -> texrast::Result<Vec<ReportScene>> {
-    let mut v: Vec<ReportScene> = Vec::new();
+/// Scenes from files, appended to `v` (edge scenes with `edges`); names
+/// from the file stem, made unique among all of `v`.
+fn file_scenes(v: &mut Vec<ReportScene>, paths: &[String], edges: bool) -> texrast::Result<()> {
     for p in paths {
         let path = Path::new(p);
         let file = texrast::scene_file::load_scene(path)?;
@@ -370,9 +375,9 @@ fn file_scenes(paths: &[String]) -> texrast::Result<Vec<ReportScene>> {
             BumpMethod::None => format!("scene file {p}"),
             m => format!("scene file {p} ({m})"),
         };
-        v.push(ReportScene { name, about, scene: file.scene, texture, edges: false, bump });
+        v.push(ReportScene { name, about, scene: file.scene, texture, edges, bump });
     }
-    Ok(v)
+    Ok(())
 }
 
 /// Letters, digits, `-` and `_` only (for file names).
@@ -396,14 +401,17 @@ fn run(args: &Args) -> Res<()> {
     if !(args.flip_ppd.is_finite() && args.flip_ppd > 0.0) {
         return Err(format!("--flip-ppd {} must be finite and > 0", args.flip_ppd).into());
     }
-    let scenes = if args.scenes.len() == 1 && args.scenes[0] == "default" {
+    let mut scenes = if args.scenes.len() == 1 && args.scenes[0] == "default" {
         default_scenes(args.quick)?
     } else {
         if args.scenes.iter().any(|s| s == "default") {
             return Err("--scenes takes either `default` or scene files, not both".into());
         }
-        file_scenes(&args.scenes)?
+        let mut v = Vec::new();
+        file_scenes(&mut v, &args.scenes, false)?;
+        v
     };
+    file_scenes(&mut scenes, &args.edge_scenes, true)?;
     for p in &args.peer {
         if !p.dir.is_dir() {
             return Err(format!("--peer {}: {} is not a folder", p.name, p.dir.display()).into());
@@ -771,17 +779,19 @@ fn peer_section(peer_dirs: &[peers::PeerDir], rows: &[Row], truths: &[TruthInfo]
          judged peer's in every mode with default options: llvmpipe's for point, bilinear, the mip modes and \
          trilinear, softpipe's anisoN for anisoN, softpipe's aniso16 (an EWA) for ewa; on bump-mapped scenes \
          llvmpipe's running the same formulas as GLSL shaders (../shared/peers/render.py) in the same mode, the \
-         anisotropic ones included (its aniso16 for ewa).\n",
+         anisotropic ones included (its aniso16 for ewa); trilinear msaa4 against llvmpipe's trilinear_msaa4.\n",
         names.join(", "),
         peers::MAX_RATIO
     )
     .ok();
     let mut all = Vec::new();
     for t in truths {
+        // Default options, and msaa4 (labelled as render.py names it).
         let ours: Vec<(&str, f64)> = rows
             .iter()
-            .filter(|r| r.scene == t.scene && r.aa == "none" && r.lod == LodModel::default().to_string())
-            .map(|r| (r.mode.as_str(), r.rmse))
+            .filter(|r| r.scene == t.scene && r.lod == LodModel::default().to_string())
+            .filter(|r| r.aa == "none" || r.label == peers::MSAA4_MODE)
+            .map(|r| (r.label.as_str(), r.rmse))
             .collect();
         let sc: Vec<peers::PeerScore> = scores.iter().filter(|p| p.scene == t.scene).cloned().collect();
         let bump = t.bump != BumpMethod::None.to_string();

@@ -6,8 +6,9 @@
 //! anisoN for anisoN (llvmpipe ignores the anisotropy limit); softpipe's
 //! aniso16 (an EWA) for ewa; on bump-mapped scenes ("Bump mapping"),
 //! llvmpipe running the same formulas as GLSL shaders in the same mode,
-//! the anisotropic modes included (its aniso16 for our ewa). The peers'
-//! PNGs come from
+//! the anisotropic modes included (its aniso16 for our ewa); on edge
+//! scenes ("Anti-aliasing"), trilinear msaa4 against llvmpipe's
+//! `trilinear_msaa4`. The peers' PNGs come from
 //! ../shared/peers/render.py (`<scene name>__<mode>.png`, row 0 at the top);
 //! `tools/peer_truth.py` renders them and runs the report with them.
 
@@ -21,8 +22,12 @@ use crate::Res;
 /// The largest ratio ours / judged peer that SCENES.md accepts.
 pub const MAX_RATIO: f64 = 1.1;
 
-/// The modes render.py names (without MSAA), looked for in every peer folder.
-const PEER_MODES: [&str; 10] = [
+/// render.py's name of `--mode trilinear --aa msaa4` (our row's label too),
+/// judged against llvmpipe's on edge scenes.
+pub const MSAA4_MODE: &str = "trilinear_msaa4";
+
+/// The modes render.py names, looked for in every peer folder.
+const PEER_MODES: [&str; 11] = [
     "point",
     "bilinear",
     "mip_point",
@@ -33,6 +38,7 @@ const PEER_MODES: [&str; 10] = [
     "aniso4",
     "aniso8",
     "aniso16",
+    MSAA4_MODE,
 ];
 
 /// A peer's folder of PNGs: `--peer NAME=DIR`.
@@ -80,7 +86,9 @@ pub fn judged_against(mode: &str, bump: bool) -> Option<(&'static str, &str)> {
         };
     }
     match mode {
-        "point" | "bilinear" | "mip_point" | "mip_bilinear" | "mip_linear" | "trilinear" => Some(("llvmpipe", mode)),
+        "point" | "bilinear" | "mip_point" | "mip_bilinear" | "mip_linear" | "trilinear" | MSAA4_MODE => {
+            Some(("llvmpipe", mode))
+        }
         "aniso2" | "aniso4" | "aniso8" | "aniso16" => Some(("softpipe", mode)),
         "ewa" => Some(("softpipe", "aniso16")),
         _ => None,
@@ -242,6 +250,9 @@ mod tests {
         assert_eq!(judged_against("aniso8", false), Some(("softpipe", "aniso8")));
         assert_eq!(judged_against("ewa", false), Some(("softpipe", "aniso16")));
         assert_eq!(judged_against("trilinear_exact", false), None);
+        // Edge scenes: msaa4 against llvmpipe's MSAA, not its plain trilinear.
+        assert_eq!(judged_against("trilinear_msaa4", false), Some(("llvmpipe", "trilinear_msaa4")));
+        assert_eq!(judged_against("trilinear_msaa16", false), None);
     }
 
     #[test]
