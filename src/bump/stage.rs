@@ -11,7 +11,7 @@ use super::{BumpMaps, Embm, Emboss, Luminance, Material};
 use crate::error::Result;
 use crate::framebuffer::pack_unorm8;
 use crate::sampler::texels::{GROUP, Group, per_lane};
-use crate::sampler::{KernelVisitor, RUN_LEN, Run, SampleKernel, Sampler, UvDerivatives};
+use crate::sampler::{KernelVisitor, RUN_LEN, Run, SampleKernel, Sampler, UvDerivatives, shade_run};
 use crate::simd::{Lanes, Simd, WithSimd};
 use glam::{Vec2, Vec3, Vec4};
 
@@ -36,7 +36,7 @@ impl<K: SampleKernel> MapKernel for K {
         lanes.dispatch(MapRun { k: self, run, out });
     }
     fn colors(&self, lanes: Lanes, run: &Run, out: &mut [u32; RUN_LEN]) {
-        lanes.dispatch(MapRun { k: self, run, out });
+        shade_run(lanes, self, run, None, &mut out[..run.len()]);
     }
 }
 
@@ -58,14 +58,6 @@ impl RunOutput for [Vec2; RUN_LEN] {
     #[inline(always)]
     fn fill<K: SampleKernel, S: Simd>(&mut self, k: &K, simd: S, run: &Run) {
         k.slopes_run(simd, run, self);
-    }
-}
-
-impl RunOutput for [u32; RUN_LEN] {
-    /// [`SampleKernel::shade_run`] of the run's pixels.
-    #[inline(always)]
-    fn fill<K: SampleKernel, S: Simd>(&mut self, k: &K, simd: S, run: &Run) {
-        k.shade_run(simd, run, &mut self[..run.len()]);
     }
 }
 
