@@ -36,15 +36,13 @@ pub mod fixed_line;
 #[cfg(target_arch = "x86_64")]
 mod fixed_line16;
 #[cfg(target_arch = "x86_64")]
-mod fixed_line8;
-#[cfg(target_arch = "x86_64")]
 mod lines;
 #[cfg(target_arch = "x86_64")]
 mod lines16;
 #[cfg(target_arch = "x86_64")]
-mod wide16;
+mod plans;
 #[cfg(target_arch = "x86_64")]
-mod wide8;
+mod wide16;
 
 /// How far `eta` may sit above an integer and still count as it (SCENES.md).
 pub const PROBE_COUNT_SLACK: f32 = 1e-3;
@@ -168,19 +166,20 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// ([`fixed_line`]), or `None` for one probe or a line out of range.
     #[inline(always)]
     fn fixed_line(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> Option<u32> {
-        use fixed_line::line_sums;
+        use fixed_line::{line_mean, line_sums};
         let t = &self.texels;
-        self.fixed_line_with(uv, p, lambda, |(la, a), second, n| {
-            (line_sums(t, la, &a, n), second.map_or([0; 4], |(lb, b)| line_sums(t, lb, &b, n)))
-        })
+        let ((la, a), second) = self.fixed_lines(uv, p, lambda)?;
+        let sb = second.map(|((lb, b), w)| (line_sums(t, lb, &b, p.probes), w));
+        Some(line_mean(line_sums(t, la, &a, p.probes), sb, p.probes))
     }
 
-    /// [`Self::fixed_line`] with the levels' sums from `line_sums` (of the
-    /// first level's line, the second's if any, and the probe count; the
-    /// scalar `fixed_line::line_sums` per level or a vector form).
+    /// The lines of plan `p` at clamped LOD `lambda` on the levels it
+    /// reads (the second with its lerp weight), or `None` for one probe
+    /// or a line out of the fixed-point range: what [`Self::fixed_line`]
+    /// and its lane form sum.
     #[inline(always)]
-    fn fixed_line_with(&self, uv: Vec2, p: &AnisoPlan, lambda: f32, line_sums: impl Fn(LevelLine, Option<LevelLine>, u32) -> ([i32; 4], [i32; 4])) -> Option<u32> {
-        use fixed_line::{line_in, line_mean};
+    fn fixed_lines(&self, uv: Vec2, p: &AnisoPlan, lambda: f32) -> Option<(LevelLine<'_>, Option<(LevelLine<'_>, f32)>)> {
+        use fixed_line::line_in;
         if p.probes < 2 {
             return None;
         }
@@ -198,8 +197,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
             Some((l, w)) => Some(((t.level(l), line_in(t, t.level(l), uv, p.span, step)?), w)),
             None => None,
         };
-        let (sa, sb) = line_sums(a, b.map(|(b, _)| b), p.probes);
-        Some(line_mean(sa, b.map(|(_, w)| (sb, w)), p.probes))
+        Some((a, b))
     }
 
     /// The mean of the probes of plan `p` at clamped LOD `lambda`.
@@ -229,32 +227,12 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         if lambda <= 0.0 { f.bilinear(0, at) } else { f.trilinear(lambda.min(f.last_level() as f32), at) }
     }
 
-    /// [`Self::filter`] in fixed point with the probes four at a time: the
-    /// probes of one pixel share their LOD, so each group of four is two
-    /// four-lane group bilinears. Same bits as the scalar fixed path.
+    /// The run on four lanes: [`Self::run_planned`] with SSE4.1.
     #[cfg(target_arch = "x86_64")]
     #[inline]
     #[target_feature(enable = "sse4.1")]
     fn run_sse41(&self, sse: Sse41, run: &Run, out: &mut [u32]) {
-        each_pixel(run, out, |uv, d| self.filter_fixed_wide(sse, uv, d));
-    }
-
-    /// One pixel of [`Self::run_sse41`].
-    #[cfg(target_arch = "x86_64")]
-    #[inline]
-    #[target_feature(enable = "sse4.1")]
-    fn filter_fixed_wide(&self, sse: Sse41, uv: Vec2, d: &UvDerivatives) -> u32 {
-        let (p, lambda) = self.plan_for(d);
-        self.probes_fixed4(sse, uv, &p, lambda)
-    }
-
-    /// The probes of plan `p` at clamped LOD `lambda`: the fixed-point
-    /// line where it applies, else the float probes four at a time.
-    #[cfg(target_arch = "x86_64")]
-    #[inline]
-    #[target_feature(enable = "sse4.1")]
-    fn probes_fixed4(&self, sse: Sse41, uv: Vec2, p: &AnisoPlan, lambda: f32) -> u32 {
-        self.fixed_line(uv, p, lambda).unwrap_or_else(|| self.float_probes4(sse, uv, p, lambda))
+        self.run_planned(sse, sse, sse.v4(), None, run, out);
     }
 
     /// The float-addressed probes of plan `p` (the fallback of the

@@ -82,6 +82,27 @@ impl Vector for V16 {
         unsafe { _mm512_abs_ps(a) }
     }
     #[inline(always)]
+    fn div(self, a: __m512, b: __m512) -> __m512 {
+        unsafe { _mm512_div_ps(a, b) }
+    }
+    #[inline(always)]
+    fn sqrt(self, a: __m512) -> __m512 {
+        unsafe { _mm512_sqrt_ps(a) }
+    }
+    #[inline(always)]
+    fn lt_mask(self, a: __m512, b: __m512) -> __m512 {
+        unsafe { lanes_of(_mm512_cmp_ps_mask::<_CMP_LT_OQ>(a, b)) }
+    }
+    #[inline(always)]
+    fn le_mask(self, a: __m512, b: __m512) -> __m512 {
+        unsafe { lanes_of(_mm512_cmp_ps_mask::<_CMP_LE_OQ>(a, b)) }
+    }
+    #[inline(always)]
+    fn select(self, mask: __m512, a: __m512, b: __m512) -> __m512 {
+        // A mask lane is all ones or zero: its sign bit is the choice.
+        unsafe { _mm512_mask_blend_ps(_mm512_cmplt_epi32_mask(_mm512_castps_si512(mask), _mm512_setzero_si512()), b, a) }
+    }
+    #[inline(always)]
     fn lt_bits(self, a: __m512, b: __m512) -> u32 {
         unsafe { u32::from(_mm512_cmp_ps_mask::<_CMP_LT_OQ>(a, b)) }
     }
@@ -354,6 +375,14 @@ impl V16 {
     pub(crate) fn halves(self, x: __m512) -> (__m256, __m256) {
         unsafe { (_mm512_castps512_ps256(x), _mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(x)))) }
     }
+}
+
+/// All bits set in the lanes `k` sets, zero in the others (a comparison
+/// as a vector, as SSE and AVX compares give it).
+#[inline(always)]
+fn lanes_of(k: __mmask16) -> __m512 {
+    // SAFETY: only reached from a `V16` (AVX-512) method.
+    unsafe { _mm512_castsi512_ps(_mm512_maskz_mov_epi32(k, _mm512_set1_epi32(-1))) }
 }
 
 /// The i32 lane mask of entry `r` of [`V16::widen`] that keeps pixel `q`

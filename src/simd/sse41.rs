@@ -80,6 +80,26 @@ impl Vector for V4 {
         unsafe { _mm_andnot_ps(_mm_set1_ps(-0.0), a) }
     }
     #[inline(always)]
+    fn div(self, a: __m128, b: __m128) -> __m128 {
+        unsafe { _mm_div_ps(a, b) }
+    }
+    #[inline(always)]
+    fn sqrt(self, a: __m128) -> __m128 {
+        unsafe { _mm_sqrt_ps(a) }
+    }
+    #[inline(always)]
+    fn lt_mask(self, a: __m128, b: __m128) -> __m128 {
+        unsafe { _mm_cmplt_ps(a, b) }
+    }
+    #[inline(always)]
+    fn le_mask(self, a: __m128, b: __m128) -> __m128 {
+        unsafe { _mm_cmple_ps(a, b) }
+    }
+    #[inline(always)]
+    fn select(self, mask: __m128, a: __m128, b: __m128) -> __m128 {
+        unsafe { _mm_blendv_ps(b, a, mask) }
+    }
+    #[inline(always)]
     fn lt_bits(self, a: __m128, b: __m128) -> u32 {
         unsafe { _mm_movemask_ps(_mm_cmplt_ps(a, b)) as u32 }
     }

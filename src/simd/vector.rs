@@ -75,8 +75,19 @@ pub(crate) trait Vector: Copy + Send + Sync + 'static {
     fn min(self, a: Self::F, b: Self::F) -> Self::F;
     fn floor(self, a: Self::F) -> Self::F;
     fn abs(self, a: Self::F) -> Self::F;
+    /// IEEE division, as the scalar `/`.
+    fn div(self, a: Self::F, b: Self::F) -> Self::F;
+    /// IEEE square root, as `f32::sqrt`.
+    fn sqrt(self, a: Self::F) -> Self::F;
     /// The lanes where `a < b` (ordered: false for NaN), as bits.
     fn lt_bits(self, a: Self::F, b: Self::F) -> u32;
+    /// All bits set in the lanes where `a < b` (ordered), else zero;
+    /// `a > b` is `lt_mask(b, a)`.
+    fn lt_mask(self, a: Self::F, b: Self::F) -> Self::F;
+    /// All bits set where `a <= b` (ordered), else zero.
+    fn le_mask(self, a: Self::F, b: Self::F) -> Self::F;
+    /// `a` in the lanes `mask` (a comparison's result) sets, else `b`.
+    fn select(self, mask: Self::F, a: Self::F, b: Self::F) -> Self::F;
     /// Truncating conversion to i32.
     fn to_int(self, a: Self::F) -> Self::I;
     fn to_float(self, a: Self::I) -> Self::F;

@@ -22,8 +22,8 @@ use super::super::group::{self, FixedGroup};
 use super::super::texels::Texels;
 use super::super::wrap::WrapAxis;
 use super::AnisoKernel;
-use super::fixed_line::{COORD_BITS, COORD_LIMIT, FRACTION_BITS, FRACTION_ONE, ROUNDING, STEP_LIMIT};
-use super::wide8::Plans8;
+use super::fixed_line::{COORD_BITS, COORD_LIMIT, FRACTION_BITS, FRACTION_ONE, Line, ROUNDING, STEP_LIMIT};
+use super::plans::Plans8;
 use crate::simd::Vector;
 use crate::texture::{Level, TexelDecode};
 
@@ -47,19 +47,19 @@ pub(super) struct LanePlans<V: Vector> {
 }
 
 impl<V: Vector> LanePlans<V> {
-    /// The first `N` (at most eight) pixels of `p`, which all read
+    /// Pixels `at..at + N` (at most eight) of `p`, which all read
     /// `p.level[0]` (see [`line_steps`]).
     #[inline(always)]
-    pub(super) fn of(v: V, p: &Plans8) -> Self {
+    pub(super) fn of(v: V, p: &Plans8, at: usize) -> Self {
         Self {
-            u: v.load(&p.u, 0),
-            v: v.load(&p.v, 0),
-            span_u: v.load(&p.span_u, 0),
-            span_v: v.load(&p.span_v, 0),
-            step: v.load(&p.step, 0),
-            last_probe: v.to_int(v.load(&p.last_probe, 0)),
-            weight: v.load(&p.weight, 0),
-            scale: v.load(&p.scale, 0),
+            u: v.load(&p.u, at),
+            v: v.load(&p.v, at),
+            span_u: v.load(&p.span_u, at),
+            span_v: v.load(&p.span_v, at),
+            step: v.load(&p.step, at),
+            last_probe: v.to_int(v.load(&p.last_probe, at)),
+            weight: v.load(&p.weight, at),
+            scale: v.load(&p.scale, at),
             level: p.level[0],
         }
     }
@@ -171,6 +171,57 @@ fn line_probe<V: Vector, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
         let s = v.dot_add(*sum, v.shuffle_bytes(top[h], m), v.permute_i(top_w, of_lane));
         *sum = v.dot_add(s, v.shuffle_bytes(bottom[h], m), v.permute_i(bottom_w, of_lane));
     }
+}
+
+/// `fixed_line::line_sums` of one pixel's line on the first level and on
+/// the second if any (zero sums for none), its probes `N` at a time: lane
+/// `j` of round `g` is probe `g + j`, at `start + (g + j) * step`. Both
+/// levels in one loop, so their gathers overlap. The sums are integers,
+/// so they equal the scalar ones exactly.
+#[inline(always)]
+pub(super) fn pixel_line_sums<V: Vector, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+    v: V,
+    t: &Texels<'_, WU, WV, D>,
+    (la, a): (&Level, Line),
+    second: Option<(&Level, Line)>,
+    probes: u32,
+) -> ([i32; 4], [i32; 4]) {
+    let zero = v.splat_i(0);
+    let (mut sa, mut sb) = ([zero; 4], [zero; 4]);
+    let mut iota = V::Ia::default();
+    for (j, i) in iota.as_mut().iter_mut().enumerate() {
+        *i = j as i32;
+    }
+    let iota = v.set_i(iota);
+    for g in (0..probes as i32).step_by(V::N) {
+        let i = v.add_i(iota, v.splat_i(g));
+        let keep = v.gt_bits_i(v.splat_i(probes as i32), i);
+        line_probe(v, t, la, probe_of(v, &a, i), keep, &mut sa);
+        if let Some((lb, b)) = &second {
+            line_probe(v, t, lb, probe_of(v, b, i), keep, &mut sb);
+        }
+    }
+    (channel_totals(v, sa), channel_totals(v, sb))
+}
+
+/// The 16.16 coordinates of probe `i` (per lane) of `line`.
+#[inline(always)]
+fn probe_of<V: Vector>(v: V, line: &Line, i: V::I) -> [V::I; 2] {
+    [
+        v.add_i(v.splat_i(line.start[0]), v.mul_i(i, v.splat_i(line.step[0]))),
+        v.add_i(v.splat_i(line.start[1]), v.mul_i(i, v.splat_i(line.step[1]))),
+    ]
+}
+
+/// The RGBA totals of every lane's sums.
+#[inline(always)]
+fn channel_totals<V: Vector>(v: V, [s0, s1, s2, s3]: [V::I; 4]) -> [i32; 4] {
+    let lanes = v.to_ia(v.add_i(v.add_i(s0, s1), v.add_i(s2, s3)));
+    let mut total = [0; 4];
+    for (k, x) in lanes.as_ref().iter().enumerate() {
+        total[k % 4] += x;
+    }
+    total
 }
 
 /// Per lane, `fixed_line::line_mean` of the first level's sums `a` and the

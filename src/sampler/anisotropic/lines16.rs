@@ -23,7 +23,7 @@ use crate::simd::{Avx512, Simd, V16, channel_bits};
 use super::super::wrap::WrapAxis;
 use super::AnisoKernel;
 use super::fixed_line16::{lane_means16, level_lines16, line_rounds16, lines16, lines_inside};
-use super::wide8::Plans8;
+use super::plans::Plans8;
 use crate::texture::TexelDecode;
 use std::arch::x86_64::*;
 

@@ -17,7 +17,7 @@ use super::super::group::{self, FixedGroup};
 use crate::simd::{Avx512, Simd, V16};
 use super::fixed_line16::{block_sums16, level_lines16, line_rounds16, lines16, lines_inside, slot_means16};
 use super::super::wrap::WrapAxis;
-use super::wide8::Plans8;
+use super::plans::Plans8;
 use super::AnisoKernel;
 use crate::texture::TexelDecode;
 use std::arch::x86_64::*;
