@@ -38,8 +38,6 @@ mod fixed_line16;
 #[cfg(target_arch = "x86_64")]
 mod lines;
 #[cfg(target_arch = "x86_64")]
-mod lines16;
-#[cfg(target_arch = "x86_64")]
 mod plans;
 #[cfg(target_arch = "x86_64")]
 mod wide16;

@@ -1,13 +1,29 @@
 //! [`Vector`] on AVX-512 F and BW: sixteen lanes in four 128-bit blocks,
-//! with mask registers and gathers.
+//! with mask registers and gathers; with VNNI where the vector is made
+//! from the [`Avx512Vnni`] token.
 
-use super::Avx512;
+use super::{Avx512, Avx512Vnni};
 use super::vector::{BYTE_SHIFT, PAIR, Vector};
 use std::arch::x86_64::*;
 
-/// Sixteen lanes, made from the [`Avx512`] proof.
+/// Sixteen lanes, made from the proof `K` ([`Avx512`], or [`Avx512Vnni`]
+/// for the VNNI dot product).
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct V16(Avx512);
+pub(crate) struct V16<K: Avx512Proof = Avx512>(K);
+
+/// A token proving AVX-512 F and BW, and whether it proves VNNI.
+pub(crate) trait Avx512Proof: Copy + Send + Sync + std::fmt::Debug + 'static {
+    /// `vpdpwssd` may be used (the caller runs with `avx512vnni` enabled).
+    const VNNI: bool;
+}
+
+impl Avx512Proof for Avx512 {
+    const VNNI: bool = false;
+}
+
+impl Avx512Proof for Avx512Vnni {
+    const VNNI: bool = true;
+}
 
 impl Avx512 {
     /// The sixteen-lane vectors of this set.
@@ -17,12 +33,22 @@ impl Avx512 {
     }
 }
 
+impl Avx512Vnni {
+    /// The sixteen-lane vectors of this set, with the VNNI dot product;
+    /// only for code inside a `#[target_feature]` function that enables
+    /// `avx512vnni` (else `vpdpwssd` is a call, not an instruction).
+    #[inline(always)]
+    pub(crate) fn v16_vnni(self) -> V16<Avx512Vnni> {
+        V16(self)
+    }
+}
+
 const SHIFT: u32 = BYTE_SHIFT as u32;
 
 // SAFETY (every `unsafe` block below without its own comment): a `V16`
-// exists only where the CPU has AVX-512 F and BW (it is made from the
-// token), and the intrinsics are value operations.
-impl Vector for V16 {
+// exists only where the CPU has AVX-512 F and BW (it is made from a
+// token proving them), and the intrinsics are value operations.
+impl<K: Avx512Proof> Vector for V16<K> {
     const N: usize = 16;
     const ALL: u32 = 0xffff;
     type F = __m512;
@@ -286,7 +312,13 @@ impl Vector for V16 {
     }
     #[inline(always)]
     fn dot_add(self, acc: __m512i, x: __m512i, w: __m512i) -> __m512i {
-        unsafe { _mm512_add_epi32(acc, _mm512_madd_epi16(x, w)) }
+        if K::VNNI {
+            // SAFETY: the Avx512Vnni token proves the CPU has VNNI; the
+            // same sums in one instruction (no pair overflows i32).
+            unsafe { _mm512_dpwssd_epi32(acc, x, w) }
+        } else {
+            unsafe { _mm512_add_epi32(acc, _mm512_madd_epi16(x, w)) }
+        }
     }
     #[inline(always)]
     fn keep_lanes(self, x: __m512i, keep: u32) -> __m512i {
@@ -329,7 +361,7 @@ impl Vector for V16 {
 
 /// The sixteen-lane operations of the anisotropic probe sums, which the
 /// narrower sets do not have.
-impl V16 {
+impl<K: Avx512Proof> V16<K> {
     /// The pixels of the fixed-point values `(a, b)` as RGBA i32 lanes:
     /// entry `r` holds pixel `4b + r` in block `b`.
     #[inline(always)]
@@ -358,7 +390,7 @@ impl V16 {
 
     /// Pixel `k` of `(c, d)` where bit `k` of `pick` is set, else of `(a, b)`.
     #[inline(always)]
-    pub(crate) fn select(self, [a, b]: [__m512i; 2], [c, d]: [__m512i; 2], pick: u16) -> [__m512i; 2] {
+    pub(crate) fn select_pixels(self, [a, b]: [__m512i; 2], [c, d]: [__m512i; 2], pick: u16) -> [__m512i; 2] {
         // The pixels' bits as all-ones i32 lanes, spread to their channels'
         // i16 lanes as the weights are ([`PAIR`]).
         unsafe {
@@ -389,6 +421,6 @@ fn lanes_of(k: __mmask16) -> __m512 {
 /// where bit `q` of `keep` is set: pixel `4b + r`'s bit becomes the four
 /// channel bits of block `b`.
 #[inline(always)]
-pub(crate) fn channel_bits(keep: u16, r: u16) -> u16 {
+fn channel_bits(keep: u16, r: u16) -> u16 {
     ((keep >> r) & 0x1111).wrapping_mul(0xF)
 }

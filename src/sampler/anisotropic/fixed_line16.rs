@@ -1,9 +1,9 @@
 //! The fixed-point probe line ([`super::fixed_line`]) sixteen lanes at a
 //! time with AVX-512 (run-time chosen through the [`Avx512`] token).
 //!
-//! A lane is one line: one pixel's (the lines path, [`pixel_lines16`]) or
-//! one probe of a pixel's slot (the slots path, [`slot_lines16`]). Each
-//! lane does `line_on`'s f32 operations in the same order, steps its
+//! A lane is one probe of a pixel's slot (the slots path,
+//! [`super::wide16`]; the pixel-per-lane lines are `super::lines` at
+//! sixteen lanes). Each lane does `line_on`'s f32 operations in the same order, steps its
 //! 16.16 coordinates with integer adds, and sums texels times integer
 //! weights with `vpmaddwd`, so the sums are exactly the scalar
 //! `line_sums` and every pixel is bit-identical to the scalar path
@@ -284,26 +284,6 @@ pub(super) unsafe fn line_rounds16<S: Simd, WU: WrapAxis, WV: WrapAxis, D: Texel
             line_rounds16_bw(avx512.v16(), t, first, second, rounds, keep)
         }
     }
-}
-
-/// `line_mean` of the sixteen lanes' sums (per lane: the lerp weight in
-/// `weight`, 0 for one level, and `1 / (N * 2^14)` in `scale`), as RGBA8
-/// in lane order.
-#[inline]
-#[target_feature(enable = "avx2,avx512f,avx512bw")]
-pub(super) unsafe fn lane_means16(a: &Sums16, b: &Sums16, weight: __m512, scale: __m512) -> [u32; 16] {
-    let spread = _mm512_setr_epi32(0, 0, 0, 0, 2, 2, 2, 2, 4, 4, 4, 4, 6, 6, 6, 6);
-    let bytes = |q: usize, base: i32| {
-        let of_lane = _mm512_add_epi32(spread, _mm512_set1_epi32(base));
-        let (s, w) = (_mm512_permutexvar_ps(of_lane, scale), _mm512_permutexvar_ps(of_lane, weight));
-        // SAFETY: this function runs with AVX-512 F.
-        unsafe { mean_bytes(a[q], b[q], w, s) }
-    };
-    let (b0, b1, b2, b3) = (bytes(0, 0), bytes(1, 1), bytes(2, 8), bytes(3, 9));
-    // b0 holds lanes 0, 2, 4, 6, b1 lanes 1, 3, 5, 7 (one RGBA8 per u32).
-    let out = [_mm_unpacklo_epi32(b0, b1), _mm_unpackhi_epi32(b0, b1), _mm_unpacklo_epi32(b2, b3), _mm_unpackhi_epi32(b2, b3)];
-    // SAFETY: same size; every bit pattern is valid.
-    unsafe { std::mem::transmute::<[__m128i; 4], [u32; 16]>(out) }
 }
 
 /// `line_mean`'s channel operations on sixteen i32 channels: the first

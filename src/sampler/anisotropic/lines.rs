@@ -63,6 +63,33 @@ impl<V: Vector> LanePlans<V> {
             level: p.level[0],
         }
     }
+
+    /// Sixteen lanes: the eight pixels of `p`, then the eight of `q`, all
+    /// reading `p.level[0]` (see [`line_steps`]).
+    #[inline(always)]
+    pub(super) fn of_pair(v: V, p: &Plans8, q: &Plans8) -> Self {
+        Self {
+            u: joined(v, &p.u, &q.u),
+            v: joined(v, &p.v, &q.v),
+            span_u: joined(v, &p.span_u, &q.span_u),
+            span_v: joined(v, &p.span_v, &q.span_v),
+            step: joined(v, &p.step, &q.step),
+            last_probe: v.to_int(joined(v, &p.last_probe, &q.last_probe)),
+            weight: joined(v, &p.weight, &q.weight),
+            scale: joined(v, &p.scale, &q.scale),
+            level: p.level[0],
+        }
+    }
+}
+
+/// Lanes `0..8` from `a`, the rest from `b`.
+#[inline(always)]
+fn joined<V: Vector>(v: V, a: &[f32; 12], b: &[f32; 12]) -> V::F {
+    let mut lanes = V::Fa::default();
+    for (j, x) in lanes.as_mut().iter_mut().enumerate() {
+        *x = if j < 8 { a[j] } else { b[j - 8] };
+    }
+    v.set_f(lanes)
 }
 
 /// The steps of the pixels of `plans` one lane per pixel (their largest

@@ -11,13 +11,13 @@
 //! (tests/fast_path.rs). A planned group then takes its probes one lane
 //! per pixel ([`super::lines`]) where they suit it, else pixel by pixel
 //! with each pixel's probes a lane each; with AVX-512, sixteen lanes at a
-//! time instead (`lines16`, `wide16`).
+//! time instead (the same lines at sixteen lanes, or `wide16`'s slots).
 
 use super::super::fixed::BYTE_SHIFT;
 use super::super::mode::LodModel;
 use super::super::run::{RUN_LEN, Run};
 use super::super::group;
-use crate::simd::{Avx2, Avx512, Simd, Sse41, Vector};
+use crate::simd::{Avx2, Avx512, Avx512Vnni, Simd, Sse41, Vector};
 use super::super::wrap::WrapAxis;
 use super::lines::{LanePlans, line_steps, pixel_line_sums};
 use super::wide16::slot_lanes;
@@ -93,7 +93,10 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
                 // SAFETY (both blocks): the Avx512 token proves the CPU
                 // has AVX-512 F and BW, and AVX2.
                 let rgba = if let Some(steps) = line_steps(&[&p, &q], slot_lanes) {
-                    unsafe { self.probe_lines16(simd, avx512, &p, &q, steps) }
+                    match simd.vnni() {
+                        Some(vnni) => unsafe { self.probe_lines16_vnni(vnni, &p, &q, steps) },
+                        None => unsafe { self.probe_lines16(avx512, &p, &q, steps) },
+                    }
                 } else {
                     let mut rgba = [0; 16];
                     unsafe { self.run_avx512(simd, avx512, &p, &mut rgba[..8]) };
@@ -232,6 +235,29 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         let level = v.to_ia(v.or_i(level, v.bits(magnified)));
         out.level[c..c + V::N].copy_from_slice(level.as_ref());
         true
+    }
+
+    /// The sixteen pixels planned in `p` and `q` one lane each
+    /// ([`Self::probe_lines`] at sixteen lanes), in pixel order.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2 (the token proves AVX-512 F and BW).
+    #[inline]
+    #[target_feature(enable = "avx2,avx512f,avx512bw")]
+    unsafe fn probe_lines16(&self, avx512: Avx512, p: &Plans8, q: &Plans8, steps: u32) -> [u32; 16] {
+        let v = avx512.v16();
+        self.probe_lines(v, &LanePlans::of_pair(v, p, q), steps)
+    }
+
+    /// [`Self::probe_lines16`] with the VNNI dot product in the lines' sums.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2 (the token proves AVX-512 F, BW and VNNI).
+    #[inline]
+    #[target_feature(enable = "avx2,avx512f,avx512bw,avx512vnni")]
+    unsafe fn probe_lines16_vnni(&self, vnni: Avx512Vnni, p: &Plans8, q: &Plans8, steps: u32) -> [u32; 16] {
+        let v = vnni.v16_vnni();
+        self.probe_lines(v, &LanePlans::of_pair(v, p, q), steps)
     }
 
     /// The probes of plan `p` at clamped LOD `lambda`: the fixed-point

@@ -87,8 +87,8 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
             Levels16::Straddle { first: l, upper, level } => {
                 let w = group::weight_units(v, v.sub(capped, v.to_float(level)));
                 let (a, b, c) = (self.texel_group(v, l, u, vc), self.texel_group(v, l + 1, u, vc), self.texel_group(v, l + 2, u, vc));
-                let lower = FixedGroup::from_parts(v, v.select(a.parts(), b.parts(), upper));
-                let higher = FixedGroup::from_parts(v, v.select(b.parts(), c.parts(), upper));
+                let lower = FixedGroup::from_parts(v, v.select_pixels(a.parts(), b.parts(), upper));
+                let higher = FixedGroup::from_parts(v, v.select_pixels(b.parts(), c.parts(), upper));
                 lower.lerp(higher, w)
             }
         };
