@@ -2,13 +2,14 @@
 //! mask of the visible pixels; the buffer takes the passing depths.
 //!
 //! Pixel `k`'s depth is `(z0 + k * dz) as f32` (f64 from the span start, so
-//! no drift; rounded to the f32 the buffer stores). The SSE4.1 form tests
-//! four pixels per compare and `movmskps`; [`test_span_scalar`] is the
-//! reference it is tested against bit for bit.
+//! no drift; rounded to the f32 the buffer stores). The lane form tests a
+//! vector of pixels per compare (four with SSE4.1, eight with AVX2 and the
+//! AVX-512 sets, whose tile loops are eight-lane code);
+//! [`test_span_scalar`] is the reference it is tested against bit for bit.
 
-#[cfg(target_arch = "x86_64")]
-use crate::simd::Sse41;
 use crate::simd::Simd;
+#[cfg(target_arch = "x86_64")]
+use crate::simd::Vector;
 
 /// Tests pixels `0..d.len()` (at most 64) of a span whose depth starts at
 /// `z0` and steps by `dz`; returns bit `k` set when pixel `k` passes
@@ -16,8 +17,13 @@ use crate::simd::Simd;
 #[inline(always)]
 pub(crate) fn test_span<S: Simd>(simd: S, d: &mut [f32], z0: f64, dz: f64) -> u64 {
     #[cfg(target_arch = "x86_64")]
-    if let Some(sse) = simd.sse41() {
-        return test_span_sse(sse, d, z0, dz);
+    {
+        if let Some(avx2) = simd.avx2() {
+            return test_span_lanes(avx2.v8(), d, z0, dz);
+        }
+        if let Some(sse) = simd.sse41() {
+            return test_span_lanes(sse.v4(), d, z0, dz);
+        }
     }
     let _ = simd;
     test_span_scalar(d, z0, dz)
@@ -44,52 +50,53 @@ fn test_pixels(d: &mut [f32], z0: f64, dz: f64, first: usize) -> u64 {
     visible
 }
 
+/// [`test_span`] a vector of pixels at a time.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn test_span_sse(_: Sse41, d: &mut [f32], z0: f64, dz: f64) -> u64 {
-    use std::arch::x86_64::*;
+fn test_span_lanes<V: Vector>(v: V, d: &mut [f32], z0: f64, dz: f64) -> u64 {
     let n = d.len().min(64);
     let d = &mut d[..n];
-    let groups = d.len() / 4;
+    let groups = n / V::N;
     let mut visible = 0u64;
-    // SAFETY: the Sse41 token proves the CPU has SSE4.1; loads and stores stay in
-    // `d[4g..4g + 4]` for g < groups = len / 4.
-    unsafe {
-        let (vz0, vdz) = (_mm_set1_pd(z0), _mm_set1_pd(dz));
-        for g in 0..groups {
-            let k = (4 * g) as f64;
-            // z0 + k * dz as f64 (mul then add, as the scalar form), then
-            // rounded to f32 by cvtpd2ps (round to nearest, as `as f32`).
-            let lo = _mm_add_pd(vz0, _mm_mul_pd(_mm_setr_pd(k, k + 1.0), vdz));
-            let hi = _mm_add_pd(vz0, _mm_mul_pd(_mm_setr_pd(k + 2.0, k + 3.0), vdz));
-            let z = _mm_movelh_ps(_mm_cvtpd_ps(lo), _mm_cvtpd_ps(hi));
-            let p = d.as_mut_ptr().add(4 * g);
-            let old = _mm_loadu_ps(p);
-            let pass = _mm_cmplt_ps(z, old);
-            _mm_storeu_ps(p, _mm_blendv_ps(old, z, pass));
-            visible |= (_mm_movemask_ps(pass) as u64) << (4 * g);
-        }
+    for g in 0..groups {
+        let k = g * V::N;
+        let (z, old) = (v.depths(z0, dz, k), v.load(d, k));
+        let kept = v.select(v.lt_mask(z, old), z, old);
+        d[k..k + V::N].copy_from_slice(v.to_fa(kept).as_ref());
+        visible |= u64::from(v.lt_bits(z, old)) << k;
     }
-    // The last len % 4 pixels, from z0 like the rest (not restarted at
-    // z0 + 4 groups dz, which could round differently).
-    visible | test_pixels(&mut d[4 * groups..], z0, dz, 4 * groups)
+    // The last pixels, from z0 like the rest (not restarted at z0 + k dz,
+    // which could round differently).
+    visible | test_pixels(&mut d[groups * V::N..], z0, dz, groups * V::N)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// [`test_span`] with the widest form this CPU runs (the SSE4.1 one
-    /// where it exists; this test fails rather than skip it on x86_64).
+    /// [`test_span`]'s scalar result, after checking that every lane
+    /// form this CPU runs gives the same mask and buffer bit for bit (at
+    /// least the SSE4.1 one on x86_64: this fails rather than skip it).
     fn test_span_on(d: &mut [f32], z0: f64, dz: f64) -> u64 {
+        let before = d.to_vec();
+        let visible = test_span(crate::simd::Portable, d, z0, dz);
         #[cfg(target_arch = "x86_64")]
         {
-            test_span(Sse41::new().expect("an x86_64 test machine has SSE4.1"), d, z0, dz)
+            agrees(crate::simd::Sse41::new().expect("an x86_64 test machine has SSE4.1"), &before, d, visible, z0, dz);
+            if let Some(avx2) = crate::simd::Avx2::new() {
+                agrees(avx2, &before, d, visible, z0, dz);
+            }
         }
-        #[cfg(not(target_arch = "x86_64"))]
-        {
-            test_span(crate::simd::Portable, d, z0, dz)
-        }
+        visible
+    }
+
+    /// [`test_span`] on `s` from `before` gives `visible` and `after`.
+    #[cfg(target_arch = "x86_64")]
+    fn agrees<S: Simd>(s: S, before: &[f32], after: &[f32], visible: u64, z0: f64, dz: f64) {
+        let mut d = before.to_vec();
+        assert_eq!(test_span(s, &mut d, z0, dz), visible, "{s:?}: len {} dz {dz}", d.len());
+        let bits = |x: &[f32]| x.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&d), bits(after), "{s:?}: len {} dz {dz}", d.len());
     }
 
     /// SplitMix64 values in [0, 1) as f32 buffer contents.

@@ -112,6 +112,16 @@ impl Vector for V8 {
         unsafe { _mm256_cvtepi32_ps(a) }
     }
     #[inline(always)]
+    fn depths(self, z0: f64, dz: f64, k: usize) -> __m256 {
+        let k = k as f64;
+        unsafe {
+            let (z0, dz) = (_mm256_set1_pd(z0), _mm256_set1_pd(dz));
+            let lo = _mm256_add_pd(z0, _mm256_mul_pd(_mm256_setr_pd(k, k + 1.0, k + 2.0, k + 3.0), dz));
+            let hi = _mm256_add_pd(z0, _mm256_mul_pd(_mm256_setr_pd(k + 4.0, k + 5.0, k + 6.0, k + 7.0), dz));
+            _mm256_set_m128(_mm256_cvtpd_ps(hi), _mm256_cvtpd_ps(lo))
+        }
+    }
+    #[inline(always)]
     fn bits(self, a: __m256) -> __m256i {
         unsafe { _mm256_castps_si256(a) }
     }

@@ -141,6 +141,18 @@ impl<K: Avx512Proof> Vector for V16<K> {
         unsafe { _mm512_cvtepi32_ps(a) }
     }
     #[inline(always)]
+    fn depths(self, z0: f64, dz: f64, k: usize) -> __m512 {
+        let k = k as f64;
+        unsafe {
+            let (z0, dz) = (_mm512_set1_pd(z0), _mm512_set1_pd(dz));
+            let ks = _mm512_setr_pd(k, k + 1.0, k + 2.0, k + 3.0, k + 4.0, k + 5.0, k + 6.0, k + 7.0);
+            let lo = _mm512_cvtpd_ps(_mm512_add_pd(z0, _mm512_mul_pd(ks, dz)));
+            let ks = _mm512_add_pd(ks, _mm512_set1_pd(8.0));
+            let hi = _mm512_cvtpd_ps(_mm512_add_pd(z0, _mm512_mul_pd(ks, dz)));
+            _mm512_castpd_ps(_mm512_insertf64x4::<1>(_mm512_castps_pd(_mm512_castps256_ps512(lo)), _mm256_castps_pd(hi)))
+        }
+    }
+    #[inline(always)]
     fn bits(self, a: __m512) -> __m512i {
         unsafe { _mm512_castps_si512(a) }
     }

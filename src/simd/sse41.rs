@@ -112,6 +112,16 @@ impl Vector for V4 {
         unsafe { _mm_cvtepi32_ps(a) }
     }
     #[inline(always)]
+    fn depths(self, z0: f64, dz: f64, k: usize) -> __m128 {
+        let k = k as f64;
+        unsafe {
+            let (z0, dz) = (_mm_set1_pd(z0), _mm_set1_pd(dz));
+            let lo = _mm_add_pd(z0, _mm_mul_pd(_mm_setr_pd(k, k + 1.0), dz));
+            let hi = _mm_add_pd(z0, _mm_mul_pd(_mm_setr_pd(k + 2.0, k + 3.0), dz));
+            _mm_movelh_ps(_mm_cvtpd_ps(lo), _mm_cvtpd_ps(hi))
+        }
+    }
+    #[inline(always)]
     fn bits(self, a: __m128) -> __m128i {
         unsafe { _mm_castps_si128(a) }
     }

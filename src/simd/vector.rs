@@ -91,6 +91,10 @@ pub(crate) trait Vector: Copy + Send + Sync + 'static {
     /// Truncating conversion to i32.
     fn to_int(self, a: Self::F) -> Self::I;
     fn to_float(self, a: Self::I) -> Self::F;
+    /// Lane `j`: `(z0 + (k + j) as f64 * dz) as f32`, the product and the
+    /// sum in f64, rounded once to f32 (the depth of pixel `k + j` of a
+    /// span, as the scalar depth test computes it).
+    fn depths(self, z0: f64, dz: f64, k: usize) -> Self::F;
     /// The f32 lanes' bits as i32 lanes.
     fn bits(self, a: Self::F) -> Self::I;
     /// i32 lanes' bits as f32 lanes.
