@@ -59,13 +59,7 @@ pub fn pack_unorm8(c: Vec4) -> u32 {
     let s = c.max(Vec4::ZERO).min(Vec4::ONE) * 255.0 + Vec4::splat(0.5);
     #[cfg(target_arch = "x86_64")]
     {
-        use std::arch::x86_64::*;
-        // SAFETY: SSE2 is part of the x86_64 baseline; value ops only.
-        unsafe {
-            let i = _mm_cvttps_epi32(s.into());
-            let p16 = _mm_packs_epi32(i, i);
-            _mm_cvtsi128_si32(_mm_packus_epi16(p16, p16)) as u32
-        }
+        crate::simd::sse2::truncate_to_rgba8(s.into())
     }
     #[cfg(not(target_arch = "x86_64"))]
     {

@@ -144,17 +144,7 @@ pub fn pack_pair16(c: [u16; 2]) -> u32 {
 fn unorm_bytes_to_vec4(texel: u32) -> Vec4 {
     #[cfg(target_arch = "x86_64")]
     {
-        // SSE2 is part of the x86_64 baseline: widen bytes to i32 lanes and
-        // convert in one go instead of four scalar conversions.
-        use std::arch::x86_64::*;
-        // SAFETY: SSE2 is always available on x86_64; these are value ops.
-        unsafe {
-            let zero = _mm_setzero_si128();
-            let v = _mm_cvtsi32_si128(texel as i32);
-            let v = _mm_unpacklo_epi8(v, zero);
-            let v = _mm_unpacklo_epi16(v, zero);
-            Vec4::from(_mm_cvtepi32_ps(v))
-        }
+        Vec4::from(crate::simd::sse2::bytes_to_f32(texel))
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
