@@ -259,11 +259,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         let step = v.splat(1.0 / (p.probes - 1) as f32);
         let (su, sv) = (v.splat(p.span.x), v.splat(p.span.y));
         let (bu, bv) = (v.splat(uv.x), v.splat(uv.y));
-        let mut iota = V::Ia::default();
-        for (j, i) in iota.as_mut().iter_mut().enumerate() {
-            *i = j as i32;
-        }
-        let (iota, last_probe) = (v.set_i(iota), v.splat_i(p.probes as i32 - 1));
+        let (iota, last_probe) = (v.lane_indices(), v.splat_i(p.probes as i32 - 1));
         let mut sum = Accum::zero();
         for g in (0..p.probes).step_by(V::N) {
             let i = v.min_i(v.add_i(iota, v.splat_i(g as i32)), last_probe);

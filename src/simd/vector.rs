@@ -197,6 +197,16 @@ pub(crate) trait Vector: Copy + Send + Sync + 'static {
     /// masked store where the set has it.
     fn store(self, out: &mut [u32], rgba: &Self::Ua);
 
+    /// Lane `j` holds `j`: a group's lane indices.
+    #[inline(always)]
+    fn lane_indices(self) -> Self::I {
+        let mut idx = Self::Ia::default();
+        for (j, i) in idx.as_mut().iter_mut().enumerate() {
+            *i = j as i32;
+        }
+        self.set_i(idx)
+    }
+
     /// Pixels from channel lanes (a 4 x N transpose): `out[k]` is lane `k`
     /// of `c[0]`, `c[1]`, `c[2]`, `c[3]`, for `k < N` (`out` holds at
     /// least `N`). Sets with in-lane shuffles override this lane-by-lane

@@ -215,11 +215,7 @@ pub(super) fn pixel_line_sums<V: Vector, WU: WrapAxis, WV: WrapAxis, D: TexelDec
 ) -> ([i32; 4], [i32; 4]) {
     let zero = v.splat_i(0);
     let (mut sa, mut sb) = ([zero; 4], [zero; 4]);
-    let mut iota = V::Ia::default();
-    for (j, i) in iota.as_mut().iter_mut().enumerate() {
-        *i = j as i32;
-    }
-    let iota = v.set_i(iota);
+    let iota = v.lane_indices();
     for g in (0..probes as i32).step_by(V::N) {
         let i = v.add_i(iota, v.splat_i(g));
         let keep = v.gt_bits_i(v.splat_i(probes as i32), i);
