@@ -111,13 +111,13 @@ impl Accum {
     /// The mean of `n` added texels rounded to RGBA8.
     #[inline(always)]
     pub fn mean_to_rgba8(self, n: u32) -> u32 {
-        unsafe {
+        // A mean of 15-bit channels (at most 32640) over 128 is at most
+        // 255, so f is in [0.5, 255.5].
+        let f = unsafe {
             let scale = _mm_set1_ps(1.0 / (n as f32 * (1 << BYTE_SHIFT) as f32));
-            let f = _mm_add_ps(_mm_mul_ps(_mm_cvtepi32_ps(self.0), scale), _mm_set1_ps(0.5));
-            let i = _mm_cvttps_epi32(f);
-            let p = _mm_packs_epi32(i, i);
-            _mm_cvtsi128_si32(_mm_packus_epi16(p, p)) as u32
-        }
+            _mm_add_ps(_mm_mul_ps(_mm_cvtepi32_ps(self.0), scale), _mm_set1_ps(0.5))
+        };
+        truncate_to_rgba8(f)
     }
 }
 
