@@ -10,13 +10,13 @@
 //! (lp_bld_sample.c lerps 8.8 fixed point). The f32 kernels stay the
 //! reference the fast path is tested against (tests/fast_path.rs).
 //!
-//! Lanes are `[r0 g0 b0 a0 | r1 g1 b1 a1]`: two texels per value. On
-//! x86_64 the value is one `__m128i` (`simd::sse2`) and every operation is SSE2 (the
-//! x86_64 baseline) but the rounding high product, which the token type
-//! `M` supplies ([`crate::simd::PairMath`]: `pmulhrsw` in SSE4.1 and wider
-//! roots, its exact SSE2 form otherwise). Elsewhere a portable `[i16; 8]`
-//! with the same integer semantics, so results are bit-identical on every
-//! target.
+//! Lanes are `[r0 g0 b0 a0 | r1 g1 b1 a1]`: two texels per value. On x86_64
+//! the value is one `__m128i` (`simd::sse2`) and every operation is SSE2
+//! (the x86_64 baseline) but the rounding high product, which the token
+//! type `M` supplies ([`crate::simd::PairMath`]: `pmulhrsw` in SSE4.1 and
+//! wider roots, its exact SSE2 form otherwise). Elsewhere a portable
+//! `[i16; 8]` with the same integer semantics, so results are
+//! bit-identical on every target.
 
 /// Fixed-point scale of one texel byte.
 pub const BYTE_SHIFT: i32 = crate::simd::BYTE_SHIFT;

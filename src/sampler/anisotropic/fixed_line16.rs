@@ -3,10 +3,10 @@
 //!
 //! A lane is one probe of a pixel's slot (the slots path,
 //! [`super::wide16`]; the pixel-per-lane lines are `super::lines` at
-//! sixteen lanes). Each lane does `line_on`'s f32 operations in the same order, steps its
-//! 16.16 coordinates with integer adds, and sums texels times integer
-//! weights with `vpmaddwd`, so the sums are exactly the scalar
-//! `line_sums` and every pixel is bit-identical to the scalar path
+//! sixteen lanes). Each lane does `line_on`'s f32 operations in the same
+//! order, steps its 16.16 coordinates with integer adds, and sums texels
+//! times integer weights with `vpmaddwd`, so the sums are exactly the
+//! scalar `line_sums` and every pixel is bit-identical to the scalar path
 //! (tests/fast_path.rs).
 //!
 //! The sums of one level are four vectors `[__m512i; 4]`: vector `q`'s

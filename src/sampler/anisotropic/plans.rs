@@ -75,10 +75,11 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     /// The run: each group of eight pixels planned at once (the last one
     /// over the run's padding, [`Run::pad_tail`]), then each pixel's
     /// probes; a group with a lane that needs a special case planned pixel
-    /// by pixel. With `wide16` (AVX-512, VNNI where `simd` has it) the probes of the planned groups
-    /// go sixteen lanes at a time instead: two planned groups one lane per
-    /// pixel where [`line_steps`] gives them steps
-    /// ([`Self::probe_lines16`]), else in slots ([`Self::run_avx512`]).
+    /// by pixel. With `wide16` (AVX-512, VNNI where `simd` has it) the
+    /// probes of the planned groups go sixteen lanes at a time instead: two
+    /// planned groups one lane per pixel where [`line_steps`] gives them
+    /// steps ([`Self::probe_lines16`]), else in slots
+    /// ([`Self::run_avx512`]).
     #[inline(always)]
     pub(super) fn run_planned<S: Simd, V: Vector>(&self, simd: S, sse: Sse41, v: V, wide16: Option<Avx512>, run: &Run, out: &mut [u32]) {
         let (mut p, mut q) = (Plans8::default(), Plans8::default());
