@@ -240,8 +240,8 @@ def main():
         "The grazing plane and the floor at one thread with the instruction set forced "
         "(`RenderOptions::isa`): `portable` scalar fixed point, `sse4.1` four lanes, `avx2` eight, `avx512` "
         "sixteen without VNNI, `avx512vnni` with it; sets this CPU lacks are left out (the bench names them as "
-        "skipped). Without AVX-512, aniso's fixed-point probe lines run one pixel at a time (eight probes per "
-        "round with AVX2).",
+        "skipped). Every set runs the same generic kernels (src/simd's `Vector` at its width): the mip "
+        "filters in groups of its width, aniso's probes one lane per pixel or in packed slots.",
         "",
         *paths_table(res),
         "",

@@ -34,13 +34,11 @@ use glam::{Vec2, Vec4};
 
 pub mod fixed_line;
 #[cfg(target_arch = "x86_64")]
-mod fixed_line16;
-#[cfg(target_arch = "x86_64")]
 mod lines;
 #[cfg(target_arch = "x86_64")]
 mod plans;
 #[cfg(target_arch = "x86_64")]
-mod wide16;
+mod slots;
 
 /// How far `eta` may sit above an integer and still count as it (SCENES.md).
 pub const PROBE_COUNT_SLACK: f32 = 1e-3;

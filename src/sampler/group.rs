@@ -58,12 +58,6 @@ impl<V: Vector> FixedGroup<V> {
         [self.a, self.b]
     }
 
-    /// A group from [`Self::parts`].
-    #[inline(always)]
-    pub(crate) fn from_parts(v: V, [a, b]: [V::I; 2]) -> Self {
-        Self { v, a, b }
-    }
-
     /// Pixel `k`: `self + (other - self) * w[k]`, weights in 1/32768 units
     /// in the i32 lanes of `w`.
     #[inline(always)]
@@ -74,6 +68,18 @@ impl<V: Vector> FixedGroup<V> {
             a: v.lerp16(self.a, other.a, v.shuffle_bytes(w, &PAIR[0])),
             b: v.lerp16(self.b, other.b, v.shuffle_bytes(w, &PAIR[1])),
         }
+    }
+
+    /// `other`'s pixels in the lanes `upper` (a comparison's lane mask)
+    /// sets, else this group's.
+    #[inline(always)]
+    pub(crate) fn select(self, upper: V::F, other: Self) -> Self {
+        // Pixel j of a block is i32 lanes 2j and 2j + 1 of `a` (j < 2) or
+        // of `b`: its mask lane twice.
+        let v = self.v;
+        let m = v.bits(upper);
+        let [ma, mb] = v.interleave_i(m, m);
+        Self { v, a: select_i(v, ma, other.a, self.a), b: select_i(v, mb, other.b, self.b) }
     }
 
     /// The pixels rounded to RGBA8, in pixel order
@@ -88,6 +94,12 @@ impl<V: Vector> FixedGroup<V> {
     pub(crate) fn add_to(self, acc: Accum, used: u32) -> Accum {
         acc.add_sums(self.v.pixel_sums(self.a, self.b, used))
     }
+}
+
+/// `a` in the i32 lanes whose `mask` lane is all ones, else `b`.
+#[inline(always)]
+fn select_i<V: Vector>(v: V, mask: V::I, a: V::I, b: V::I) -> V::I {
+    v.bits(v.select(v.bits_f(mask), v.bits_f(a), v.bits_f(b)))
 }
 
 /// The run's `u` and `v` of pixels `k..k + N`.

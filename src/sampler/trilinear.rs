@@ -12,13 +12,8 @@ use crate::simd::Simd;
 use super::group::{self, FixedGroup};
 #[cfg(target_arch = "x86_64")]
 use crate::simd::{Avx2, Avx512, Sse41, Vector};
-#[cfg(target_arch = "x86_64")]
-use std::arch::x86_64::__m256;
 use crate::texture::TexelDecode;
 use glam::{Vec2, Vec4};
-
-#[cfg(target_arch = "x86_64")]
-mod wide16;
 
 /// A mip filter. `LINEAR_TEXEL`: bilinear texels (else nearest);
 /// `LINEAR_MIP`: lerp two levels (else the nearest level). So
@@ -71,10 +66,10 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
         if let (true, Some(sse)) = (D::BYTES_ARE_LINEAR, simd.sse41()) {
             if let Some(avx2) = simd.avx2() {
                 // SAFETY: the Avx2 token proves the CPU has AVX2.
-                return unsafe { self.run_wide8(sse, avx2, simd.avx512(), run, out) };
+                return unsafe { self.run_avx2(sse, avx2, simd.avx512(), run, out) };
             }
             // SAFETY: the Sse41 token proves the CPU has SSE4.1.
-            return unsafe { self.run_wide(sse, run, out) };
+            return unsafe { self.run_sse41(sse, run, out) };
         }
         let _ = simd;
         self.shade_run_scalar(run, out);
@@ -84,121 +79,139 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
 impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const LINEAR_MIP: bool>
     MipKernel<'_, WU, WV, D, LINEAR_TEXEL, LINEAR_MIP>
 {
-    /// The filter over a run in groups of four pixels: when the four are
-    /// all magnified, or all use the same level (pair), their texels go
-    /// through [`group`]'s filters together; otherwise, and for the last
-    /// `n % 4` pixels, the scalar fixed-point filter. Both give the same
-    /// bits.
+    /// The run in groups of four pixels with SSE4.1 ([`Self::run_groups`]).
     #[cfg(target_arch = "x86_64")]
     #[inline]
     #[target_feature(enable = "sse4.1")]
-    fn run_wide(&self, sse: Sse41, run: &Run, out: &mut [u32]) {
-        let n = run.len().min(out.len());
-        let groups = n / 4 * 4;
-        for (g, o) in out[..groups].chunks_exact_mut(4).enumerate() {
-            self.group4(sse, run, 4 * g, None, o);
-        }
-        for (k, o) in out.iter_mut().enumerate().take(n).skip(groups) {
-            *o = self.filter::<FixedArith<Sse41>>(run.uv(k), &run.derivatives(k));
+    fn run_sse41(&self, sse: Sse41, run: &Run, out: &mut [u32]) {
+        self.run_groups(sse, sse.v4(), run, out);
+    }
+
+    /// The run in groups of eight pixels with AVX2, or sixteen where the
+    /// token proves AVX-512 ([`Self::run_groups`]).
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    unsafe fn run_avx2(&self, sse: Sse41, avx2: Avx2, avx512: Option<Avx512>, run: &Run, out: &mut [u32]) {
+        match avx512 {
+            // SAFETY: the Avx512 token proves AVX-512 F and BW.
+            Some(avx512) => unsafe { self.run_avx512(sse, avx512, run, out) },
+            None => self.run_groups(sse, avx2.v8(), run, out),
         }
     }
 
-    /// Pixels `k..k + 4` into `o`, with their clamped LODs when already
-    /// known (else computed here).
+    /// [`Self::run_groups`] sixteen pixels at a time.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2 (the token proves AVX-512 F and BW).
     #[cfg(target_arch = "x86_64")]
     #[inline]
-    #[target_feature(enable = "sse4.1")]
-    fn group4(&self, sse: Sse41, run: &Run, k: usize, lam: Option<[f32; 4]>, o: &mut [u32]) {
-        let v = sse.v4();
-        let lam = match lam.or_else(|| group::lambda(v, &self.lod, self.size, run, k).map(|l| v.to_fa(l))) {
-            Some(l) => l,
-            None => std::array::from_fn(|i| self.lod.lambda_texels(run.derivatives(k + i).to_texels(self.size))),
-        };
-        let (u, vc) = group::uv(v, run, k);
-        match self.uniform(v, v.set_f(lam), u, vc) {
-            Some(vals) => o.copy_from_slice(&vals.to_rgba8()),
-            None => {
-                for (i, o) in o.iter_mut().enumerate() {
-                    *o = self.filter_at::<FixedArith<Sse41>>(run.uv(k + i), lam[i]);
+    #[target_feature(enable = "avx2,avx512f,avx512bw")]
+    unsafe fn run_avx512(&self, sse: Sse41, avx512: Avx512, run: &Run, out: &mut [u32]) {
+        self.run_groups(sse, avx512.v16(), run, out);
+    }
+
+    /// The filter over a run in groups of `N` pixels, the last one over
+    /// the run's padding ([`Run::pad_tail`]; with four lanes the last
+    /// `n % 4` pixels one by one instead): a group whose pixels read
+    /// the same levels, or straddle one level ([`GroupRead`]), goes
+    /// through [`group`]'s filters together; any other as groups of four,
+    /// and a group of four that is not one pixel by pixel in the scalar
+    /// fixed-point filter. Every form gives the scalar path's bits.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn run_groups<V: Vector>(&self, sse: Sse41, v: V, run: &Run, out: &mut [u32]) {
+        let n = run.len().min(out.len());
+        // Four lanes gather texel by texel, so a last group of one to three
+        // pixels costs more than those pixels alone (thin triangles' spans).
+        let groups = if V::N == 4 { n / 4 * 4 } else { n.min(run.padded_len()) };
+        for (k, o) in out.iter_mut().enumerate().take(n).skip(groups) {
+            *o = self.filter_at::<FixedArith<Sse41>>(run.uv(k), self.lambda(&run.derivatives(k)));
+        }
+        for k in (0..groups).step_by(V::N) {
+            let lam = group::lambda(v, &self.lod, self.size, run, k);
+            let (u, vc) = group::uv(v, run, k);
+            let lam = match lam {
+                Some(l) => match self.uniform(v, l, u, vc) {
+                    Some(vals) => {
+                        v.store(&mut out[k..n], &vals.to_rgba8());
+                        continue;
+                    }
+                    None => Some(v.to_fa(l)),
+                },
+                None => None,
+            };
+            let mut rgba = V::Ua::default();
+            for (q, o) in rgba.as_mut().chunks_exact_mut(4).enumerate() {
+                let quad = lam.as_ref().map(|l| quad_of(l.as_ref(), q));
+                if V::N == 4 {
+                    self.pixels(run, k, quad, o);
+                } else {
+                    self.group4(sse, run, k + 4 * q, quad, o);
                 }
             }
-        }
-    }
-
-    /// [`Self::run_wide`] eight pixels at a time: a group whose eight
-    /// pixels are all magnified or share a level (pair) goes through the
-    /// eight-lane filters; any other as two groups of four with the LODs
-    /// already computed. With AVX-512 they go sixteen pixels at a time
-    /// instead ([`Self::run_wide16`]). The same bits as the four-lane form.
-    ///
-    /// # Safety
-    /// The CPU must have AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[inline]
-    #[target_feature(enable = "avx2")]
-    unsafe fn run_wide8(&self, sse: Sse41, avx2: Avx2, avx512: Option<Avx512>, run: &Run, out: &mut [u32]) {
-        if let Some(avx512) = avx512 {
-            // SAFETY: the Avx512 token proves AVX-512 F and BW.
-            return unsafe { self.run_wide16(sse, avx2, avx512, run, out) };
-        }
-        // SAFETY: this function runs with AVX2.
-        unsafe { self.run_wide8_groups(sse, avx2, run, out) };
-    }
-
-    /// [`Self::run_wide8`]'s groups of eight, the last one over the run's
-    /// padding ([`Run::pad_tail`]).
-    ///
-    /// # Safety
-    /// The CPU must have AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[inline]
-    #[target_feature(enable = "avx2")]
-    unsafe fn run_wide8_groups(&self, sse: Sse41, avx2: Avx2, run: &Run, out: &mut [u32]) {
-        let n = run.len().min(out.len());
-        let v = avx2.v8();
-        for k in (0..n.min(run.padded_len())).step_by(8) {
-            let mut rgba = [0; 8];
-            // SAFETY: this function runs with AVX2.
-            unsafe { self.group8(sse, avx2, run, k, group::lambda(v, &self.lod, self.size, run, k), &mut rgba) };
             v.store(&mut out[k..n], &rgba);
         }
     }
 
-    /// Pixels `k..k + 8` into `o` with their clamped LODs `lam8` (`None`
-    /// when a lane needs a special case): eight lanes at once when they all
-    /// read the same levels, else as two groups of four.
-    ///
-    /// # Safety
-    /// The CPU must have AVX2.
+    /// Pixels `k..k + 4` into `o` four lanes at once, with their clamped
+    /// LODs when already known (else computed here), or pixel by pixel
+    /// when they do not go together.
     #[cfg(target_arch = "x86_64")]
-    #[inline]
-    #[target_feature(enable = "avx2")]
-    unsafe fn group8(&self, sse: Sse41, avx2: Avx2, run: &Run, k: usize, lam8: Option<__m256>, o: &mut [u32]) {
-        let v = avx2.v8();
-        if let Some(l8) = lam8 {
-            let (u, vc) = group::uv(v, run, k);
-            if let Some(vals) = self.uniform(v, l8, u, vc) {
-                o.copy_from_slice(&vals.to_rgba8());
-                return;
-            }
+    #[inline(always)]
+    fn group4(&self, sse: Sse41, run: &Run, k: usize, lam: Option<[f32; 4]>, o: &mut [u32]) {
+        let v = sse.v4();
+        let lam = match lam {
+            Some(l) => Some(l),
+            None => group::lambda(v, &self.lod, self.size, run, k).map(|l| v.to_fa(l)),
+        };
+        let (u, vc) = group::uv(v, run, k);
+        let vals = match lam {
+            Some(l) => self.uniform(v, v.set_f(l), u, vc),
+            None => None,
+        };
+        match vals {
+            Some(vals) => o.copy_from_slice(&vals.to_rgba8()),
+            None => self.pixels(run, k, lam, o),
         }
-        let lam = lam8.map(|l| v.to_fa(l));
-        let (lo, hi) = o.split_at_mut(4);
-        self.group4(sse, run, k, lam.map(|l| [l[0], l[1], l[2], l[3]]), lo);
-        self.group4(sse, run, k + 4, lam.map(|l| [l[4], l[5], l[6], l[7]]), hi);
     }
 
-    /// A group with clamped LODs `lam` when all its pixels are magnified or
-    /// share the level (pair) the filter reads; else `None`.
+    /// Pixels `k..k + 4` into `o` one at a time in the scalar fixed-point
+    /// filter, with their clamped LODs when already known.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn pixels(&self, run: &Run, k: usize, lam: Option<[f32; 4]>, o: &mut [u32]) {
+        for (i, o) in o.iter_mut().enumerate() {
+            let lambda = match lam {
+                Some(l) => l[i],
+                None => self.lambda(&run.derivatives(k + i)),
+            };
+            *o = self.filter_at::<FixedArith<Sse41>>(run.uv(k + i), lambda);
+        }
+    }
+
+    /// A group with clamped LODs `lam` when its pixels read the same
+    /// levels or straddle one level ([`group_read`]); else `None`.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     fn uniform<V: Vector>(&self, v: V, lam: V::F, u: V::F, vc: V::F) -> Option<FixedGroup<V>> {
         let last = self.texels.last_level();
-        Some(match group_levels::<LINEAR_MIP>(v.to_fa(lam).as_ref(), last)? {
-            GroupLevels::One(l) => self.texel_group(v, l, u, vc),
-            GroupLevels::Pair(l) => {
-                let w = group::weight_units(v, v.sub(v.min(lam, v.splat(last as f32)), v.splat(l as f32)));
+        // A lerped pixel's weight: min(lam, last) minus its first level.
+        let capped = v.min(lam, v.splat(last as f32));
+        Some(match group_read::<V, LINEAR_MIP>(v, lam, last)? {
+            GroupRead::Same(GroupLevels::One(l)) => self.texel_group(v, l, u, vc),
+            GroupRead::Same(GroupLevels::Pair(l)) => {
+                let w = group::weight_units(v, v.sub(capped, v.splat(l as f32)));
                 self.texel_group(v, l, u, vc).lerp(self.texel_group(v, l + 1, u, vc), w)
+            }
+            GroupRead::Straddle { first: l, upper, level } => {
+                let (a, b) = (self.texel_group(v, l, u, vc), self.texel_group(v, l + 1, u, vc));
+                let c = self.texel_group(v, l + 2, u, vc);
+                let w = group::weight_units(v, v.sub(capped, level));
+                a.select(upper, b).lerp(b.select(upper, c), w)
             }
         })
     }
@@ -335,32 +348,76 @@ impl GroupLevels {
     }
 }
 
-/// What a group with clamped LODs `lam` (from `LodParams`) reads, when all
-/// its pixels read the same levels (GL 4.6 section 8.14.3 with the
-/// magnification switch at 0, `lam` capped at the last level); `None` when
-/// they differ and the group takes the per-pixel filter. The one rule for
-/// the four- and eight-lane groups.
+/// What a group of pixels reads together (see [`group_read`]).
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy)]
+enum GroupRead<F> {
+    /// The same level (pair) for every pixel.
+    Same(GroupLevels),
+    /// A linear mip filter's pixels straddling a level: pixel `j` reads
+    /// the pair from `level[j]`, which is `first + 1` where lane `j` of
+    /// `upper` is set, else `first`; `first + 2` is at most the last level.
+    Straddle { first: usize, upper: F, level: F },
+}
+
+/// What a group with clamped LODs `lam` (from `LodParams`: finite) reads
+/// under GL 4.6 section 8.14.3 (the magnification switch at 0, `lam`
+/// capped at the last level): the same levels for every pixel, or (linear
+/// mip filters) pairs that straddle one level, unless each group of four
+/// reads one pair, which as groups of four is fewer texel filters than the
+/// straddle's three at the full width (with nearest-level filters, as
+/// pixels or groups of four, the straddle's two were slower too); else
+/// `None`, and the group goes as groups of four. The one rule for the
+/// groups of every width, each lane the scalar [`MipKernel::level_plan`]'s
+/// comparisons and truncations.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn group_levels<const LINEAR_MIP: bool>(lam: &[f32], last: usize) -> Option<GroupLevels> {
-    if lam.iter().all(|&l| l <= 0.0) {
-        return Some(GroupLevels::One(0));
+fn group_read<V: Vector, const LINEAR_MIP: bool>(v: V, lam: V::F, last: usize) -> Option<GroupRead<V::F>> {
+    let minified = v.lt_bits(v.splat(0.0), lam);
+    if minified == 0 {
+        return Some(GroupRead::Same(GroupLevels::One(0)));
     }
-    if !lam.iter().all(|&l| l > 0.0) {
+    if minified != V::ALL {
         return None;
     }
-    let capped = |l: f32| l.min(last as f32);
-    if LINEAR_MIP {
-        // lam > 0, so the conversion is exact truncation.
-        let lvl = capped(lam[0]) as usize;
-        if !lam.iter().all(|&l| capped(l) as usize == lvl) {
-            return None;
-        }
-        Some(if lvl >= last { GroupLevels::One(last) } else { GroupLevels::Pair(lvl) })
+    let capped = v.min(lam, v.splat(last as f32));
+    // lam > 0, so truncation is `as usize`; nearest_level is
+    // ceil_positive(x + 0.5) - 1, at least 0 (a true comparison is -1).
+    let level = if LINEAR_MIP {
+        v.to_int(capped)
     } else {
-        let lvl = nearest_level(capped(lam[0]));
-        lam.iter().all(|&l| nearest_level(capped(l)) == lvl).then_some(GroupLevels::One(lvl))
+        let x = v.add(capped, v.splat(0.5));
+        let t = v.to_int(x);
+        let ceil = v.sub_i(t, v.bits(v.lt_mask(v.to_float(t), x)));
+        v.max_i(v.sub_i(ceil, v.splat_i(1)), v.splat_i(0))
+    };
+    let levels = v.to_ia(level);
+    let (lo, hi) = levels.as_ref().iter().fold((i32::MAX, i32::MIN), |(lo, hi), &l| (lo.min(l), hi.max(l)));
+    let (lo, hi) = (lo as usize, hi as usize);
+    if lo == hi {
+        return Some(GroupRead::Same(if !LINEAR_MIP {
+            GroupLevels::One(lo)
+        } else if lo < last {
+            GroupLevels::Pair(lo)
+        } else {
+            GroupLevels::One(last)
+        }));
     }
+    if !LINEAR_MIP || hi > lo + 1 || lo + 2 > last {
+        return None;
+    }
+    if V::N > 4 && levels.as_ref().chunks_exact(4).all(|q| q.iter().all(|&l| l == q[0])) {
+        return None;
+    }
+    let level = v.to_float(level);
+    Some(GroupRead::Straddle { first: lo, upper: v.lt_mask(v.splat(lo as f32), level), level })
+}
+
+/// Lanes `4q..4q + 4` of a group's values.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn quad_of(l: &[f32], q: usize) -> [f32; 4] {
+    [l[4 * q], l[4 * q + 1], l[4 * q + 2], l[4 * q + 3]]
 }
 
 /// GL's nearest level for `lambda > 0`: `d = ceil(lambda + 0.5) - 1`

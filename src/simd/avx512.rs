@@ -3,7 +3,7 @@
 //! from the [`Avx512Vnni`] token.
 
 use super::{Avx512, Avx512Vnni};
-use super::vector::{BYTE_SHIFT, PAIR, Vector};
+use super::vector::{BYTE_SHIFT, Vector};
 use std::arch::x86_64::*;
 
 /// Sixteen lanes, made from the proof `K` ([`Avx512`], or [`Avx512Vnni`]
@@ -371,13 +371,12 @@ impl<K: Avx512Proof> Vector for V16<K> {
     }
 }
 
-/// The sixteen-lane operations of the anisotropic probe sums, which the
-/// narrower sets do not have.
+/// [`Vector::pixel_sums`]' steps.
 impl<K: Avx512Proof> V16<K> {
     /// The pixels of the fixed-point values `(a, b)` as RGBA i32 lanes:
     /// entry `r` holds pixel `4b + r` in block `b`.
     #[inline(always)]
-    pub(crate) fn widen(self, a: __m512i, b: __m512i) -> [__m512i; 4] {
+    fn widen(self, a: __m512i, b: __m512i) -> [__m512i; 4] {
         // Per block b, the low four i16 of `a` are pixel 4b, the high four
         // pixel 4b + 1; of `b`, pixels 4b + 2 and 4b + 3.
         unsafe {
@@ -390,7 +389,7 @@ impl<K: Avx512Proof> V16<K> {
     /// RGBA i32 lanes, counting pixel `q` only where bit `q` of `keep` is
     /// set.
     #[inline(always)]
-    pub(crate) fn block_sums(self, a: __m512i, b: __m512i, keep: u16) -> __m512i {
+    fn block_sums(self, a: __m512i, b: __m512i, keep: u16) -> __m512i {
         let [w0, w1, w2, w3] = self.widen(a, b);
         // A pixel's kept bit becomes the four channel bits of its i32 lane b.
         unsafe {
@@ -398,26 +397,6 @@ impl<K: Avx512Proof> V16<K> {
             let (p2, p3) = (_mm512_maskz_mov_epi32(channel_bits(keep, 2), w2), _mm512_maskz_mov_epi32(channel_bits(keep, 3), w3));
             _mm512_add_epi32(_mm512_add_epi32(p0, p1), _mm512_add_epi32(p2, p3))
         }
-    }
-
-    /// Pixel `k` of `(c, d)` where bit `k` of `pick` is set, else of `(a, b)`.
-    #[inline(always)]
-    pub(crate) fn select_pixels(self, [a, b]: [__m512i; 2], [c, d]: [__m512i; 2], pick: u16) -> [__m512i; 2] {
-        // The pixels' bits as all-ones i32 lanes, spread to their channels'
-        // i16 lanes as the weights are ([`PAIR`]).
-        unsafe {
-            let lanes = _mm512_maskz_mov_epi32(pick, _mm512_set1_epi32(-1));
-            let first = _mm512_movepi16_mask(self.shuffle_bytes(lanes, &PAIR[0]));
-            let second = _mm512_movepi16_mask(self.shuffle_bytes(lanes, &PAIR[1]));
-            [_mm512_mask_blend_epi16(first, a, c), _mm512_mask_blend_epi16(second, b, d)]
-        }
-    }
-
-    /// Lanes 0..8 and 8..16 of `x` (AVX-512 F has no 256-bit extract of
-    /// f32 lanes without DQ, so through the f64 one).
-    #[inline(always)]
-    pub(crate) fn halves(self, x: __m512) -> (__m256, __m256) {
-        unsafe { (_mm512_castps512_ps256(x), _mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(x)))) }
     }
 }
 

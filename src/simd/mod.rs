@@ -302,8 +302,6 @@ mod sse41;
 #[cfg(target_arch = "x86_64")]
 mod x86;
 #[cfg(target_arch = "x86_64")]
-pub(crate) use avx512::V16;
-#[cfg(target_arch = "x86_64")]
 pub(crate) use x86::{Avx2, Avx512, Avx512Vnni, Sse41};
 
 #[cfg(test)]

@@ -335,8 +335,12 @@ impl Vector for V4 {
     }
     #[inline(always)]
     fn store(self, out: &mut [u32], rgba: &[u32; 4]) {
-        let n = out.len().min(4);
-        out[..n].copy_from_slice(&rgba[..n]);
+        // A whole group as one copy of four; a copy of a variable length
+        // would be a memmove call.
+        match out.get_mut(..4) {
+            Some(four) => four.copy_from_slice(rgba),
+            None => store_tail(out, rgba),
+        }
     }
     #[inline(always)]
     fn store_pixels(self, c: [__m128; 4], out: &mut [Vec4]) {
@@ -361,6 +365,14 @@ impl Vector for V4 {
             _mm_storeu_ps(o, _mm_unpacklo_ps(c[0], c[1]));
             _mm_storeu_ps(o.add(4), _mm_unpackhi_ps(c[0], c[1]));
         }
+    }
+}
+
+/// The first `out.len()` (below four) of `rgba` into `out`, one by one.
+#[inline(always)]
+fn store_tail(out: &mut [u32], rgba: &[u32; 4]) {
+    for (k, o) in out.iter_mut().enumerate().take(3) {
+        *o = rgba[k];
     }
 }
 

@@ -30,20 +30,20 @@ use crate::texture::{Level, TexelDecode};
 /// What the lanes' probes read, one pixel per lane, from the plans of
 /// eight pixels at once (`Plans8`'s arrays).
 pub(super) struct LanePlans<V: Vector> {
-    u: V::F,
-    v: V::F,
-    span_u: V::F,
-    span_v: V::F,
+    pub(super) u: V::F,
+    pub(super) v: V::F,
+    pub(super) span_u: V::F,
+    pub(super) span_v: V::F,
     /// `1 / (N - 1)`, 0 for one probe.
-    step: V::F,
+    pub(super) step: V::F,
     /// `N - 1`.
-    last_probe: V::I,
+    pub(super) last_probe: V::I,
     /// The level lerp weight (0 for one level).
-    weight: V::F,
+    pub(super) weight: V::F,
     /// `1 / (N * 128)`.
     scale: V::F,
     /// The levels every lane reads (`Plans8::level`).
-    level: i32,
+    pub(super) level: i32,
 }
 
 impl<V: Vector> LanePlans<V> {
@@ -82,6 +82,37 @@ impl<V: Vector> LanePlans<V> {
     }
 }
 
+impl<V: Vector> LanePlans<V> {
+    /// Slots of `width` lanes (a power of two): lane `l` holds pixel
+    /// `j + l / width` of `p` (`j < 8`, so every pixel is in the padded
+    /// arrays), all reading `p.level[j]` (the slot layout, `super::slots`).
+    #[inline(always)]
+    pub(super) fn of_slots(v: V, p: &Plans8, j: usize, width: usize) -> Self {
+        let shift = width.trailing_zeros();
+        Self {
+            u: slotted(v, &p.u, j, shift),
+            v: slotted(v, &p.v, j, shift),
+            span_u: slotted(v, &p.span_u, j, shift),
+            span_v: slotted(v, &p.span_v, j, shift),
+            step: slotted(v, &p.step, j, shift),
+            last_probe: v.to_int(slotted(v, &p.last_probe, j, shift)),
+            weight: slotted(v, &p.weight, j, shift),
+            scale: slotted(v, &p.scale, j, shift),
+            level: p.level[j],
+        }
+    }
+}
+
+/// Lane `l` holds `c[j + (l >> shift)]`.
+#[inline(always)]
+fn slotted<V: Vector>(v: V, c: &[f32; 12], j: usize, shift: u32) -> V::F {
+    let mut lanes = V::Fa::default();
+    for (l, x) in lanes.as_mut().iter_mut().enumerate() {
+        *x = c[(j + (l >> shift)).min(c.len() - 1)];
+    }
+    v.set_f(lanes)
+}
+
 /// Lanes `0..8` from `a`, the rest from `b`.
 #[inline(always)]
 fn joined<V: Vector>(v: V, a: &[f32; 12], b: &[f32; 12]) -> V::F {
@@ -113,10 +144,24 @@ pub(super) fn line_steps(plans: &[&Plans8], lanes_of: fn(u32) -> u32) -> Option<
 /// One level's lines of the lanes (`fixed_line::Line` per lane) and the
 /// lanes whose lines are inside the limits.
 #[derive(Clone, Copy)]
-struct Lines<V: Vector> {
+pub(super) struct Lines<V: Vector> {
     start: [V::I; 2],
     step: [V::I; 2],
-    inside: u32,
+    pub(super) inside: u32,
+}
+
+impl<V: Vector> Lines<V> {
+    /// The coordinates of each lane's probe `i` (per lane).
+    #[inline(always)]
+    pub(super) fn advanced(&self, v: V, i: V::I) -> [V::I; 2] {
+        [v.add_i(self.start[0], v.mul_i(i, self.step[0])), v.add_i(self.start[1], v.mul_i(i, self.step[1]))]
+    }
+
+    /// The step of `k` probes (per lane).
+    #[inline(always)]
+    pub(super) fn scaled_step(&self, v: V, k: V::I) -> [V::I; 2] {
+        [v.mul_i(self.step[0], k), v.mul_i(self.step[1], k)]
+    }
 }
 
 /// One axis of `fixed_line::line_on`, lane by lane: the 16.16 start (with
@@ -139,7 +184,7 @@ fn line_axis<V: Vector>(v: V, c: V::F, s: V::F, step: V::F, n: u32, period: Opti
 
 /// `fixed_line::line_in` lane by lane on `level`.
 #[inline(always)]
-fn lines_on<V: Vector, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+pub(super) fn lines_on<V: Vector, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
     v: V,
     t: &Texels<'_, WU, WV, D>,
     level: &Level,
@@ -165,7 +210,7 @@ fn block_entry<V: Vector>(v: V, q: i32) -> V::I {
 /// added into `sums` for the lanes in `keep`: `fixed_line::line_sums`'
 /// body per lane.
 #[inline(always)]
-fn line_probe<V: Vector, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+pub(super) fn line_probe<V: Vector, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
     v: V,
     t: &Texels<'_, WU, WV, D>,
     level: &Level,
@@ -284,12 +329,18 @@ fn pixels_in_order<V: Vector>(v: V, [m0, m1, m2, m3]: [V::I; 4]) -> V::Ua {
 
 /// Per-lane RGBA sums of float probes, entry `r`'s block `b` holding
 /// lane `4b + r` (as `Vector::widen16` gives a `FixedGroup`'s pixels).
-struct ProbeSums<V: Vector>([V::I; 4]);
+pub(super) struct ProbeSums<V: Vector>(pub(super) [V::I; 4]);
 
 impl<V: Vector> ProbeSums<V> {
+    /// Zero sums.
+    #[inline(always)]
+    pub(super) fn new(v: V) -> Self {
+        Self([v.splat_i(0); 4])
+    }
+
     /// Adds the pixels of `g` whose bit in `keep` is set.
     #[inline(always)]
-    fn add(&mut self, v: V, g: FixedGroup<V>, keep: u32) {
+    pub(super) fn add(&mut self, v: V, g: FixedGroup<V>, keep: u32) {
         let [a, b] = g.parts();
         let ((p0, p1), (p2, p3)) = (v.widen16(a), v.widen16(b));
         for (r, (s, x)) in self.0.iter_mut().zip([p0, p1, p2, p3]).enumerate() {
@@ -324,13 +375,25 @@ pub(super) fn probe_levels<V: Vector, WU: WrapAxis, WV: WrapAxis, D: TexelDecode
     u: V::F,
     vc: V::F,
 ) -> FixedGroup<V> {
+    match levels_of(t, level) {
+        (a, None) => group::bilinear(v, t, a, u, vc),
+        (a, Some(b)) => group::bilinear(v, t, a, u, vc).lerp(group::bilinear(v, t, b, u, vc), w),
+    }
+}
+
+/// The levels that `level` names (as [`Plans8::level`]): level 0 for -1,
+/// else `level` alone when it is the last, else it and the next.
+#[inline(always)]
+pub(super) fn levels_of<'a, WU: WrapAxis, WV: WrapAxis, D: TexelDecode>(
+    t: &Texels<'a, WU, WV, D>,
+    level: i32,
+) -> (&'a Level, Option<&'a Level>) {
     if level < 0 {
-        group::bilinear(v, t, t.level(0), u, vc)
+        (t.level(0), None)
     } else if level as usize >= t.last_level() {
-        group::bilinear(v, t, t.level(level as usize), u, vc)
+        (t.level(level as usize), None)
     } else {
-        let l = level as usize;
-        group::bilinear(v, t, t.level(l), u, vc).lerp(group::bilinear(v, t, t.level(l + 1), u, vc), w)
+        (t.level(level as usize), Some(t.level(level as usize + 1)))
     }
 }
 
@@ -352,11 +415,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         // as the scalar path does.
         let zero = v.splat_i(0);
         let several = v.gt_bits_i(p.last_probe, zero);
-        let (first, second) = match p.level {
-            l if l < 0 => (t.level(0), None),
-            l if l as usize >= t.last_level() => (t.level(l as usize), None),
-            l => (t.level(l as usize), Some(t.level(l as usize + 1))),
-        };
+        let (first, second) = levels_of(t, p.level);
         let first_lines = lines_on(v, t, first, p);
         let second_lines = match second {
             Some(level) => Some((level, lines_on(v, t, level, p))),
@@ -384,7 +443,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
                 return fixed;
             }
         }
-        let mut sums = ProbeSums([zero; 4]);
+        let mut sums = ProbeSums::new(v);
         for i in 0..steps as i32 {
             // probe_at: uv + span * (i * step - 0.5), the index capped at
             // each lane's last probe.

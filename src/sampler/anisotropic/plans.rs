@@ -9,9 +9,9 @@
 //! [`plan`](super::plan) and [`AnisoKernel::plan_for`] in the same order,
 //! so the plans, and the pixels, are bit-identical to the scalar path's
 //! (tests/fast_path.rs). A planned group then takes its probes one lane
-//! per pixel ([`super::lines`]) where they suit it, else pixel by pixel
-//! with each pixel's probes a lane each; with AVX-512, sixteen lanes at a
-//! time instead (the same lines at sixteen lanes, or `wide16`'s slots).
+//! per pixel ([`super::lines`]) where they suit it, else in slots of
+//! lanes per pixel ([`super::slots`]); with AVX-512, two planned groups
+//! sixteen lanes at a time.
 
 use super::super::fixed::BYTE_SHIFT;
 use super::super::mode::LodModel;
@@ -20,27 +20,15 @@ use super::super::group;
 use crate::simd::{Avx2, Avx512, Avx512Vnni, Simd, Sse41, Vector};
 use super::super::wrap::WrapAxis;
 use super::lines::{LanePlans, line_steps, pixel_line_sums};
-use super::wide16::slot_lanes;
+use super::slots::slot_cost;
 use super::{AnisoKernel, AnisoPlan, PROBE_COUNT_SLACK};
 use crate::texture::TexelDecode;
 use glam::Vec2;
 
-/// The lanes a pixel of `probes` probes takes in
-/// [`AnisoKernel::probes_lanes`]: whole rounds of the lane width.
-fn lane_rounds<V: Vector>(probes: u32) -> u32 {
-    probes.div_ceil(V::N as u32) * V::N as u32
-}
-
-/// The plans of eight pixels and their clamped LODs, and what the
-/// sixteen-lane probe groups read per pixel, one array per quantity
-/// (padded with zeros so four pixels from any of the eight load at once).
+/// What the probes of eight planned pixels read, one array per quantity
+/// (padded with zeros so the slots of any of the eight read inside).
 #[derive(Default)]
 pub(super) struct Plans8 {
-    /// The whole plans and clamped LODs, for the eight-lane probes; only
-    /// filled when [`AnisoKernel::plans8`] is asked for them (the
-    /// sixteen-lane groups read the arrays below).
-    pub(super) plan: [AnisoPlan; 8],
-    pub(super) lambda: [f32; 8],
     /// Each pixel's probe count N.
     pub(super) probes: [u32; 8],
     /// The levels the probes read: -1 for level 0 (magnified), else the
@@ -73,13 +61,11 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
     }
 
     /// The run: each group of eight pixels planned at once (the last one
-    /// over the run's padding, [`Run::pad_tail`]), then each pixel's
-    /// probes; a group with a lane that needs a special case planned pixel
-    /// by pixel. With `wide16` (AVX-512, VNNI where `simd` has it) the
-    /// probes of the planned groups go sixteen lanes at a time instead: two
-    /// planned groups one lane per pixel where [`line_steps`] gives them
-    /// steps ([`Self::probe_lines16`]), else in slots
-    /// ([`Self::run_avx512`]).
+    /// over the run's padding, [`Run::pad_tail`]), then their probes
+    /// ([`Self::planned_probes`]); a group with a lane that needs a special
+    /// case planned pixel by pixel. With `wide16` (AVX-512, VNNI where
+    /// `simd` has it) two planned groups go sixteen lanes at a time instead
+    /// ([`Self::pair16`]).
     #[inline(always)]
     pub(super) fn run_planned<S: Simd, V: Vector>(&self, simd: S, sse: Sse41, v: V, wide16: Option<Avx512>, run: &Run, out: &mut [u32]) {
         let (mut p, mut q) = (Plans8::default(), Plans8::default());
@@ -87,50 +73,25 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         let end = n.min(run.padded_len());
         let mut k = 0;
         while k < end {
-            let planned = self.plans(v, run, k, &mut p, wide16.is_none());
-            if let (Some(avx512), true) = (wide16, planned && k + 8 < end && self.plans(v, run, k + 8, &mut q, false)) {
-                // Sixteen planned pixels: one lane each where they suit
-                // it, else each eight in slots.
-                // SAFETY (both blocks): the Avx512 token proves the CPU
-                // has AVX-512 F and BW, and AVX2.
-                let rgba = if let Some(steps) = line_steps(&[&p, &q], slot_lanes) {
-                    match simd.vnni() {
-                        Some(vnni) => unsafe { self.probe_lines16_vnni(vnni, &p, &q, steps) },
-                        None => unsafe { self.probe_lines16(avx512, &p, &q, steps) },
-                    }
-                } else {
-                    let mut rgba = [0; 16];
-                    unsafe { self.run_avx512(simd, avx512, &p, &mut rgba[..8]) };
-                    unsafe { self.run_avx512(simd, avx512, &q, &mut rgba[8..]) };
-                    rgba
+            let planned = self.plans(v, run, k, &mut p);
+            if let (Some(avx512), true) = (wide16, planned && k + 8 < end && self.plans(v, run, k + 8, &mut q)) {
+                // SAFETY (both): the Avx512 token proves the CPU has
+                // AVX-512 F and BW, and AVX2; the Avx512Vnni one VNNI too.
+                let rgba = match simd.vnni() {
+                    Some(vnni) => unsafe { self.pair16_vnni(vnni, &p, &q) },
+                    None => unsafe { self.pair16(avx512, &p, &q) },
                 };
                 avx512.v16().store(&mut out[k..n], &rgba);
                 k += 16;
                 continue;
             }
             let mut rgba = [0; 8];
-            match (planned, wide16) {
-                // SAFETY: as above.
-                (true, Some(avx512)) => unsafe { self.run_avx512(simd, avx512, &p, &mut rgba) },
-                (true, None) => match line_steps(&[&p], lane_rounds::<V>) {
-                    // Eight pixels one lane each.
-                    Some(steps) => {
-                        for at in (0..8).step_by(V::N) {
-                            let lanes = self.probe_lines(v, &LanePlans::of(v, &p, at), steps);
-                            rgba[at..at + V::N].copy_from_slice(lanes.as_ref());
-                        }
-                    }
-                    None => {
-                        for (j, o) in rgba.iter_mut().enumerate().take(n - k) {
-                            *o = self.probes_lanes(sse, v, run.uv(k + j), &p.plan[j], p.lambda[j]);
-                        }
-                    }
-                },
-                (false, _) => {
-                    for (j, o) in rgba.iter_mut().enumerate().take(n - k) {
-                        let (plan, lambda) = self.plan_for(&run.derivatives(k + j));
-                        *o = self.probes_lanes(sse, v, run.uv(k + j), &plan, lambda);
-                    }
+            if planned {
+                self.planned_probes(v, &p, &mut rgba);
+            } else {
+                for (j, o) in rgba.iter_mut().enumerate().take(n - k) {
+                    let (plan, lambda) = self.plan_for(&run.derivatives(k + j));
+                    *o = self.probes_lanes(sse, v, run.uv(k + j), &plan, lambda);
                 }
             }
             let m = (n - k).min(8);
@@ -139,20 +100,19 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         }
     }
 
-    /// Writes the plans of pixels `k..k + 8` as [`Self::plan_for`] makes
-    /// them into `out` (the whole [`AnisoPlan`]s and clamped LODs only when
-    /// `whole`), `N` at a time, or returns false when a lane is not the
-    /// common case: the Exact model (an SVD per pixel), a NaN or infinite
-    /// entry or column length, or a `rho_max / eta` whose logarithm leaves
-    /// the table (zero, subnormal).
+    /// Writes what the probes of pixels `k..k + 8` read, planned as
+    /// [`Self::plan_for`] plans them, into `out`, `N` at a time, or
+    /// returns false when a lane is not the common case: the Exact model
+    /// (an SVD per pixel), a NaN or infinite entry or column length, or a
+    /// `rho_max / eta` whose logarithm leaves the table (zero, subnormal).
     #[inline(always)]
-    fn plans<V: Vector>(&self, v: V, run: &Run, k: usize, out: &mut Plans8, whole: bool) -> bool {
+    fn plans<V: Vector>(&self, v: V, run: &Run, k: usize, out: &mut Plans8) -> bool {
         const { assert!(8 % V::N == 0, "a group of eight is whole vectors") };
         if self.lod.model == LodModel::Exact || k + 8 > RUN_LEN {
             return false;
         }
         for c in (0..8).step_by(V::N) {
-            if !self.plan_lanes(v, run, k + c, c, out, whole) {
+            if !self.plan_lanes(v, run, k + c, c, out) {
                 return false;
             }
         }
@@ -161,7 +121,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
 
     /// [`Self::plans`] of pixels `at..at + N` into entries `c..c + N`.
     #[inline(always)]
-    fn plan_lanes<V: Vector>(&self, v: V, run: &Run, at: usize, c: usize, out: &mut Plans8, whole: bool) -> bool {
+    fn plan_lanes<V: Vector>(&self, v: V, run: &Run, at: usize, c: usize, out: &mut Plans8) -> bool {
         let (size_u, size_v) = (v.splat(self.size.x), v.splat(self.size.y));
         // to_texels: the Jacobian in level-0 texels.
         let dudx = v.mul(v.load(&run.dudx, at), size_u);
@@ -209,14 +169,6 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         for (o, &p) in out.probes[c..c + V::N].iter_mut().zip(probes.as_ref()) {
             *o = p as u32;
         }
-        if whole {
-            let (eta, lambda, su, sv) = (v.to_fa(eta), v.to_fa(lambda), v.to_fa(span_u), v.to_fa(span_v));
-            for j in 0..V::N {
-                let span = Vec2::new(su.as_ref()[j], sv.as_ref()[j]);
-                out.plan[c + j] = AnisoPlan { eta: eta.as_ref()[j], probes: probes.as_ref()[j] as u32, lambda: lambda.as_ref()[j], span };
-            }
-            put(v, &mut out.lambda, c, clamped);
-        }
         // What the probe groups read: probe_at's terms and the levels of
         // GroupLevels::linear_mip, lane by lane.
         put(v, &mut out.u, c, v.load(&run.u, at));
@@ -238,27 +190,57 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode> AnisoKernel<'_, WU, WV, D> {
         true
     }
 
-    /// The sixteen pixels planned in `p` and `q` one lane each
-    /// ([`Self::probe_lines`] at sixteen lanes), in pixel order.
+    /// The eight pixels planned in `p` one lane each where
+    /// [`line_steps`] gives them steps, else in slots.
+    #[inline(always)]
+    fn planned_probes<V: Vector>(&self, v: V, p: &Plans8, rgba: &mut [u32; 8]) {
+        match line_steps(&[p], slot_cost::<V>) {
+            Some(steps) => {
+                for at in (0..8).step_by(V::N) {
+                    let lanes = self.probe_lines(v, &LanePlans::of(v, p, at), steps);
+                    rgba[at..at + V::N].copy_from_slice(lanes.as_ref());
+                }
+            }
+            None => self.run_slots(v, p, rgba),
+        }
+    }
+
+    /// The sixteen pixels planned in `p` and `q` (`v` of sixteen lanes),
+    /// in pixel order: one lane each where [`line_steps`] gives them
+    /// steps, else each eight in slots.
+    #[inline(always)]
+    fn pair_probes<V: Vector>(&self, v: V, p: &Plans8, q: &Plans8) -> [u32; 16] {
+        const { assert!(V::N == 16, "a pair of eight is sixteen lanes") };
+        if let Some(steps) = line_steps(&[p, q], slot_cost::<V>) {
+            let lanes = self.probe_lines(v, &LanePlans::of_pair(v, p, q), steps);
+            let mut rgba = [0; 16];
+            rgba.copy_from_slice(lanes.as_ref());
+            return rgba;
+        }
+        let mut rgba = [0; 16];
+        self.run_slots(v, p, &mut rgba[..8]);
+        self.run_slots(v, q, &mut rgba[8..]);
+        rgba
+    }
+
+    /// [`Self::pair_probes`] with AVX-512.
     ///
     /// # Safety
     /// The CPU must have AVX2 (the token proves AVX-512 F and BW).
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw")]
-    unsafe fn probe_lines16(&self, avx512: Avx512, p: &Plans8, q: &Plans8, steps: u32) -> [u32; 16] {
-        let v = avx512.v16();
-        self.probe_lines(v, &LanePlans::of_pair(v, p, q), steps)
+    unsafe fn pair16(&self, avx512: Avx512, p: &Plans8, q: &Plans8) -> [u32; 16] {
+        self.pair_probes(avx512.v16(), p, q)
     }
 
-    /// [`Self::probe_lines16`] with the VNNI dot product in the lines' sums.
+    /// [`Self::pair16`] with the VNNI dot product in the lines' sums.
     ///
     /// # Safety
     /// The CPU must have AVX2 (the token proves AVX-512 F, BW and VNNI).
     #[inline]
     #[target_feature(enable = "avx2,avx512f,avx512bw,avx512vnni")]
-    unsafe fn probe_lines16_vnni(&self, vnni: Avx512Vnni, p: &Plans8, q: &Plans8, steps: u32) -> [u32; 16] {
-        let v = vnni.v16_vnni();
-        self.probe_lines(v, &LanePlans::of_pair(v, p, q), steps)
+    unsafe fn pair16_vnni(&self, vnni: Avx512Vnni, p: &Plans8, q: &Plans8) -> [u32; 16] {
+        self.pair_probes(vnni.v16_vnni(), p, q)
     }
 
     /// The probes of plan `p` at clamped LOD `lambda`: the fixed-point
