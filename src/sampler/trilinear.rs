@@ -128,9 +128,7 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
         // Four lanes gather texel by texel, so a last group of one to three
         // pixels costs more than those pixels alone (thin triangles' spans).
         let groups = if V::N == 4 { n / 4 * 4 } else { n.min(run.padded_len()) };
-        for (k, o) in out.iter_mut().enumerate().take(n).skip(groups) {
-            *o = self.filter_at::<FixedArith<Sse41>>(run.uv(k), self.lambda(&run.derivatives(k)));
-        }
+        self.pixels(run, groups, None, &mut out[groups..n]);
         for k in (0..groups).step_by(V::N) {
             let lam = group::lambda(v, &self.lod, self.size, run, k);
             let (u, vc) = group::uv(v, run, k);
@@ -179,8 +177,9 @@ impl<WU: WrapAxis, WV: WrapAxis, D: TexelDecode, const LINEAR_TEXEL: bool, const
         }
     }
 
-    /// Pixels `k..k + 4` into `o` one at a time in the scalar fixed-point
-    /// filter, with their clamped LODs when already known.
+    /// Pixels `k..k + o.len()` (at most four) into `o` one at a time in
+    /// the scalar fixed-point filter, with their clamped LODs when already
+    /// known.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     fn pixels(&self, run: &Run, k: usize, lam: Option<[f32; 4]>, o: &mut [u32]) {
