@@ -9,7 +9,6 @@
 
 use super::{BumpMaps, Embm, Emboss, Luminance, Material};
 use crate::error::Result;
-use crate::framebuffer::pack_unorm8;
 use crate::sampler::texels::{GROUP, Group, per_lane};
 use crate::sampler::{KernelVisitor, RUN_LEN, Run, SampleKernel, Sampler, UvDerivatives, shade_run};
 use crate::simd::{Lanes, Simd, WithSimd};
@@ -85,11 +84,57 @@ pub(crate) trait BumpStage: Sync {
     fn apply(&self, lanes: Lanes, run: &Run, env: &Run, out: &mut [u32]);
 }
 
-/// The RGBA of a packed linear colour.
+/// The channel at bit `shift` of a packed linear colour (UNORM8, as
+/// `LinearDecode` decodes it).
 #[inline(always)]
-fn unpack(c: u32) -> Vec4 {
-    let [r, g, b, a] = c.to_le_bytes();
-    Vec4::new(r as f32, g as f32, b as f32, a as f32) * (1.0 / 255.0)
+fn channel(c: u32, shift: u32) -> f32 {
+    ((c >> shift) & 0xff) as f32 * (1.0 / 255.0)
+}
+
+/// The alpha bytes of a group of packed colours (the stages keep the
+/// base's alpha; its unpack and pack are exact).
+#[inline(always)]
+fn alpha_of(c: &Group<u32>) -> Group<u32> {
+    per_lane!(GROUP, k => c[k] & 0xff00_0000)
+}
+
+/// Packs channel values into the byte at bit `shift` of `px`, rounded as
+/// `pack_unorm8` rounds (a group at a time, so it vectorizes).
+#[inline(always)]
+fn add_channel(px: &mut Group<u32>, value: &Group<f32>, shift: u32) {
+    for (p, m) in px.iter_mut().zip(value) {
+        // max/min as pack_unorm8 (NaN packs to 0).
+        #[allow(clippy::manual_clamp)]
+        let m = m.max(0.0).min(1.0);
+        // SAFETY: m is in [0, 1], so the value is in [0.5, 255.5] and fits
+        // i32; the unchecked truncation vectorizes (a saturating `as` is
+        // compiled a lane at a time).
+        let byte: i32 = unsafe { (m * 255.0 + 0.5).to_int_unchecked() };
+        *p |= (byte as u32) << shift;
+    }
+}
+
+/// Up to a group of packed colours (zeros past the slice's end); a whole
+/// group is one fixed copy, not a call to memmove.
+#[inline(always)]
+fn load_group(s: &[u32]) -> Group<u32> {
+    match <&Group<u32>>::try_from(s) {
+        Ok(g) => *g,
+        Err(_) => per_lane!(GROUP, k => s.get(k).copied().unwrap_or(0)),
+    }
+}
+
+/// The first `out.len()` (at most a group) of `px` into `out`.
+#[inline(always)]
+fn store_group(px: &Group<u32>, out: &mut [u32]) {
+    match <&mut Group<u32>>::try_from(&mut *out) {
+        Ok(g) => *g = *px,
+        Err(_) => {
+            for (o, p) in out.iter_mut().zip(px) {
+                *o = *p;
+            }
+        }
+    }
 }
 
 /// Emboss (docs/scene-format.md): `n = normalize(scale g.x, scale g.y, 1)`,
@@ -138,10 +183,13 @@ impl WithSimd for EmbossShade<'_> {
         // computed and dropped), so the square roots and divisions vectorize.
         for (out, g) in self.out.chunks_mut(GROUP).zip(self.g.chunks_exact(GROUP)) {
             let i: Group<f32> = per_lane!(GROUP, k => self.stage.intensity(g[k]));
-            for (o, i) in out.iter_mut().zip(i) {
-                let base = unpack(*o);
-                *o = pack_unorm8(Vec4::new(base.x * i, base.y * i, base.z * i, base.w));
+            let base = load_group(out);
+            let mut px = alpha_of(&base);
+            for shift in [0, 8, 16] {
+                let lit: Group<f32> = per_lane!(GROUP, k => channel(base[k], shift) * i[k]);
+                add_channel(&mut px, &lit, shift);
             }
+            store_group(&px, out);
         }
     }
 }
@@ -168,6 +216,11 @@ pub(crate) struct EmbmStage<'k> {
     lum: [f32; 2],
     /// Signed `d = f a + c` of a filtered stored value `f`.
     signed: (f32, f32),
+    /// Whether the du/dv map is 8-bit RGBA8, filtered by the kernel's
+    /// RGBA8 path: its filtered stored values are then whole steps of
+    /// 1/255, as a GPU's filtered UNORM8 texel (and llvmpipe's) is.
+    /// 16-bit maps take the f32 values, which keep their 16 bits.
+    packed: bool,
 }
 
 /// Where the stage reads L ([`Luminance`]).
@@ -180,13 +233,16 @@ pub(crate) enum LuminanceSource<'k> {
 }
 
 impl<'k> EmbmStage<'k> {
-    /// `luminance`: where L is read, when the material scales by it.
+    /// `luminance`: where L is read, when the material scales by it;
+    /// `signed`: [`DudvMap::signed_map`](super::DudvMap::signed_map);
+    /// `packed`: the map is 8-bit ([`EmbmStage::packed`]).
     pub(crate) fn new(
         dudv: &'k dyn MapKernel,
         luminance: Option<LuminanceSource<'k>>,
         env: &'k dyn MapKernel,
         p: &Embm,
         signed: (f64, f64),
+        packed: bool,
     ) -> Self {
         let m = p.matrix.map(|r| r.map(|x| x as f32));
         let lum = p.luminance.map_or([0.0, 1.0], |l| l.map(|x| x as f32));
@@ -198,15 +254,40 @@ impl<'k> EmbmStage<'k> {
             reflect: p.reflect as f32,
             lum,
             signed: (signed.0 as f32, signed.1 as f32),
+            packed,
         }
     }
 
-    /// The signed du, dv of a filtered stored value (clamped to [-1, 1];
+    /// The signed du, dv of filtered stored values (clamped to [-1, 1];
     /// max/min, so NaN becomes -1, not NaN).
     #[inline(always)]
-    fn signed(&self, q: Vec4) -> (f32, f32) {
+    fn signed(&self, du: f32, dv: f32) -> (f32, f32) {
         let (a, c) = self.signed;
-        (clamp_unit(q.x * a + c), clamp_unit(q.y * a + c))
+        (clamp_unit(du * a + c), clamp_unit(dv * a + c))
+    }
+
+    /// Everything after the du/dv lookup, with the run's stored values `q`.
+    fn finish<Q: StoredValues>(&self, lanes: Lanes, run: &Run, env: &Run, q: &Q, out: &mut [u32]) {
+        // The environment lookups: (s', t') with the derivatives of (s, t),
+        // through the kernel's RGBA8 path (the reflection rounds to 8 bits
+        // before the blend, as the base colour does and as llvmpipe's
+        // filtered RGBA8 does; the fixed-point filter is the fast one).
+        let mut moved = env.clone();
+        lanes.dispatch(Perturb { stage: self, q, st: &mut moved });
+        moved.pad_tail();
+        let mut e = [0u32; RUN_LEN];
+        self.env.colors(lanes, &moved, &mut e);
+        let e = &e;
+        match self.luminance {
+            None => lanes.dispatch(EmbmBlend::<Q> { stage: self, e, l: None, out }),
+            Some(LuminanceSource::Third) => lanes.dispatch(EmbmBlend { stage: self, e, l: Some((q, 2)), out }),
+            // L's own lookup, only where L has a texture of its own.
+            Some(LuminanceSource::Map(m)) => {
+                let mut own = [Vec4::ZERO; RUN_LEN];
+                m.values(lanes, run, &mut own);
+                lanes.dispatch(EmbmBlend { stage: self, e, l: Some((&own, 0)), out })
+            }
+        }
     }
 }
 
@@ -217,15 +298,36 @@ fn clamp_unit(x: f32) -> f32 {
     x.max(-1.0).min(1.0)
 }
 
+/// A run's filtered stored du/dv map values, as the map's kernel gives
+/// them: packed RGBA8 (8-bit maps) or f32 (16-bit maps, and L's own map).
+trait StoredValues: Sync {
+    /// Channel `c` of pixel `k`, in [0, 1].
+    fn stored(&self, k: usize, c: usize) -> f32;
+}
+
+impl StoredValues for [u32; RUN_LEN] {
+    #[inline(always)]
+    fn stored(&self, k: usize, c: usize) -> f32 {
+        channel(self[k], 8 * c as u32)
+    }
+}
+
+impl StoredValues for [Vec4; RUN_LEN] {
+    #[inline(always)]
+    fn stored(&self, k: usize, c: usize) -> f32 {
+        self[k][c]
+    }
+}
+
 /// The environment coordinates moved by a run's du/dv values, in a set's
 /// root (so the loop vectorizes with the set's lanes).
-struct Perturb<'a> {
+struct Perturb<'a, Q> {
     stage: &'a EmbmStage<'a>,
-    q: &'a [Vec4; RUN_LEN],
+    q: &'a Q,
     st: &'a mut Run,
 }
 
-impl WithSimd for Perturb<'_> {
+impl<Q: StoredValues> WithSimd for Perturb<'_, Q> {
     type Output = ();
     #[inline(always)]
     fn with_simd<S: Simd>(self, _: S) {
@@ -233,7 +335,7 @@ impl WithSimd for Perturb<'_> {
         // The whole run (a fixed trip count); lanes past its length are
         // computed and never read.
         for k in 0..RUN_LEN {
-            let (du, dv) = self.stage.signed(self.q[k]);
+            let (du, dv) = self.stage.signed(self.q.stored(k, 0), self.q.stored(k, 1));
             self.st.u[k] += m00 * du + m01 * dv;
             self.st.v[k] += m10 * du + m11 * dv;
         }
@@ -243,38 +345,38 @@ impl WithSimd for Perturb<'_> {
 /// The EMBM colours of a run from its base colours, reflections (RGBA8)
 /// and luminance values (`l`: the values and the channel holding L), in a
 /// set's root.
-struct EmbmBlend<'a> {
+struct EmbmBlend<'a, L> {
     stage: &'a EmbmStage<'a>,
     e: &'a [u32; RUN_LEN],
-    l: Option<(&'a [Vec4; RUN_LEN], usize)>,
+    l: Option<(&'a L, usize)>,
     out: &'a mut [u32],
 }
 
-impl WithSimd for EmbmBlend<'_> {
+impl<L: StoredValues> WithSimd for EmbmBlend<'_, L> {
     type Output = ();
     #[inline(always)]
     fn with_simd<S: Simd>(self, _: S) {
-        // The reflection's factor (1 without luminance: e * 1 is e).
-        let mut f = [1.0f32; RUN_LEN];
         let [a, b] = self.stage.lum;
-        match self.l {
-            Some((l, 2)) => {
-                for (f, l) in f.iter_mut().zip(l) {
-                    *f = (l.z * a + b).clamp(0.0, 1.0);
-                }
-            }
-            Some((l, _)) => {
-                for (f, l) in f.iter_mut().zip(l) {
-                    *f = (l.x * a + b).clamp(0.0, 1.0);
-                }
-            }
-            None => {}
-        }
         let r = self.stage.reflect;
-        for ((o, e), f) in self.out.iter_mut().zip(self.e).zip(&f) {
-            let base = unpack(*o);
-            let mix = base * (1.0 - r) + unpack(*e) * *f * r;
-            *o = pack_unorm8(Vec4::new(mix.x, mix.y, mix.z, base.w));
+        let keep = 1.0 - r;
+        // A group of pixels a channel at a time (lanes past the run's end
+        // are computed and dropped), so the blend vectorizes: per channel
+        // `base (1 - r) + (e f) r`, alpha the base's.
+        for (g, out) in self.out.chunks_mut(GROUP).enumerate() {
+            let at = g * GROUP;
+            // The reflection's factor (1 without luminance: e * 1 is e).
+            let f: Group<f32> = match self.l {
+                Some((l, c)) => per_lane!(GROUP, k => (l.stored(at + k, c) * a + b).clamp(0.0, 1.0)),
+                None => [1.0; GROUP],
+            };
+            let base = load_group(out);
+            let e = &self.e[at..at + GROUP];
+            let mut px = alpha_of(&base);
+            for shift in [0, 8, 16] {
+                let mix: Group<f32> = per_lane!(GROUP, k => channel(base[k], shift) * keep + channel(e[k], shift) * f[k] * r);
+                add_channel(&mut px, &mix, shift);
+            }
+            store_group(&px, out);
         }
     }
 }
@@ -282,30 +384,16 @@ impl WithSimd for EmbmBlend<'_> {
 impl BumpStage for EmbmStage<'_> {
     fn apply(&self, lanes: Lanes, run: &Run, env: &Run, out: &mut [u32]) {
         let n = run.len().min(out.len());
-        let mut q = [Vec4::ZERO; RUN_LEN];
-        self.dudv.values(lanes, run, &mut q);
-        // The environment lookups: (s', t') with the derivatives of (s, t),
-        // through the kernel's RGBA8 path (the reflection rounds to 8 bits
-        // before the blend, as the base colour does and as llvmpipe's
-        // filtered RGBA8 does; the fixed-point filter is the fast one).
-        let mut moved = env.clone();
-        lanes.dispatch(Perturb { stage: self, q: &q, st: &mut moved });
-        moved.pad_tail();
-        let mut e = [0u32; RUN_LEN];
-        self.env.colors(lanes, &moved, &mut e);
-        // L's own lookup, only where L has a texture of its own.
-        let own;
-        let l = match self.luminance {
-            None => None,
-            Some(LuminanceSource::Third) => Some((&q, 2)),
-            Some(LuminanceSource::Map(m)) => {
-                let mut values = [Vec4::ZERO; RUN_LEN];
-                m.values(lanes, run, &mut values);
-                own = values;
-                Some((&own, 0))
-            }
-        };
-        lanes.dispatch(EmbmBlend { stage: self, e: &e, l, out: &mut out[..n] });
+        let out = &mut out[..n];
+        if self.packed {
+            let mut c = [0u32; RUN_LEN];
+            self.dudv.colors(lanes, run, &mut c);
+            self.finish(lanes, run, env, &c, out);
+        } else {
+            let mut q = [Vec4::ZERO; RUN_LEN];
+            self.dudv.values(lanes, run, &mut q);
+            self.finish(lanes, run, env, &q, out);
+        }
     }
 }
 
@@ -385,12 +473,12 @@ pub(crate) fn with_stage<R>(
             sampler.dispatch(height.texture(), Bind(|h: &dyn MapKernel| draw(Some(&EmbossStage::new(h, &p)))))?
         }
         Some(BumpMaps::Embm(dudv, env, p)) => {
-            let signed = dudv.signed_map();
+            let (signed, packed) = (dudv.signed_map(), dudv.bits() == 8);
             sampler.dispatch(
                 dudv.texture(),
                 Bind(|d: &dyn MapKernel| {
                     let with_env = |l: Option<LuminanceSource<'_>>| {
-                        sampler.dispatch(env, Bind(|e: &dyn MapKernel| draw(Some(&EmbmStage::new(d, l, e, &p, signed)))))?
+                        sampler.dispatch(env, Bind(|e: &dyn MapKernel| draw(Some(&EmbmStage::new(d, l, e, &p, signed, packed)))))?
                     };
                     match (p.luminance, dudv.luminance()) {
                         (Some(_), Some(Luminance::Third)) => with_env(Some(LuminanceSource::Third)),
