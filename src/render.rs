@@ -168,7 +168,15 @@ impl Renderer {
     pub fn render_frame<'m>(&self, scene: &Scene, material: impl Into<Material<'m>>, opts: &RenderOptions, image: &mut Image) -> Result<FrameReport> {
         // The generic shim stays this small: the draw below is compiled once,
         // in this crate, not again in every caller's crate per argument type.
-        self.render_material(scene, material.into(), opts, image)
+        let material = material.into();
+        // The whole frame runs on the pool, entered once: each entry from
+        // outside it wakes the workers, which cost small frames more than
+        // their parallel steps (setup, depth plan, tiles) gained.
+        #[cfg(feature = "parallel")]
+        if let Some(pool) = &self.pool {
+            return pool.install(|| self.render_material(scene, material, opts, image));
+        }
+        self.render_material(scene, material, opts, image)
     }
 
     fn render_material(&self, scene: &Scene, material: Material<'_>, opts: &RenderOptions, image: &mut Image) -> Result<FrameReport> {
