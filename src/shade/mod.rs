@@ -12,7 +12,7 @@ mod depth;
 mod pack;
 
 use crate::framebuffer::TileBuffers;
-use crate::raster::{Interpolation, LodGranularity, Piece, TriangleSetup, to_uv_derivatives};
+use crate::raster::{Interpolation, LodGranularity, Piece, Plane, TriangleSetup, to_uv_derivatives};
 use crate::sampler::{RUN_LEN, Run, SampleKernel, UvDerivatives};
 use crate::simd::{Lanes, Simd, WithSimd};
 use glam::{DVec2, Vec2};
@@ -175,8 +175,8 @@ fn shade_tile_body<K: SampleKernel, const DERIVS: bool, S: Simd>(
 #[cfg(target_arch = "x86_64")]
 #[inline]
 #[target_feature(enable = "avx2")]
-unsafe fn run_coords_avx2<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLanes, run: &mut Run) {
-    run_coords::<DERIVS>(piece, params, at, run);
+unsafe fn run_coords_avx2<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLanes, run: &mut Run, env: Option<&mut Run>) {
+    run_coords::<DERIVS>(piece, params, at, run, env);
 }
 
 /// [`run_coords`] compiled with AVX-512 F: its f64 loops eight lanes per
@@ -187,8 +187,8 @@ unsafe fn run_coords_avx2<const DERIVS: bool>(piece: &Piece, params: ShadeParams
 #[cfg(target_arch = "x86_64")]
 #[inline]
 #[target_feature(enable = "avx2,avx512f")]
-unsafe fn run_coords_avx512<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLanes, run: &mut Run) {
-    run_coords::<DERIVS>(piece, params, at, run);
+unsafe fn run_coords_avx512<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLanes, run: &mut Run, env: Option<&mut Run>) {
+    run_coords::<DERIVS>(piece, params, at, run, env);
 }
 
 /// Pixels `a..b` of row `j`, for lanes `lane..lane + b - a` of a run.
@@ -243,8 +243,26 @@ fn quad_lanes(s: &TriangleSetup, interp: Interpolation, at: SpanLanes, n: usize,
 /// (`lane + b - a <= RUN_LEN`). Plane values are evaluated at each pixel
 /// from the span start (`f0 + k * dx` in f64: no drift from repeated
 /// additions); loops write one component array each, so they vectorise.
+///
+/// `env`, for a piece with environment coordinates (EMBM), receives its
+/// (s, t) the same way; perspective-correct pixels take one reciprocal
+/// of 1 / w for both pairs.
 #[inline(always)]
-fn run_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLanes, run: &mut Run) {
+fn run_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLanes, run: &mut Run, env: Option<&mut Run>) {
+    if params.interp == Interpolation::Perspective && !(DERIVS && params.granularity != LodGranularity::Pixel) {
+        perspective_coords::<DERIVS>(&piece.setup, params.grid.scale, at, run, env);
+        return;
+    }
+    pair_coords::<DERIVS>(piece, params, at, run);
+    if let (Some(env), Some(view)) = (env, piece.env_view()) {
+        pair_coords::<DERIVS>(&view, params, at, env);
+    }
+}
+
+/// [`run_coords`] of the piece's (u, v) alone, for the interpolations
+/// and granularities other than per-pixel perspective.
+#[inline(always)]
+fn pair_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLanes, run: &mut Run) {
     let SpanLanes { a, b, j, lane } = at;
     let s = &piece.setup;
     let lane = lane.min(RUN_LEN);
@@ -298,33 +316,15 @@ fn run_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLa
         return;
     }
     let scale = params.grid.scale;
-    let Run { u, v, dudx, dvdx, dudy, dvdy, .. } = run;
-    let span = lane..lane + n;
-    let (u, v) = (&mut u[span.clone()], &mut v[span.clone()]);
     match params.interp {
         Interpolation::Perspective => {
-            let (q0, uw0, vw0) = (s.inv_w.at(x0, y), s.u_w.at(x0, y), s.v_w.at(x0, y));
-            let (dq, duw, dvw) = (s.inv_w.dx, s.u_w.dx, s.v_w.dx);
-            let (dqy, duwy, dvwy) = (s.inv_w.dy, s.u_w.dy, s.v_w.dy);
-            let (dudx, dvdx) = (&mut dudx[span.clone()], &mut dvdx[span.clone()]);
-            let (dudy, dvdy) = (&mut dudy[span.clone()], &mut dvdy[span]);
-            for k in 0..n {
-                let kf = k as f64;
-                let (q, uw, vw) = (q0 + kf * dq, uw0 + kf * duw, vw0 + kf * dvw);
-                let r = 1.0 / q;
-                let (uk, vk) = (uw * r, vw * r);
-                u[k] = uk as f32;
-                v[k] = vk as f32;
-                if DERIVS {
-                    // The quotient rule, as TriangleSetup::perspective_from_planes.
-                    dudx[k] = ((duw - uk * dq) * r) as f32;
-                    dvdx[k] = ((dvw - vk * dq) * r) as f32;
-                    dudy[k] = ((duwy - uk * dqy) * r) as f32;
-                    dvdy[k] = ((dvwy - vk * dqy) * r) as f32;
-                }
-            }
+            // Reached without derivatives or at per-pixel granularity,
+            // which run_coords sends to perspective_coords.
+            perspective_coords::<DERIVS>(s, scale, at, run, None);
         }
         Interpolation::Affine => {
+            let Run { u, v, .. } = run;
+            let (u, v) = (&mut u[lane..lane + n], &mut v[lane..lane + n]);
             let (u0, v0) = (s.u.at(x0, y), s.v.at(x0, y));
             for k in 0..n {
                 let kf = k as f64;
@@ -334,11 +334,70 @@ fn run_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLa
             if DERIVS {
                 let d = to_uv_derivatives(DVec2::new(s.u.dx, s.v.dx), DVec2::new(s.u.dy, s.v.dy));
                 let d = scaled(d, scale);
-                for k in span {
+                for k in lane..lane + n {
                     run.set_derivatives(k, d);
                 }
             }
-            return;
+        }
+    }
+}
+
+/// Perspective-correct uv and, when `DERIVS`, derivatives (per pixel) of
+/// the span `at` into `run`, and the same of (s, t) into `env` when the
+/// setup has them: `1 / (1 / w)` once per pixel for both pairs.
+#[inline(always)]
+fn perspective_coords<const DERIVS: bool>(s: &TriangleSetup, scale: f32, at: SpanLanes, run: &mut Run, env: Option<&mut Run>) {
+    let SpanLanes { a, b, j, lane } = at;
+    let lane = lane.min(RUN_LEN);
+    let n = ((b - a) as usize).min(RUN_LEN - lane);
+    let (x0, y) = (a as f64 + 0.5, j as f64 + 0.5);
+    let q0 = s.inv_w.at(x0, y);
+    let mut r = [0f64; RUN_LEN];
+    for (k, r) in r[..n].iter_mut().enumerate() {
+        *r = 1.0 / (q0 + k as f64 * s.inv_w.dx);
+    }
+    let r = &r[..n];
+    perspective_pair::<DERIVS>(s, [&s.u_w, &s.v_w], (x0, y), r, scale, lane, run);
+    if let (Some(env), Some(e)) = (env, &s.env) {
+        perspective_pair::<DERIVS>(s, [&e.s_w, &e.t_w], (x0, y), r, scale, lane, env);
+    }
+}
+
+/// One attribute pair of [`perspective_coords`]: `planes` are its values
+/// over w, `r` the pixels' `w`, `(x0, y)` the first pixel's centre.
+#[inline(always)]
+fn perspective_pair<const DERIVS: bool>(
+    s: &TriangleSetup,
+    planes: [&Plane; 2],
+    (x0, y): (f64, f64),
+    r: &[f64],
+    scale: f32,
+    lane: usize,
+    run: &mut Run,
+) {
+    let n = r.len();
+    run.set_len(lane + n);
+    let Run { u, v, dudx, dvdx, dudy, dvdy, .. } = run;
+    let span = lane..lane + n;
+    let (u, v) = (&mut u[span.clone()], &mut v[span.clone()]);
+    let (uw0, vw0) = (planes[0].at(x0, y), planes[1].at(x0, y));
+    let (dq, duw, dvw) = (s.inv_w.dx, planes[0].dx, planes[1].dx);
+    let (dqy, duwy, dvwy) = (s.inv_w.dy, planes[0].dy, planes[1].dy);
+    let (dudx, dvdx) = (&mut dudx[span.clone()], &mut dvdx[span.clone()]);
+    let (dudy, dvdy) = (&mut dudy[span.clone()], &mut dvdy[span]);
+    for k in 0..n {
+        let kf = k as f64;
+        let (uw, vw) = (uw0 + kf * duw, vw0 + kf * dvw);
+        let r = r[k];
+        let (uk, vk) = (uw * r, vw * r);
+        u[k] = uk as f32;
+        v[k] = vk as f32;
+        if DERIVS {
+            // The quotient rule, as TriangleSetup::perspective_from_planes.
+            dudx[k] = ((duw - uk * dq) * r) as f32;
+            dvdx[k] = ((dvw - vk * dq) * r) as f32;
+            dudy[k] = ((duwy - uk * dqy) * r) as f32;
+            dvdy[k] = ((dvwy - vk * dqy) * r) as f32;
         }
     }
     if DERIVS && scale != 1.0 {
@@ -367,6 +426,46 @@ mod tests {
     use glam::Vec2;
     use crate::{Wrap, WrapMode};
 
+    /// A piece with environment coordinates fills (s, t) in the same call
+    /// as uv (per-pixel perspective sharing the pixel's reciprocal), bit
+    /// for bit as its env view alone fills them, whatever the
+    /// interpolation, granularity and shading grid.
+    #[test]
+    fn env_coords_filled_with_uv_equal_the_env_views_own() {
+        let plane = grazing_plane(96, 64, 15.0, 2.0, Wrap::both(WrapMode::Repeat)).unwrap();
+        let n = plane.triangles().len();
+        let env: Vec<[[f64; 2]; 3]> = (0..n).map(|t| [[0.3 + t as f64, -2.0], [5.5, 0.25 * t as f64], [-1.75, 3.0]]).collect();
+        let plane = plane.with_env_coords(env).unwrap();
+        for interp in [Interpolation::Perspective, Interpolation::Affine] {
+            for granularity in [LodGranularity::Pixel, LodGranularity::Quad, LodGranularity::Triangle] {
+                for scale in [1.0, 0.5] {
+                    let mut params = ShadeParams::new(interp, granularity);
+                    params.grid.scale = scale;
+                    for piece in prepare(&plane, interp, granularity) {
+                        let view = piece.env_view().unwrap();
+                        for (a, b, j, lane) in [(0, 64, 40, 0), (3, 40, 41, 5), (17, 18, 50, 63), (30, 93, 63, 1)] {
+                            let at = SpanLanes { a, b, j, lane };
+                            let (mut run, mut env, mut alone, mut uv_alone) = (Run::default(), Run::default(), Run::default(), Run::default());
+                            run_coords::<true>(&piece, params, at, &mut run, Some(&mut env));
+                            run_coords::<true>(&view, params, at, &mut alone, None);
+                            run_coords::<true>(&piece, params, at, &mut uv_alone, None);
+                            assert_eq!(env.len(), run.len());
+                            for k in lane..run.len() {
+                                let bits = |r: &Run| {
+                                    let d = r.derivatives(k);
+                                    [r.uv(k).x, r.uv(k).y, d.duv_dx.x, d.duv_dx.y, d.duv_dy.x, d.duv_dy.y].map(f32::to_bits)
+                                };
+                                assert_eq!(bits(&env), bits(&alone), "{interp} {granularity} x{scale} lane {k}");
+                                assert_eq!(bits(&run), bits(&uv_alone), "{interp} {granularity} x{scale} lane {k}");
+                                assert_ne!(env.uv(k), run.uv(k));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
     /// Quad and triangle granularity: each lane's uv is its own pixel's
     /// (`uv_at`), and its derivatives are its aligned quad's differences
     /// (`TriangleSetup::quad_derivatives`) or the triangle's, whatever
@@ -381,7 +480,7 @@ mod tests {
                     let s = &piece.setup;
                     for (a, b, j, lane) in [(0, 64, 40, 0), (3, 40, 41, 5), (17, 18, 50, 63), (30, 93, 63, 1)] {
                         let mut run = Run::default();
-                        run_coords::<true>(&piece, params, SpanLanes { a, b, j, lane }, &mut run);
+                        run_coords::<true>(&piece, params, SpanLanes { a, b, j, lane }, &mut run, None);
                         let n = run.len() - lane;
                         assert_eq!(n, ((b - a) as usize).min(RUN_LEN - lane));
                         for k in 0..n {

@@ -78,10 +78,8 @@ impl SpanPacker {
         }
         let lane = self.run.len();
         let at = SpanLanes { a, b, j, lane };
-        run_coords_on::<DERIVS, S>(simd, piece, params, at, &mut self.run);
-        if let Some(env) = piece.env_view() {
-            run_coords_on::<DERIVS, S>(simd, &env, params, at, &mut self.env);
-        }
+        let env = piece.setup.env.is_some().then_some(&mut self.env);
+        run_coords_on::<DERIVS, S>(simd, piece, params, at, &mut self.run, env);
         self.spans[self.count] = Span { dst: dst as u32, lane: lane as u8, len: n as u8 };
         self.count += 1;
     }
@@ -120,25 +118,34 @@ impl SpanPacker {
 /// or AVX2's four (each a function of its own, since the tile loop's
 /// shading closure does not take the root's features).
 #[inline(always)]
-fn run_coords_on<const DERIVS: bool, S: Simd>(simd: S, piece: &Piece, params: ShadeParams, at: SpanLanes, run: &mut Run) {
+fn run_coords_on<const DERIVS: bool, S: Simd>(
+    simd: S,
+    piece: &Piece,
+    params: ShadeParams,
+    at: SpanLanes,
+    run: &mut Run,
+    env: Option<&mut Run>,
+) {
     #[cfg(not(target_arch = "x86_64"))]
     let _ = simd;
     #[cfg(target_arch = "x86_64")]
     if simd.avx512().is_some() {
         // SAFETY: the Avx512 token proves AVX2 and AVX-512 F.
-        return unsafe { super::run_coords_avx512::<DERIVS>(piece, params, at, run) };
+        return unsafe { super::run_coords_avx512::<DERIVS>(piece, params, at, run, env) };
     } else if simd.avx2().is_some() {
         // SAFETY: the Avx2 token proves AVX2.
-        return unsafe { super::run_coords_avx2::<DERIVS>(piece, params, at, run) };
+        return unsafe { super::run_coords_avx2::<DERIVS>(piece, params, at, run, env) };
     }
-    run_coords::<DERIVS>(piece, params, at, run);
+    run_coords::<DERIVS>(piece, params, at, run, env);
 }
 
 /// uv and, with `derivs`, derivatives of pixels `a..b` of row `j` of
 /// `piece` into the lanes from `lane` of `run` (at most to [`RUN_LEN`]),
-/// which then ends there: the tile loop's stepped span formula on the
-/// widest f64 lanes of `lanes`, for anti-aliasing's fragments shaded at
-/// their pixel centres.
+/// which then ends there, and the same of its (s, t) into `env` when it
+/// has them (EMBM): the tile loop's stepped span formula on the widest f64
+/// lanes of `lanes`, for anti-aliasing's fragments shaded at their pixel
+/// centres.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn span_coords(
     lanes: Lanes,
     derivs: bool,
@@ -147,8 +154,9 @@ pub(crate) fn span_coords(
     (a, b, j): (u32, u32, u32),
     lane: usize,
     run: &mut Run,
+    env: Option<&mut Run>,
 ) {
-    lanes.dispatch(SpanCoords { derivs, piece, params, at: SpanLanes { a, b, j, lane }, run });
+    lanes.dispatch(SpanCoords { derivs, piece, params, at: SpanLanes { a, b, j, lane }, run, env });
 }
 
 /// [`span_coords`] in a set's root.
@@ -158,17 +166,18 @@ struct SpanCoords<'a> {
     params: ShadeParams,
     at: SpanLanes,
     run: &'a mut Run,
+    env: Option<&'a mut Run>,
 }
 
 impl WithSimd for SpanCoords<'_> {
     type Output = ();
     #[inline(always)]
     fn with_simd<S: Simd>(self, simd: S) {
-        let Self { derivs, piece, params, at, run } = self;
+        let Self { derivs, piece, params, at, run, env } = self;
         if derivs {
-            run_coords_on::<true, S>(simd, piece, params, at, run);
+            run_coords_on::<true, S>(simd, piece, params, at, run, env);
         } else {
-            run_coords_on::<false, S>(simd, piece, params, at, run);
+            run_coords_on::<false, S>(simd, piece, params, at, run, env);
         }
     }
 }
