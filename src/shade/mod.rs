@@ -350,45 +350,50 @@ fn perspective_coords<const DERIVS: bool>(s: &TriangleSetup, scale: f32, at: Spa
     let SpanLanes { a, b, j, lane } = at;
     let lane = lane.min(RUN_LEN);
     let n = ((b - a) as usize).min(RUN_LEN - lane);
-    let (x0, y) = (a as f64 + 0.5, j as f64 + 0.5);
-    let q0 = s.inv_w.at(x0, y);
-    let mut r = [0f64; RUN_LEN];
-    for (k, r) in r[..n].iter_mut().enumerate() {
-        *r = 1.0 / (q0 + k as f64 * s.inv_w.dx);
-    }
-    let r = &r[..n];
-    perspective_pair::<DERIVS>(s, [&s.u_w, &s.v_w], (x0, y), r, scale, lane, run);
+    let first = (a as f64 + 0.5, j as f64 + 0.5);
+    let mut w = [0f64; RUN_LEN];
+    let w = &mut w[..n];
+    perspective_pair::<DERIVS, true>(s, [&s.u_w, &s.v_w], first, w, scale, lane, run);
     if let (Some(env), Some(e)) = (env, &s.env) {
-        perspective_pair::<DERIVS>(s, [&e.s_w, &e.t_w], (x0, y), r, scale, lane, env);
+        perspective_pair::<DERIVS, false>(s, [&e.s_w, &e.t_w], first, w, scale, lane, env);
     }
 }
 
 /// One attribute pair of [`perspective_coords`]: `planes` are its values
-/// over w, `r` the pixels' `w`, `(x0, y)` the first pixel's centre.
+/// over w, `(x0, y)` the first pixel's centre, `w` the pixels' w, which
+/// the first pair (`FIRST`) computes and stores and the second reads.
+/// The division stays in the loop that uses it, so its latency overlaps
+/// the rest of the pixel's work.
 #[inline(always)]
-fn perspective_pair<const DERIVS: bool>(
+fn perspective_pair<const DERIVS: bool, const FIRST: bool>(
     s: &TriangleSetup,
     planes: [&Plane; 2],
     (x0, y): (f64, f64),
-    r: &[f64],
+    w: &mut [f64],
     scale: f32,
     lane: usize,
     run: &mut Run,
 ) {
-    let n = r.len();
+    let n = w.len();
     run.set_len(lane + n);
     let Run { u, v, dudx, dvdx, dudy, dvdy, .. } = run;
     let span = lane..lane + n;
     let (u, v) = (&mut u[span.clone()], &mut v[span.clone()]);
-    let (uw0, vw0) = (planes[0].at(x0, y), planes[1].at(x0, y));
+    let (q0, uw0, vw0) = (s.inv_w.at(x0, y), planes[0].at(x0, y), planes[1].at(x0, y));
     let (dq, duw, dvw) = (s.inv_w.dx, planes[0].dx, planes[1].dx);
     let (dqy, duwy, dvwy) = (s.inv_w.dy, planes[0].dy, planes[1].dy);
     let (dudx, dvdx) = (&mut dudx[span.clone()], &mut dvdx[span.clone()]);
     let (dudy, dvdy) = (&mut dudy[span.clone()], &mut dvdy[span]);
     for k in 0..n {
-        let kf = k as f64;
+        // n <= RUN_LEN: the i32 conversion vectorizes, usize's does not.
+        let kf = k as i32 as f64;
+        let r = if FIRST {
+            w[k] = 1.0 / (q0 + kf * dq);
+            w[k]
+        } else {
+            w[k]
+        };
         let (uw, vw) = (uw0 + kf * duw, vw0 + kf * dvw);
-        let r = r[k];
         let (uk, vk) = (uw * r, vw * r);
         u[k] = uk as f32;
         v[k] = vk as f32;
