@@ -139,6 +139,7 @@ fn store_group(px: &Group<u32>, out: &mut [u32]) {
 
 /// Emboss (docs/scene-format.md): `n = normalize(scale g.x, scale g.y, 1)`,
 /// colour = base x `(ambient + (1 - ambient) max(0, n . light))`.
+#[derive(Clone, Copy)]
 pub(crate) struct EmbossStage<'k> {
     height: &'k dyn MapKernel,
     scale: f32,
@@ -179,10 +180,18 @@ impl WithSimd for EmbossShade<'_> {
     type Output = ();
     #[inline(always)]
     fn with_simd<S: Simd>(self, _: S) {
-        // Intensities a group at a time (lanes past the run's end are
-        // computed and dropped), so the square roots and divisions vectorize.
-        for (out, g) in self.out.chunks_mut(GROUP).zip(self.g.chunks_exact(GROUP)) {
-            let i: Group<f32> = per_lane!(GROUP, k => self.stage.intensity(g[k]));
+        // A copy, which stores through `out` cannot change, so its fields
+        // are not reloaded after them.
+        let stage = *self.stage;
+        // The whole run's intensities in one loop first (lanes past its
+        // end are computed and dropped): inside the group loop, beside the
+        // packing, the square roots and divisions were compiled a lane at
+        // a time.
+        let mut intensity = [0f32; RUN_LEN];
+        for (i, g) in intensity.iter_mut().zip(self.g) {
+            *i = stage.intensity(*g);
+        }
+        for (out, i) in self.out.chunks_mut(GROUP).zip(intensity.chunks_exact(GROUP)) {
             let base = load_group(out);
             let mut px = alpha_of(&base);
             for shift in [0, 8, 16] {
@@ -206,6 +215,7 @@ impl BumpStage for EmbossStage<'_> {
 /// EMBM (docs/scene-format.md): the signed du/dv sample moves the
 /// environment lookup through the matrix; the luminance optionally scales
 /// the reflection; base and reflection blend by `reflect`.
+#[derive(Clone, Copy)]
 pub(crate) struct EmbmStage<'k> {
     dudv: &'k dyn MapKernel,
     luminance: Option<LuminanceSource<'k>>,
@@ -331,11 +341,13 @@ impl<Q: StoredValues> WithSimd for Perturb<'_, Q> {
     type Output = ();
     #[inline(always)]
     fn with_simd<S: Simd>(self, _: S) {
-        let [m00, m01, m10, m11] = self.stage.matrix;
+        // A copy, which the stores to `st` cannot change (EmbossShade).
+        let stage = *self.stage;
+        let [m00, m01, m10, m11] = stage.matrix;
         // The whole run (a fixed trip count); lanes past its length are
         // computed and never read.
         for k in 0..RUN_LEN {
-            let (du, dv) = self.stage.signed(self.q.stored(k, 0), self.q.stored(k, 1));
+            let (du, dv) = stage.signed(self.q.stored(k, 0), self.q.stored(k, 1));
             self.st.u[k] += m00 * du + m01 * dv;
             self.st.v[k] += m10 * du + m11 * dv;
         }
