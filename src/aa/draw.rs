@@ -153,7 +153,6 @@ impl FragmentBatch {
         sinks: &mut Sinks<'_>,
     ) {
         let piece = &draw.pieces[k as usize];
-        let has_env = piece.setup.env.is_some();
         let mut i = a;
         while i < b {
             if self.run.len() == RUN_LEN {
@@ -162,8 +161,7 @@ impl FragmentBatch {
             let lane = self.run.len();
             let end = b.min(i + (RUN_LEN - lane) as u32);
             let span = (i, end, j);
-            let env = has_env.then_some(&mut self.env);
-            span_coords(draw.lanes, draw.derivs, piece, draw.params, span, lane, &mut self.run, env);
+            span_coords(draw.lanes, draw.derivs, piece, draw.params, span, lane, &mut self.run, Some(&mut self.env));
             for (t, x) in self.targets[lane..].iter_mut().zip(i..end) {
                 let at = x - a;
                 *t = Target::Samples { pixel: pixel + at, mask: masks[at as usize] };

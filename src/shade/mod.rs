@@ -244,9 +244,10 @@ fn quad_lanes(s: &TriangleSetup, interp: Interpolation, at: SpanLanes, n: usize,
 /// from the span start (`f0 + k * dx` in f64: no drift from repeated
 /// additions); loops write one component array each, so they vectorise.
 ///
-/// `env`, for a piece with environment coordinates (EMBM), receives its
-/// (s, t) the same way; perspective-correct pixels take one reciprocal
-/// of 1 / w for both pairs.
+/// `env` receives the piece's (s, t) the same way when it has them
+/// (EMBM), and is left untouched otherwise, so callers pass their env run
+/// for every piece; perspective-correct pixels take one reciprocal of
+/// 1 / w for both pairs.
 #[inline(always)]
 fn run_coords<const DERIVS: bool>(piece: &Piece, params: ShadeParams, at: SpanLanes, run: &mut Run, env: Option<&mut Run>) {
     if params.interp == Interpolation::Perspective && !(DERIVS && params.granularity != LodGranularity::Pixel) {

@@ -78,8 +78,7 @@ impl SpanPacker {
         }
         let lane = self.run.len();
         let at = SpanLanes { a, b, j, lane };
-        let env = piece.setup.env.is_some().then_some(&mut self.env);
-        run_coords_on::<DERIVS, S>(simd, piece, params, at, &mut self.run, env);
+        run_coords_on::<DERIVS, S>(simd, piece, params, at, &mut self.run, Some(&mut self.env));
         self.spans[self.count] = Span { dst: dst as u32, lane: lane as u8, len: n as u8 };
         self.count += 1;
     }
