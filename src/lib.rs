@@ -95,6 +95,7 @@ pub mod scenes;
 pub mod shade;
 pub mod simd;
 pub mod texture;
+mod workers;
 
 pub use aa::AaMode;
 pub use bump::{BumpMaps, BumpMethod, BumpTextures, DudvMap, Embm, Emboss, HeightMap, Luminance, Material};
@@ -103,7 +104,7 @@ pub use glam;
 pub use error::{Error, Result};
 pub use framebuffer::{Image, OutputEncoding};
 pub use raster::{Interpolation, LodGranularity};
-pub use render::{FrameReport, MAX_TILE_SIZE, RenderOptions, Renderer, render};
+pub use render::{FrameReport, MAX_TILE_SIZE, RenderOptions, Renderer, WorkerPlacement, render};
 pub use sampler::{FilterMode, LodModel, MaxAnisotropy, Sampler, SamplerDesc, UvDerivatives, Wrap, WrapMode};
 pub use scene::{Scene, Triangle, Vertex};
 pub use simd::InstructionSet;

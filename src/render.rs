@@ -16,6 +16,7 @@ use crate::shade::{ShadeParams, shade_tile};
 use crate::simd::{InstructionSet, Lanes};
 use crate::bump::stage::{BumpStage, Bumped, with_stage};
 use crate::bump::{BumpMethod, Material};
+pub use crate::workers::WorkerPlacement;
 use glam::Vec4;
 
 /// Triangles per setup task: small enough to spread a few thousand
@@ -80,6 +81,8 @@ pub struct Renderer {
     threads: usize,
     #[cfg(feature = "parallel")]
     pool: Option<rayon::ThreadPool>,
+    /// Whether the workers are held to CPUs of their own.
+    spread: bool,
     /// The last frame's pieces buffer, reused by the next: the tunnel's
     /// pieces are about 2 MB, which the allocator maps fresh for every
     /// frame, and page faults on the copy into it were 2-3% of the frame.
@@ -92,7 +95,7 @@ pub struct Renderer {
 
 impl std::fmt::Debug for Renderer {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Renderer").field("threads", &self.threads).finish()
+        f.debug_struct("Renderer").field("threads", &self.threads).field("spread", &self.spread).finish()
     }
 }
 
@@ -104,9 +107,15 @@ pub const MAX_THREADS: usize = 256;
 
 impl Renderer {
     /// A renderer with `threads` workers; 0 means one per available core
-    /// (as `render --threads 0`), at most 256.
+    /// (as `render --threads 0`), at most 256, placed as
+    /// [`WorkerPlacement::Spread`] places them.
     /// Without the `parallel` feature every render is serial.
     pub fn new(threads: usize) -> Result<Self> {
+        Self::with_placement(threads, WorkerPlacement::Spread)
+    }
+
+    /// [`Self::new`] with the workers placed as `placement` asks.
+    pub fn with_placement(threads: usize, placement: WorkerPlacement) -> Result<Self> {
         if threads > MAX_THREADS {
             return Err(Error::InvalidTarget(format!("{threads} threads is more than {MAX_THREADS}")));
         }
@@ -117,24 +126,27 @@ impl Renderer {
         };
         #[cfg(feature = "parallel")]
         {
-            let pool = if threads > 1 {
-                Some(
-                    rayon::ThreadPoolBuilder::new()
-                        .num_threads(threads)
-                        .build()
-                        .map_err(|e| Error::InvalidTarget(format!("cannot start {threads} threads: {e}")))?,
-                )
-            } else {
-                None
+            let (pool, spread) = match threads {
+                1 => (None, false),
+                _ => {
+                    let (pool, spread) = crate::workers::pool(threads, placement)?;
+                    (Some(pool), spread)
+                }
             };
-            Ok(Self { threads, pool, pieces: Default::default(), aa_buffers: Default::default() })
+            Ok(Self { threads, pool, spread, pieces: Default::default(), aa_buffers: Default::default() })
         }
         #[cfg(not(feature = "parallel"))]
         {
             // Serial build: the requested count is validated but unused.
-            let _ = threads;
-            Ok(Self { threads: 1, pieces: Default::default(), aa_buffers: Default::default() })
+            let _ = (threads, placement);
+            Ok(Self { threads: 1, spread: false, pieces: Default::default(), aa_buffers: Default::default() })
         }
+    }
+
+    /// Whether each worker is held to a CPU of its own
+    /// ([`WorkerPlacement::Spread`] where it applies).
+    pub fn workers_spread(&self) -> bool {
+        self.spread
     }
 
     /// The number of threads renders use.
