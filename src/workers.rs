@@ -104,7 +104,7 @@ mod tests {
         let all = cpus.len();
         for (threads, placement) in [(1, WorkerPlacement::Spread), (all + 1, WorkerPlacement::Spread), (all, WorkerPlacement::Scheduler)] {
             let (pool, spread) = pool(threads, placement).unwrap();
-            assert!(!spread || threads == all && all == 1);
+            assert!(!spread || (threads == all && all == 1));
             for mask in pool.broadcast(|_| allowed_cpus()) {
                 assert_eq!(mask, cpus, "{threads} workers, {placement:?}");
             }

@@ -232,9 +232,7 @@ pub(crate) fn render_samples<K: SampleKernel>(
         }
     }
     batch.flush(draw, &mut sinks);
-    for (p, o) in out.iter_mut().enumerate().take(w * h) {
-        *o = draw.resolve.mean_of(&colors[p * ns..(p + 1) * ns]);
-    }
+    draw.resolve.means_of_pixels(colors, ns, out);
 }
 
 /// Pushes the pending centre-shaded pixels of piece `k` (`centres` their

@@ -57,6 +57,27 @@ impl Resolve {
         self.mean_of_sum(sum, samples.len() as u32)
     }
 
+    /// Each pixel's mean of its `samples` colours (stored pixel by pixel)
+    /// into `out`. The sample counts of the methods get their own loop, so
+    /// the per-pixel test and sum unroll over a known length.
+    pub(crate) fn means_of_pixels(self, colors: &[u32], samples: usize, out: &mut [u32]) {
+        fn each<const N: usize>(r: Resolve, colors: &[u32], out: &mut [u32]) {
+            for (o, s) in out.iter_mut().zip(colors.chunks_exact(N)) {
+                *o = r.mean_of(s);
+            }
+        }
+        match samples {
+            4 => each::<4>(self, colors, out),
+            8 => each::<8>(self, colors, out),
+            16 => each::<16>(self, colors, out),
+            n => {
+                for (o, s) in out.iter_mut().zip(colors.chunks_exact(n.max(1))) {
+                    *o = self.mean_of(s);
+                }
+            }
+        }
+    }
+
     /// The mean of `n` colours (at most 257) whose channels were summed by
     /// [`spread`], rounded once. Linear output in exact integer
     /// arithmetic, which is what the f32 mean rounds to (a byte sum is
@@ -158,6 +179,29 @@ mod tests {
             }
         }
         assert_eq!(r.mean_of(&[7; 16]), 7);
+    }
+
+    #[test]
+    fn means_of_pixels_equal_each_pixels_mean_at_every_sample_count() {
+        let mut x = 0x9E37_79B9u32;
+        for srgb in [false, true] {
+            let r = Resolve { srgb };
+            for n in [1usize, 3, 4, 8, 16, 32] {
+                let colors: Vec<u32> = (0..n * 7)
+                    .map(|i| {
+                        x ^= x << 13;
+                        x ^= x >> 17;
+                        x ^= x << 5;
+                        // Some pixels all one colour, as interiors are.
+                        if i / n % 2 == 0 { 0x8040_20FF } else { x }
+                    })
+                    .collect();
+                let mut out = vec![0; 7];
+                r.means_of_pixels(&colors, n, &mut out);
+                let each: Vec<u32> = colors.chunks(n).map(|s| r.mean_of(s)).collect();
+                assert_eq!(out, each, "{n} samples, srgb {srgb}");
+            }
+        }
     }
 
     #[test]
