@@ -61,20 +61,19 @@ impl Resolve {
     /// into `out`. The sample counts of the methods get their own loop, so
     /// the per-pixel test and sum unroll over a known length.
     pub(crate) fn means_of_pixels(self, colors: &[u32], samples: usize, out: &mut [u32]) {
-        fn each<const N: usize>(r: Resolve, colors: &[u32], out: &mut [u32]) {
-            for (o, s) in out.iter_mut().zip(colors.chunks_exact(N)) {
+        // Inlined at each literal count, so the common counts' loops have a
+        // fixed trip count.
+        #[inline(always)]
+        fn each(r: Resolve, colors: &[u32], n: usize, out: &mut [u32]) {
+            for (o, s) in out.iter_mut().zip(colors.chunks_exact(n)) {
                 *o = r.mean_of(s);
             }
         }
         match samples {
-            4 => each::<4>(self, colors, out),
-            8 => each::<8>(self, colors, out),
-            16 => each::<16>(self, colors, out),
-            n => {
-                for (o, s) in out.iter_mut().zip(colors.chunks_exact(n.max(1))) {
-                    *o = self.mean_of(s);
-                }
-            }
+            4 => each(self, colors, 4, out),
+            8 => each(self, colors, 8, out),
+            16 => each(self, colors, 16, out),
+            n => each(self, colors, n.max(1), out),
         }
     }
 

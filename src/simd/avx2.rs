@@ -205,8 +205,14 @@ impl Vector for V8 {
 
     #[inline(always)]
     unsafe fn gather_f(self, table: &[f32], idx: __m256i) -> __m256 {
+        // Scalar loads, as `gather_i` (the LOD's log2 table).
+        let i = self.to_ia(idx);
         // SAFETY: the caller proves every index in bounds.
-        unsafe { _mm256_i32gather_ps::<4>(table.as_ptr(), idx) }
+        unsafe {
+            let t = table.as_ptr();
+            let at = |k: usize| *t.add(i[k] as usize);
+            _mm256_setr_ps(at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7))
+        }
     }
     #[inline(always)]
     unsafe fn gather_i(self, texels: &[u32], idx: __m256i) -> __m256i {
@@ -231,15 +237,16 @@ impl Vector for V8 {
     }
     #[inline(always)]
     unsafe fn gather_pairs(self, texels: &[u32], idx: __m256i) -> [__m256i; 2] {
-        // Lanes 0, 1, 4, 5 then 2, 3, 6, 7: block b of entry h holds the
-        // pairs of lanes 4b + 2h and 4b + 2h + 1.
+        // Block b of entry h holds the pairs of lanes 4b + 2h and 4b + 2h
+        // + 1. Scalar 64-bit loads, not `vpgatherdq`, as `gather_i`.
+        let i = self.to_ia(idx);
         // SAFETY: the caller proves `i` and `i + 1` in bounds for every lane.
         unsafe {
-            let i = _mm256_permutevar8x32_epi32(idx, _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
-            let base = texels.as_ptr().cast::<i64>();
+            let t = texels.as_ptr();
+            let pair = |k: usize| t.add(i[k] as usize).cast::<i64>().read_unaligned();
             [
-                _mm256_i32gather_epi64::<4>(base, _mm256_castsi256_si128(i)),
-                _mm256_i32gather_epi64::<4>(base, _mm256_extracti128_si256::<1>(i)),
+                _mm256_setr_epi64x(pair(0), pair(1), pair(4), pair(5)),
+                _mm256_setr_epi64x(pair(2), pair(3), pair(6), pair(7)),
             ]
         }
     }
@@ -349,14 +356,19 @@ impl Vector for V8 {
     }
     #[inline(always)]
     fn store(self, out: &mut [u32], rgba: &[u32; 8]) {
-        let n = out.len().min(8) as i32;
-        // SAFETY: only lanes below out.len() are written (the mask), and
-        // the load reads the whole array. A masked store, so a last
-        // partial group costs what a whole one does (a copy of a variable
+        // A whole group as one plain store: AMD Zen microcodes the masked
+        // store. A last partial group takes the mask (a copy of a variable
         // length would be a memmove call).
+        // SAFETY: a whole group writes out[..8]; a partial one only the
+        // lanes below out.len() (the mask); the loads read the whole array.
         unsafe {
+            let x = _mm256_loadu_si256(rgba.as_ptr().cast());
+            if let Some(eight) = out.get_mut(..8) {
+                return _mm256_storeu_si256(eight.as_mut_ptr().cast(), x);
+            }
+            let n = out.len() as i32;
             let mask = _mm256_cmpgt_epi32(_mm256_set1_epi32(n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
-            _mm256_maskstore_epi32(out.as_mut_ptr().cast(), mask, _mm256_loadu_si256(rgba.as_ptr().cast()));
+            _mm256_maskstore_epi32(out.as_mut_ptr().cast(), mask, x);
         }
     }
     #[inline(always)]
