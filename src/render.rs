@@ -9,6 +9,7 @@ use crate::aa::method::{AaScratch, AaTiles, BufferPool, Method, TileCounts, fron
 use crate::aa::resolve::Resolve;
 use crate::plan::{AaPlan, RenderPlan};
 use crate::raster::{Interpolation, LodGranularity, Piece, Target, prepare_range_on};
+use crate::raster::prepare::prepare_range_into;
 use std::sync::atomic::Ordering;
 use crate::sampler::{FilterMode, KernelVisitor, LodModel, SampleKernel, Sampler, SamplerDesc};
 use crate::scene::Scene;
@@ -230,8 +231,12 @@ impl Renderer {
         let mut own = Vec::new();
         let pieces = reused.as_deref_mut().unwrap_or(&mut own);
         pieces.clear();
-        for part in self.map(&chunks, |r| prepare_range_on(scene, r.clone(), opts.interp, opts.granularity, target)) {
-            pieces.extend_from_slice(&part);
+        if self.is_serial() {
+            prepare_range_into(scene, 0..n, opts.interp, opts.granularity, target, pieces);
+        } else {
+            for part in self.map(&chunks, |r| prepare_range_on(scene, r.clone(), opts.interp, opts.granularity, target)) {
+                pieces.extend_from_slice(&part);
+            }
         }
         let pieces = &*pieces;
         let bins = match &method {
@@ -293,6 +298,16 @@ impl Renderer {
             });
         }
         Ok(FrameReport { plan, sample_bytes: counts.memory.peak() })
+    }
+
+    /// Whether the render runs on the calling thread alone (no pool).
+    #[cfg(feature = "parallel")]
+    fn is_serial(&self) -> bool {
+        self.pool.is_none()
+    }
+    #[cfg(not(feature = "parallel"))]
+    fn is_serial(&self) -> bool {
+        true
     }
 
     /// `f` of every item, in order, computed on the pool (or serially).

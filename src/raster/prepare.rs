@@ -124,10 +124,24 @@ pub fn prepare_range_on(
     granularity: LodGranularity,
     target: Target,
 ) -> Vec<Piece> {
+    let mut out = Vec::with_capacity(range.len());
+    prepare_range_into(scene, range, interp, granularity, target, &mut out);
+    out
+}
+
+/// [`prepare_range_on`] appended to `out` (a serial render's one buffer,
+/// reused from frame to frame, so no piece is copied after its setup).
+pub(crate) fn prepare_range_into(
+    scene: &Scene,
+    range: std::ops::Range<usize>,
+    interp: Interpolation,
+    granularity: LodGranularity,
+    target: Target,
+    out: &mut Vec<Piece>,
+) {
     let (w, h) = (target.width, target.height);
     let g = guard_band(w, h);
     let triangles = scene.triangles().get(range.clone()).unwrap_or_default();
-    let mut out = Vec::with_capacity(triangles.len());
     let env = scene.env_coords();
     for (index, t) in range.zip(triangles) {
         let uv = rebased_uv(t, scene.wrap());
@@ -178,7 +192,6 @@ pub fn prepare_range_on(
             }
         }
     }
-    out
 }
 
 #[cfg(test)]
