@@ -226,7 +226,6 @@ impl Renderer {
         // scene of thousands of small triangles they were the serial part
         // that kept two threads from halving the frame.
         let n = scene.triangles().len();
-        let chunks: Vec<_> = (0..n.div_ceil(PREPARE_CHUNK)).map(|c| c * PREPARE_CHUNK..n.min((c + 1) * PREPARE_CHUNK)).collect();
         let mut reused = self.pieces.try_lock().ok();
         let mut own = Vec::new();
         let pieces = reused.as_deref_mut().unwrap_or(&mut own);
@@ -234,6 +233,7 @@ impl Renderer {
         if self.is_serial() {
             prepare_range_into(scene, 0..n, opts.interp, opts.granularity, target, pieces);
         } else {
+            let chunks: Vec<_> = (0..n.div_ceil(PREPARE_CHUNK)).map(|c| c * PREPARE_CHUNK..n.min((c + 1) * PREPARE_CHUNK)).collect();
             for part in self.map(&chunks, |r| prepare_range_on(scene, r.clone(), opts.interp, opts.granularity, target)) {
                 pieces.extend_from_slice(&part);
             }

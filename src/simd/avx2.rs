@@ -205,7 +205,7 @@ impl Vector for V8 {
 
     #[inline(always)]
     unsafe fn gather_f(self, table: &[f32], idx: __m256i) -> __m256 {
-        // Scalar loads, as `gather_i` (the LOD's log2 table).
+        // Scalar loads, as `gather_i` (the log2 and sRGB tables).
         let i = self.to_ia(idx);
         // SAFETY: the caller proves every index in bounds.
         unsafe {
