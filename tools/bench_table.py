@@ -22,7 +22,9 @@ Tables:
 The machine, the load average and the commit are written above the tables:
 numbers are comparable only within one run on one machine.
 """
-import argparse, datetime, json, os, pathlib, platform, subprocess, sys
+import argparse, datetime, json, os, pathlib, subprocess, sys
+
+import machine
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
@@ -36,16 +38,6 @@ def results(folder):
         parts = [meta["group_id"]] + [p for p in (meta.get("function_id"), meta.get("value_str")) if p]
         out[tuple(parts)] = (est["median"]["point_estimate"], elements)
     return out
-
-
-def cpu_model():
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown CPU"
 
 
 def commit():
@@ -189,7 +181,7 @@ def main():
         sys.exit(f"bench_table: {folder} holds no finished benchmarks")
     load = os.getloadavg()
     stamp = (f"- Written {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%dT%H:%M:%SZ')}, "
-             f"texrast {commit()}, {os.cpu_count()} cores ({cpu_model()}); load average when written "
+             f"texrast {commit()}, {os.cpu_count()} cores ({machine.describe()}); load average when written "
              f"{load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f}.")
     if a.only:
         title, bench, section = ONLY[a.only]
@@ -212,7 +204,7 @@ def main():
         "Written by `python3 tools/bench_table.py` from the latest `cargo bench` results; do not edit by hand.",
         "",
         f"- Written {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%dT%H:%M:%SZ')}, "
-        f"texrast {commit()}, {os.cpu_count()} cores ({cpu_model()}); load average when written "
+        f"texrast {commit()}, {os.cpu_count()} cores ({machine.describe()}); load average when written "
         f"{load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f}.",
         "- Medians of criterion's samples. Compare rows within one run only.",
         "",

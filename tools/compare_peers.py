@@ -2,7 +2,7 @@
 """Compare texrast with Mesa llvmpipe in ONE run and write docs/peers.md.
 
     cargo build --release --example render
-    python3 tools/compare_peers.py [SCENE.json ...] [--threads 1,2] [--frames 30]
+    python3 tools/compare_peers.py [SCENE.json ...] [--threads 1,2] [--frames 150]
 
 For every scene and thread count this runs llvmpipe once (through
 ../shared/peers/render.py, all modes in one process, PNGs written) and our
@@ -27,7 +27,9 @@ The shared folder (peers/render.py) is looked up next to the repository
 worktree, or at $TEXRAST_SHARED. The peer virtualenv is `<repo>/.venv-peers`
 (see ../shared/peers/README.md for its one-time set-up).
 """
-import argparse, datetime, json, math, os, platform, subprocess, sys, time
+import argparse, datetime, json, math, os, subprocess, sys, time
+
+import machine
 
 DEFAULT_SCENES = ["assets/scenes/plane_grazing.json", "assets/scenes/tunnel.json",
                   "assets/peers/floor_grid.json", "assets/scenes/edges.json", "assets/scenes/fan.json",
@@ -170,7 +172,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scenes", nargs="*", default=DEFAULT_SCENES)
     ap.add_argument("--threads", default="1,2", help="comma-separated thread counts (default 1,2)")
-    ap.add_argument("--frames", type=int, default=30, help="our timed frames per run (default 30)")
+    ap.add_argument("--frames", type=int, default=150,
+                    help="our timed frames per run (default 150; the peer times ~1.5 s per mode)")
     ap.add_argument("--out", default="docs/peers.md", help="markdown report (default docs/peers.md)")
     ap.add_argument("--work-dir", default="target/peers", help="PNGs and raw JSON (default target/peers)")
     ap.add_argument("--isa", default="auto",
@@ -260,11 +263,7 @@ def fmt_load(x):
 
 
 def write_markdown(a, repo, report, threads):
-    try:
-        with open("/proc/cpuinfo") as f:
-            cpu = next((l.split(":", 1)[1].strip() for l in f if l.startswith("model name")), "?")
-    except OSError:
-        cpu = "?"
+    cpu = machine.describe()
     commit = git(repo, "rev-parse", "--short", "HEAD") or "?"
     dirty = " (with uncommitted changes)" if git(repo, "status", "--porcelain", "--untracked-files=no") else ""
     la0, la1 = report["loadavg_start"], report["loadavg_end"]
