@@ -238,8 +238,9 @@ def main():
         *paths_table(res),
         "",
         "Each set against Mesa llvmpipe in one run (point, bilinear, trilinear; 1 and 2 threads): "
-        "[peers_isa.md](peers_isa.md), written by `python3 tools/compare_peers.py --isa sse4.1,avx2 "
-        "--out docs/peers_isa.md --work-dir target/peers_isa` (add avx512 on a machine that has it).",
+        "[peers_isa.md](peers_isa.md), written by `python3 tools/compare_peers.py --isa sse4.1,avx2,avx512vnni "
+        "--out docs/peers_isa.md --work-dir target/peers_isa` (leave out the sets the machine lacks; "
+        "its header names the CPU it ran on).",
         "",
         "## anti-aliasing",
         "",
