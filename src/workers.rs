@@ -25,6 +25,13 @@ pub enum WorkerPlacement {
     Scheduler,
 }
 
+/// Each worker's stack. Unoptimised builds of the sixteen-lane kernels
+/// keep every inlined local in its own slot, and a dependent's debug build
+/// needed between 3 and 4 MiB on AVX-512 (the 2 MiB default overflowed);
+/// untouched stack pages cost no memory.
+#[cfg(feature = "parallel")]
+const WORKER_STACK: usize = 16 << 20;
+
 #[cfg(feature = "parallel")]
 /// A pool of `threads` workers placed as `placement` asks, and whether
 /// they were held to CPUs of their own.
@@ -33,7 +40,7 @@ pub(crate) fn pool(threads: usize, placement: WorkerPlacement) -> Result<(rayon:
         WorkerPlacement::Spread => affinity::allowed_cpus(),
         WorkerPlacement::Scheduler => Vec::new(),
     };
-    let mut builder = rayon::ThreadPoolBuilder::new().num_threads(threads);
+    let mut builder = rayon::ThreadPoolBuilder::new().num_threads(threads).stack_size(WORKER_STACK);
     let spread = cpus.len() == threads;
     if spread {
         builder = builder.start_handler(move |worker| affinity::hold_to(cpus[worker]));
