@@ -203,9 +203,7 @@ def main():
         "",
         "Written by `python3 tools/bench_table.py` from the latest `cargo bench` results; do not edit by hand.",
         "",
-        f"- Written {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%dT%H:%M:%SZ')}, "
-        f"texrast {commit()}, {os.cpu_count()} cores ({machine.describe()}); load average when written "
-        f"{load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f}.",
+        stamp,
         "- Medians of criterion's samples. Compare rows within one run only.",
         "",
         "## sampler",
